@@ -1,0 +1,2 @@
+add_executable(bench_game bench_game.cpp)
+target_link_libraries(bench_game PRIVATE rarl_game benchmark::benchmark)

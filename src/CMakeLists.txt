@@ -1,0 +1,22 @@
+# One library per layer, data flowing one way: util <- task <- game <- cli.
+add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp)
+target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The case study is compiled in from tasks/workcell.yaml, so the file and the default agree.
+set(RARL_WORKCELL_YAML ${PROJECT_SOURCE_DIR}/tasks/workcell.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RARL_WORKCELL_YAML})
+file(READ ${RARL_WORKCELL_YAML} RARL_BUILTIN_TASK_YAML)
+configure_file(task/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
+
+add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
+target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE yaml-cpp)
+
+add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp)
+target_link_libraries(rarl_game PUBLIC rarl_task)
+
+add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
+                    cli/rollout_command.cpp)
+target_link_libraries(rarl PRIVATE rarl_game CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)
+# yaml-cpp 0.7's inline node code trips GCC 12's dangling-pointer analysis (a false positive).
+set_source_files_properties(task/task_loader.cpp PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

@@ -1,0 +1,21 @@
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace rarl {
+
+// The five actions of both agents (case-study.md, section 2). The order is the network's.
+enum class Action : uint8_t { up = 0, down = 1, left = 2, right = 3, wait = 4 };
+inline constexpr int kNumActions = 5;
+inline constexpr int kNumMoves = 4;  // the actions that try to change cell
+
+char letter_of(Action a);
+std::optional<Action> action_from_letter(char c);
+
+// "DDR, RW" -> {down, down, right, right, wait}: letters U D L R W in either case; spaces and
+// commas are ignored. Anything else is an InputError naming `source` and the column.
+std::vector<Action> parse_actions(std::string_view letters, std::string_view source);
+
+}  // namespace rarl

@@ -1,0 +1,41 @@
+#pragma once
+// Loading and validating task files. Every problem is an InputError naming the file, line and
+// column, what is wrong and what was expected; a Task that comes back is valid.
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "task/task.hpp"
+
+namespace rarl {
+
+// One `--set KEY=VALUE` from the command line, e.g. {"rules.explored_by", "any"}. The value is
+// read as YAML, so `--set rewards.idle={robot: -5, human: -5}` works too.
+struct Override {
+  std::string key;
+  std::string value;
+  std::string label() const { return "--set " + key + "=" + value; }
+};
+
+// Splits "KEY=VALUE"; an argument without '=' is an InputError.
+Override parse_override(std::string_view argument);
+
+// The paper's case study (tasks/workcell.yaml, compiled in), optionally with overrides.
+Task builtin_task(std::span<const Override> overrides = {});
+std::string_view builtin_task_text();
+inline constexpr std::string_view kBuiltinSource = "<built-in workcell>";
+
+// A task file. Keys it leaves out take the case study's values; a file that gives its own
+// `grid` must also give `terminals`, `designated` and `start` (they name its states).
+Task load_task_file(const std::string& path, std::span<const Override> overrides = {});
+
+// The same, from text already in memory; `source` names it in error messages.
+Task load_task_text(std::string_view text, const std::string& source,
+                    std::span<const Override> overrides = {});
+
+// Every key a task file may hold, as dotted paths ("rules.max_steps"); list items are written
+// "terminals[]". The same table checks file keys and `--set` keys.
+std::span<const std::string> task_keys();
+
+}  // namespace rarl
