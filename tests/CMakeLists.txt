@@ -1,1 +1,17 @@
 find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable for the library tests (fast to link, one discovery pass) and one for the
+# tests that run the `rarl` binary.
+add_executable(rarl_tests
+  test_task_loader.cpp test_rules.cpp test_observation.cpp test_random_play.cpp test_vec_game.cpp)
+target_link_libraries(rarl_tests PRIVATE rarl_game GTest::gtest_main)
+target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp)
+target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
+                           RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(rarl_cli_tests rarl)
+gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
