@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace rarl::cli {
 namespace {
 
@@ -13,6 +15,20 @@ constexpr const char* kHuman = "\033[1;32m";
 
 std::string paint(const std::string& text, const char* style, bool color) {
   return color ? std::string(style) + text + kReset : text;
+}
+
+// Word-wraps a paragraph to `width` columns.
+std::string wrap(const std::string& text, size_t width) {
+  std::string out, line;
+  size_t i = 0;
+  while (i < text.size()) {
+    const size_t end = std::min(text.find(' ', i), text.size());
+    const std::string word = text.substr(i, end - i);
+    if (!line.empty() && line.size() + 1 + word.size() > width) out += line + "\n", line.clear();
+    line += (line.empty() ? "" : " ") + word;
+    i = end + 1;
+  }
+  return line.empty() ? out : out + line + "\n";
 }
 
 std::string format_reward(double v) { return fmt::format("{:+g}", v); }
@@ -38,7 +54,7 @@ std::string draw_task(const Task& t, bool color) {
   std::string out;
   out += fmt::format("{} — {} x {} grid, {} states, {} terminals\n", t.name, t.rows, t.cols, t.num_states(),
                      t.terminals.size());
-  if (!t.description.empty()) out += fmt::format("{}\n", t.description);
+  if (!t.description.empty()) out += wrap(t.description, 92);
   out += "\n     ";
   for (int c = 0; c < t.cols; ++c) out += fmt::format("{:>5} ", c + 1);
   out += "\n";

@@ -28,7 +28,7 @@ std::vector<Action> parse_actions(std::string_view letters, std::string_view sou
     if (!a)
       throw InputError({std::string(source), 0, 0},
                        "character " + std::to_string(i + 1) + " is '" + std::string(1, c) + "'",
-                       "expected actions U D L R W (up, down, left, right, wait)");
+                       "expected the letters U D L R W: up, down, left, right, wait");
     out.push_back(*a);
   }
   return out;

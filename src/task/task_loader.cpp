@@ -1,5 +1,6 @@
 #include "task/task_loader.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -517,7 +518,7 @@ class TaskParser {
       const double f = r_.number(n, path("robot_minus_human_fraction"));
       if (f < 0 || f > 1)
         r_.fail(n, path("robot_minus_human_fraction"), "rules.robot_minus_human_fraction is " + n.Scalar() + ", out of range",
-                "expected a number from 0 to 1 (the paper uses 0.1)");
+                "expected a number from 0 to 1; the paper uses 0.1");
       t.rules.robot_minus_human_fraction = f;
     }
     if (const YAML::Node n = rule("max_steps"); n.IsDefined())
@@ -543,7 +544,7 @@ class TaskParser {
       const Cell b = t.cell_coords(t.cell_of(l.to));
       if (std::abs(a.row - b.row) + std::abs(a.col - b.col) != 1)
         r_.fail(item, path, "label " + std::to_string(l.from) + " -> " + std::to_string(l.to) + " is not an admissible transition",
-                "expected two states in neighbouring cells (up, down, left or right)");
+                "expected two states in neighbouring cells: up, down, left or right");
       if (t.label(l.from, l.to))
         r_.fail(item, path, "label " + std::to_string(l.from) + " -> " + std::to_string(l.to) + " is given twice",
                 "expected each transition once");
@@ -641,6 +642,9 @@ YAML::Node parse_yaml(std::string_view text, const std::string& source) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError({source, e.mark.line + 1, e.mark.column + 1}, "the YAML is nested too deeply",
+                     "expected a task file of a few levels, as in tasks/workcell.yaml");
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{source, 0, 0} : Location{source, e.mark.line + 1, e.mark.column + 1};
     throw InputError(at, "YAML syntax error: " + e.msg, "expected a valid YAML mapping, as in tasks/workcell.yaml");

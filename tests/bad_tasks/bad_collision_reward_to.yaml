@@ -1,0 +1,2 @@
+rules:
+  collision_reward_to: nobody

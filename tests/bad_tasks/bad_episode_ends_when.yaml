@@ -1,0 +1,2 @@
+rules:
+  episode_ends_when: [all_done]

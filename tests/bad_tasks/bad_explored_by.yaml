@@ -1,0 +1,2 @@
+rules:
+  explored_by: others

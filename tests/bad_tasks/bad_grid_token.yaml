@@ -1,0 +1,7 @@
+name: token
+grid:
+  - "1 2 3"
+  - "# X 4"
+terminals: [{state: 4, robot: 1, human: 1}]
+designated: [4]
+start: {robot: 1, human: 3}

@@ -1,0 +1,2 @@
+rules:
+  turns: sequential

@@ -1,0 +1,1 @@
+designated: [12]

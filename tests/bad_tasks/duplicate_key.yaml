@@ -1,0 +1,3 @@
+name: a
+rules: {max_steps: 10}
+name: b

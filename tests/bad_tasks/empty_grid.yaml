@@ -1,0 +1,4 @@
+grid: []
+terminals: []
+designated: []
+start: {robot: 1, human: 2}

@@ -1,0 +1,2 @@
+rules:
+  robot_minus_human_fraction: 1.5

@@ -1,0 +1,2 @@
+labels:
+  - {from: 1, to: 2, agent: operator}

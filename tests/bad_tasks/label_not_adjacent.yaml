@@ -1,0 +1,2 @@
+labels:
+  - {from: 1, to: 20, agent: human}

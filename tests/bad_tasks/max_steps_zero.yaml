@@ -1,0 +1,2 @@
+rules:
+  max_steps: 0

@@ -1,0 +1,2 @@
+rewards:
+  move: {robot: .nan, human: -1}

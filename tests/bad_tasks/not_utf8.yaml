@@ -1,0 +1,2 @@
+name: latin1
+description: café

@@ -1,0 +1,2 @@
+rewards:
+  move: {robot: "-1", human: -1}

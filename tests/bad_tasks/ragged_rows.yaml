@@ -1,0 +1,7 @@
+name: ragged
+grid:
+  - "1 2 3"
+  - "4 5"
+terminals: [{state: 5, robot: 1, human: 1}]
+designated: [5]
+start: {robot: 1, human: 2}

@@ -1,0 +1,1 @@
+start: {robot: 3, human: 3}

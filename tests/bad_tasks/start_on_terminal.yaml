@@ -1,0 +1,1 @@
+start: {robot: 1, human: 20}

@@ -1,0 +1,2 @@
+terminals:
+  - {state: 20, robot: 5}

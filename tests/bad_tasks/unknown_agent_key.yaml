@@ -1,0 +1,2 @@
+rewards:
+  idle: {robot: -5, humna: -5}

@@ -1,0 +1,3 @@
+rules:
+  turns: alternating
+  max_step: 50

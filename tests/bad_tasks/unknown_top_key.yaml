@@ -1,0 +1,3 @@
+name: typo
+rewrds:
+  idle: {robot: -5, human: -5}

@@ -1,0 +1,3 @@
+name: broken
+grid: [
+  "1 2"

@@ -1,0 +1,2 @@
+name: tabs
+	grid: x
