@@ -24,7 +24,7 @@ demo: build
 
 # OPENBLAS_* are unset for benchmarks only (see README, "Benchmarks").
 bench: build
-	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_game --benchmark_min_time=0.5
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_game --benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 clean:
 	rm -rf build

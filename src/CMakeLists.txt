@@ -18,5 +18,3 @@ add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/
                     cli/rollout_command.cpp)
 target_link_libraries(rarl PRIVATE rarl_game CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)
-# yaml-cpp 0.7's inline node code trips GCC 12's dangling-pointer analysis (a false positive).
-set_source_files_properties(task/task_loader.cpp PROPERTIES COMPILE_OPTIONS -Wno-dangling-pointer)

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
@@ -64,9 +65,22 @@ Mode parse_mode(const std::string& name) {
   return Mode::multi;
 }
 
+// The same records as a table for people.
+constexpr const char* kTextRow = "{:>4}  {:<5}  {:<6}  {:<11} {:<26} {:>6} {:>7}{}\n";
+std::string record_text(const Task& task, int step, Agent agent, const AgentRecord& rec) {
+  const Json events = events_of(rec);
+  std::string ev;
+  for (const auto& e : events) ev += (ev.empty() ? "" : ",") + e.get<std::string>();
+  const std::string move = std::to_string(task.state_at(rec.from)) + " -> " + std::to_string(task.state_at(rec.to));
+  return fmt::format(kTextRow, step, name_of(agent), std::string(1, letter_of(rec.action)),
+                     move, ev, fmt::format("{:g}", tidy(rec.reward)), fmt::format("{:g}", tidy(rec.shaped_reward)),
+                     rec.terminated ? "  terminated" : rec.truncated ? "  truncated" : "");
+}
+
 struct Rollout {
   TaskOptions task;
   std::string mode;
+  std::string format = "jsonl";
   std::optional<std::string> robot, human;
 
   int run() const {
@@ -83,6 +97,8 @@ struct Rollout {
     const std::vector<Action> human_actions = human ? parse_actions(*human, "--human") : std::vector<Action>{};
 
     const Task t = task.load();
+    const bool text = format == "text";
+    if (text) std::cout << fmt::format(kTextRow, "step", "agent", "action", "states", "events", "reward", "shaped", "");
     Game game(t, m);
     size_t next[kNumAgents] = {0, 0};
     const std::vector<Action>* script[kNumAgents] = {&robot_actions, &human_actions};
@@ -102,13 +118,25 @@ struct Rollout {
       const int step = game.state().time_step;
       const StepOutcome& out = game.step(joint[0], joint[1]);
       for (Agent a : {Agent::human, Agent::robot})
-        if (out.agent[index_of(a)].acted) std::cout << record_json(t, step, a, out.agent[index_of(a)]).dump() << "\n";
+        if (out.agent[index_of(a)].acted)
+          std::cout << (text ? record_text(t, step, a, out.agent[index_of(a)])
+                             : record_json(t, step, a, out.agent[index_of(a)]).dump() + "\n");
     }
     const EpisodeState& s = game.state();
     Json returns = Json::object(), shaped = Json::object();
     for (Agent a : game.layout().agents()) {
       returns[std::string(name_of(a))] = tidy(s.returns[index_of(a)]);
       shaped[std::string(name_of(a))] = tidy(s.shaped_returns[index_of(a)]);
+    }
+    if (text) {
+      std::string r, sh;
+      for (Agent a : game.layout().agents()) {
+        r += fmt::format(" {} {:g}", name_of(a), tidy(s.returns[index_of(a)]));
+        sh += fmt::format(" {} {:g}", name_of(a), tidy(s.shaped_returns[index_of(a)]));
+      }
+      std::cout << fmt::format("episode: {} steps, {}; returns{}; shaped returns{}\n", s.time_step,
+                               s.terminated ? "terminated" : s.truncated ? "truncated" : "not finished (script ended)", r, sh);
+      return 0;
     }
     Json summary;
     summary["summary"] = true;
@@ -135,6 +163,8 @@ void add_rollout_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("--robot", r->robot, "the robot's actions: letters U D L R W (spaces and commas ignored)")
       ->type_name("ACTIONS");
   cmd->add_option("--human", r->human, "the human's actions, as for --robot")->type_name("ACTIONS");
+  cmd->add_option("--format", r->format, "jsonl (one JSON object per line, the default) or text (a table)")
+      ->check(CLI::IsMember({"jsonl", "text"}));
   cmd->footer(
       "Each line: step, agent, action, from and to ([row, col], 1-based), state, events, reward,\n"
       "shaped_reward, terminated, truncated; the last line is the summary. Records come human first.\n"

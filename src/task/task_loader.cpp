@@ -136,7 +136,7 @@ class Reader {
     const std::vector<std::string> allowed = child_keys(schema_path(path));
     std::set<std::string> seen;
     for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node& key = it->first;
+      const YAML::Node key = it->first;  // a copy: it->first lives in a temporary proxy
       if (!key.IsScalar()) fail(key, path, "a key of " + where_text(path) + " is not a plain name", "expected one of " + join_alternatives(allowed));
       const std::string& k = key.Scalar();
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
