@@ -5,7 +5,8 @@
 
 #include <algorithm>
 #include <string>
-#include <tuple>
+#include <ostream>
+#include <vector>
 
 #include "game/game.hpp"
 #include "random_policy.hpp"
@@ -15,8 +16,33 @@
 namespace rarl {
 namespace {
 
-using Settings = std::tuple<const char* /*task*/, Mode, const char* /*turns*/, const char* /*explored_by*/,
-                            const char* /*collision_reward_to*/, const char* /*episode_ends_when*/>;
+struct Settings {
+  const char* task;
+  Mode mode;
+  const char* turns;
+  const char* explored_by;
+  const char* collision_reward_to;
+  const char* episode_ends_when;
+};
+
+std::string settings_text(const Settings& s) {
+  return std::string(s.task) + "_" + std::string(name_of(s.mode)) + "_" + s.turns + "_" + s.explored_by + "_" +
+         s.collision_reward_to + "_" + s.episode_ends_when;
+}
+
+void PrintTo(const Settings& s, std::ostream* os) { *os << settings_text(s); }
+
+std::vector<Settings> every_setting() {
+  std::vector<Settings> all;
+  for (const char* task : {"workcell", "room"})
+    for (Mode mode : {Mode::single, Mode::single_human, Mode::multi})
+      for (const char* turns : {"alternating", "simultaneous"})
+        for (const char* explored : {"self", "any"})
+          for (const char* collision : {"mover", "both"})
+            for (const char* ends : {"all_done", "any_done"})
+              all.push_back({task, mode, turns, explored, collision, ends});
+  return all;
+}
 
 constexpr int kEpisodesPerSetting = 1000;
 
@@ -127,20 +153,12 @@ TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
 }
 
 std::string settings_name(const ::testing::TestParamInfo<Settings>& info) {
-  const auto [task, mode, turns, explored, collision, ends] = info.param;
-  std::string s = std::string(task) + "_" + std::string(name_of(mode)) + "_" + turns + "_" + explored + "_" +
-                  collision + "_" + ends;
+  std::string s = settings_text(info.param);
   std::replace(s.begin(), s.end(), '-', '_');
   return s;
 }
 
-INSTANTIATE_TEST_SUITE_P(EverySetting, RandomPlay,
-                         ::testing::Combine(::testing::Values("workcell", "room"),
-                                            ::testing::Values(Mode::single, Mode::single_human, Mode::multi),
-                                            ::testing::Values("alternating", "simultaneous"),
-                                            ::testing::Values("self", "any"), ::testing::Values("mover", "both"),
-                                            ::testing::Values("all_done", "any_done")),
-                         settings_name);
+INSTANTIATE_TEST_SUITE_P(EverySetting, RandomPlay, ::testing::ValuesIn(every_setting()), settings_name);
 
 }  // namespace
 }  // namespace rarl

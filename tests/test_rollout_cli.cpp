@@ -85,6 +85,8 @@ struct Row {
   double reward;
 };
 
+void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
+
 class Table1Cli : public ::testing::TestWithParam<Row> {};
 
 TEST_P(Table1Cli, RecordShowsTheEventAndReward) {

@@ -124,6 +124,8 @@ struct Figure {
   double episode_return;
 };
 
+void PrintTo(const Figure& f, std::ostream* os) { *os << name_of(f.agent) << " to " << f.terminal; }
+
 class SanityFigures : public ::testing::TestWithParam<Figure> {};
 
 // case-study.md section 1: undiscounted return = terminal reward minus one per move, alone.

@@ -102,6 +102,9 @@ TEST(TaskOverrides, BadOverridesNameTheArgument) {
   EXPECT_EQ(bad_value.where().source, "--set rules.max_steps=0");
   EXPECT_EQ(bad_value.where().line, 0);
 
+  const InputError clash = error_of([] { builtin_task({{{"start.robot", "2"}}}); });
+  EXPECT_EQ(clash.where().source, "--set start.robot=2") << clash.what();
+
   EXPECT_THROW(parse_override("rules.max_steps"), InputError);
   EXPECT_EQ(parse_override("a.b=c=d").value, "c=d");
 }
@@ -111,6 +114,8 @@ struct BadText {
   int line, column;
   const char* fragment;
 };
+
+void PrintTo(const BadText& b, std::ostream* os) { *os << b.fragment; }
 
 class TaskErrors : public ::testing::TestWithParam<BadText> {};
 

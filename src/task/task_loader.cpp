@@ -462,7 +462,8 @@ class TaskParser {
                          "expected a start that is not a terminal state");
     }
     if (t.start.robot == t.start.human)
-      throw InputError(marks_.start.human,
+      // Point at the value the user changed: a --set argument rather than the file it overrides.
+      throw InputError(marks_.start.robot.source != r_.source() ? marks_.start.robot : marks_.start.human,
                        "the robot and the human both start on state " + std::to_string(t.start.robot),
                        "expected two different start states: agents never share a cell");
   }
