@@ -1,6 +1,7 @@
 # One library per layer, data flowing one way: util <- task <- game <- cli.
-add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp)
+add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rarl_util PUBLIC yaml-cpp)
 
 # The case study is compiled in from tasks/workcell.yaml, so the file and the default agree.
 set(RARL_WORKCELL_YAML ${PROJECT_SOURCE_DIR}/tasks/workcell.yaml)
@@ -9,7 +10,7 @@ file(READ ${RARL_WORKCELL_YAML} RARL_BUILTIN_TASK_YAML)
 configure_file(task/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
 
 add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
-target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE yaml-cpp)
+target_link_libraries(rarl_task PUBLIC rarl_util)
 
 add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp)
 target_link_libraries(rarl_game PUBLIC rarl_task)

@@ -1,22 +1,12 @@
 #include "task/task_loader.hpp"
 
-#include <yaml-cpp/depthguard.h>
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
-#include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <queue>
-#include <set>
 
 #include "util/text_file.hpp"
-#include "util/input_error.hpp"
-#include "util/suggest.hpp"
+#include "util/yaml_reader.hpp"
 
 namespace rarl {
 namespace {
@@ -40,191 +30,7 @@ const std::vector<std::string>& all_keys() {
   return keys;
 }
 
-// The keys directly below `parent` ("" for the top level, "terminals[]" for a terminal entry).
-std::vector<std::string> child_keys(std::string_view parent) {
-  std::vector<std::string> out;
-  for (const auto& k : all_keys()) {
-    std::string_view key = k;
-    if (parent.empty()) {
-      if (key.find_first_of(".[") == std::string_view::npos) out.emplace_back(key);
-    } else if (key.size() > parent.size() + 1 && key.substr(0, parent.size()) == parent &&
-               key[parent.size()] == '.') {
-      std::string_view rest = key.substr(parent.size() + 1);
-      if (rest.find_first_of(".[") == std::string_view::npos) out.emplace_back(rest);
-    }
-  }
-  return out;
-}
-
-// "terminals[3].state" -> "terminals[].state", the form the key table uses.
-std::string schema_path(std::string_view path) {
-  std::string out;
-  for (size_t i = 0; i < path.size(); ++i) {
-    if (path[i] == '[') {
-      out += "[]";
-      i = path.find(']', i);
-      if (i == std::string_view::npos) break;
-    } else {
-      out += path[i];
-    }
-  }
-  return out;
-}
-
-std::string join_path(std::string_view parent, std::string_view key) {
-  return parent.empty() ? std::string(key) : std::string(parent) + "." + std::string(key);
-}
-
-std::string item_path(std::string_view list, size_t i) {
-  return std::string(list) + "[" + std::to_string(i + 1) + "]";
-}
-
-std::string describe_type(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "empty";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "missing";
-  }
-}
-
-// YAML::Node() is a defined null node; an absent value must be an undefined one.
-const YAML::Node kUndefined(YAML::NodeType::Undefined);
-
-// Reads typed values from the YAML tree, turning every problem into a located InputError.
-class Reader {
- public:
-  Reader(std::string source, std::span<const Override> overrides) : source_(std::move(source)) {
-    for (const auto& o : overrides) overridden_[o.key] = o.label();
-  }
-
-  const std::string& source() const { return source_; }
-
-  Location where(const YAML::Node& n, std::string_view path) const {
-    // A value that came from --set has no place in the file: name the argument instead.
-    std::string p(path);
-    while (!p.empty()) {
-      if (auto it = overridden_.find(p); it != overridden_.end()) return {it->second, 0, 0};
-      const auto cut = p.find_last_of(".[");
-      p = cut == std::string::npos ? std::string() : p.substr(0, cut);
-    }
-    const YAML::Mark m = n.Mark();
-    if (m.is_null() || m.line < 0) return {source_, 0, 0};
-    return {source_, m.line + 1, m.column + 1};
-  }
-
-  [[noreturn]] void fail(const YAML::Node& n, std::string_view path, std::string problem,
-                         std::string expected = {}) const {
-    throw InputError(where(n, path), std::move(problem), std::move(expected));
-  }
-
-  void expect_map(const YAML::Node& n, std::string_view path) const {
-    if (!n.IsMap())
-      fail(n, path, std::string(path) + " is " + describe_type(n),
-           "expected a mapping with keys " + join_alternatives(child_keys(schema_path(path)), " and "));
-    check_keys(n, path);
-  }
-
-  void expect_list(const YAML::Node& n, std::string_view path, std::string_view of_what) const {
-    if (!n.IsSequence())
-      fail(n, path, std::string(path) + " is " + describe_type(n), "expected a list of " + std::string(of_what));
-  }
-
-  // Unknown and duplicate keys of a mapping.
-  void check_keys(const YAML::Node& map, std::string_view path) const {
-    const std::vector<std::string> allowed = child_keys(schema_path(path));
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const YAML::Node key = it->first;  // a copy: it->first lives in a temporary proxy
-      if (!key.IsScalar()) fail(key, path, "a key of " + where_text(path) + " is not a plain name", "expected one of " + join_alternatives(allowed));
-      const std::string& k = key.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        std::string problem = "unknown key '" + k + "'" + (path.empty() ? "" : " in " + std::string(path));
-        if (auto near = nearest(k, allowed)) problem += "; did you mean '" + *near + "'?";
-        fail(key, join_path(path, k), problem, "expected one of " + join_alternatives(allowed));
-      }
-      if (!seen.insert(k).second)
-        fail(key, join_path(path, k), "duplicate key '" + join_path(path, k) + "'", "expected each key once");
-    }
-  }
-
-  std::string text(const YAML::Node& n, std::string_view path) const {
-    if (!n.IsScalar()) fail(n, path, std::string(path) + " is " + describe_type(n), "expected text");
-    return n.Scalar();
-  }
-
-  double number(const YAML::Node& n, std::string_view path) const {
-    const std::string s = plain_scalar(n, path, "a number");
-    double v = 0;
-    const char* first = s.data() + (s.starts_with('+') ? 1 : 0);
-    const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
-    if (lower(s) == ".inf" || lower(s) == "-.inf" || lower(s) == "+.inf" || lower(s) == ".nan" ||
-        (ec == std::errc() && end == s.data() + s.size() && !std::isfinite(v)) || ec == std::errc::result_out_of_range)
-      fail(n, path, std::string(path) + " is " + s + ", not a finite number", "expected a finite number");
-    if (ec != std::errc() || end != s.data() + s.size())
-      fail(n, path, std::string(path) + " is '" + s + "'", "expected a number");
-    return v;
-  }
-
-  long long integer(const YAML::Node& n, std::string_view path, long long lo, long long hi,
-                    std::string_view range_text) const {
-    const std::string s = plain_scalar(n, path, "an integer");
-    long long v = 0;
-    const char* first = s.data() + (s.starts_with('+') ? 1 : 0);
-    const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
-    if (ec == std::errc::result_out_of_range || (ec == std::errc() && end == s.data() + s.size() && (v < lo || v > hi)))
-      fail(n, path, std::string(path) + " is " + s + ", out of range", "expected " + std::string(range_text));
-    if (ec != std::errc() || end != s.data() + s.size())
-      fail(n, path, std::string(path) + " is '" + s + "'", "expected " + std::string(range_text));
-    return v;
-  }
-
-  StateId state_id(const YAML::Node& n, std::string_view path) const {
-    return static_cast<StateId>(integer(n, path, 1, kMaxStateId, "a positive integer state id"));
-  }
-
-  template <class E>
-  E choice(const YAML::Node& n, std::string_view path, std::initializer_list<std::pair<const char*, E>> options) const {
-    std::vector<std::string> names;
-    for (const auto& [name, value] : options) names.emplace_back(name);
-    const std::string s = n.IsScalar() ? n.Scalar() : std::string();
-    for (const auto& [name, value] : options)
-      if (n.IsScalar() && s == name) return value;
-    std::string problem = std::string(path) + " is " + describe_type(n);
-    if (n.IsScalar())
-      if (auto near = nearest(s, names)) problem += "; did you mean '" + *near + "'?";
-    fail(n, path, problem, "expected " + join_alternatives(names));
-  }
-
-  Agent agent(const YAML::Node& n, std::string_view path) const {
-    return choice<Agent>(n, path, {{"robot", Agent::robot}, {"human", Agent::human}});
-  }
-
-  static constexpr long long kMaxStateId = 999'999'999;
-
- private:
-  static std::string lower(std::string s) {
-    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  }
-
-  static std::string where_text(std::string_view path) {
-    return path.empty() ? std::string("the top level") : std::string(path);
-  }
-
-  // Strictness of the format: a number must be written as a number, not as "-10".
-  std::string plain_scalar(const YAML::Node& n, std::string_view path, std::string_view kind) const {
-    if (!n.IsScalar()) fail(n, path, std::string(path) + " is " + describe_type(n), "expected " + std::string(kind));
-    if (n.Tag() == "!")
-      fail(n, path, std::string(path) + " is the quoted text \"" + n.Scalar() + "\"",
-           "expected " + std::string(kind) + " written without quotes");
-    return n.Scalar();
-  }
-
-  std::string source_;
-  std::map<std::string, std::string> overridden_;
-};
+constexpr long long kMaxStateId = 999'999'999;
 
 // Where a value of the finished task came from, for checks that compare several values.
 struct Marks {
@@ -252,7 +58,7 @@ std::vector<GridToken> split_row(const std::string& row) {
 
 class TaskParser {
  public:
-  TaskParser(const Reader& reader, const YAML::Node& root, const Task* defaults)
+  TaskParser(const YamlReader& reader, const YAML::Node& root, const Task* defaults)
       : r_(reader), root_(root), defaults_(defaults) {}
 
   Task parse() {
@@ -341,7 +147,7 @@ class TaskParser {
         const bool digits = std::all_of(tok.text.begin(), tok.text.end(), [](char c) { return c >= '0' && c <= '9'; });
         long long id = 0;
         const auto [end, ec] = std::from_chars(tok.text.data(), tok.text.data() + tok.text.size(), id);
-        if (!digits || ec != std::errc() || id < 1 || id > Reader::kMaxStateId)
+        if (!digits || ec != std::errc() || id < 1 || id > kMaxStateId)
           throw InputError(at, "grid cell " + cell + " is '" + tok.text + "'",
                            "expected '#' for an obstacle or a positive integer state id");
         const auto state = static_cast<StateId>(id);
@@ -363,7 +169,7 @@ class TaskParser {
   }
 
   StateId grid_state(const YAML::Node& n, std::string_view path, const Task& t, std::string_view role) const {
-    const StateId s = r_.state_id(n, path);
+    const StateId s = static_cast<StateId>(r_.integer(n, path, 1, kMaxStateId, "a positive integer state id"));
     if (t.cell_of(s) < 0)
       r_.fail(n, path, std::string(role) + " " + std::to_string(s) + " is not a state of the grid",
               "expected one of the grid's state ids");
@@ -540,7 +346,7 @@ class TaskParser {
       Label l;
       l.from = grid_state(required(item, path, "from"), path + ".from", t, "label state");
       l.to = grid_state(required(item, path, "to"), path + ".to", t, "label state");
-      l.agent = r_.agent(required(item, path, "agent"), path + ".agent");
+      l.agent = r_.choice<Agent>(required(item, path, "agent"), path + ".agent", {{"robot", Agent::robot}, {"human", Agent::human}});
       const Cell a = t.cell_coords(t.cell_of(l.from));
       const Cell b = t.cell_coords(t.cell_of(l.to));
       if (std::abs(a.row - b.row) + std::abs(a.col - b.col) != 1)
@@ -591,86 +397,23 @@ class TaskParser {
     return seen;
   }
 
-  const Reader& r_;
+  const YamlReader& r_;
   const YAML::Node root_;
   const Task* defaults_;
   Marks marks_;
 };
 
-// yaml-cpp's Node::operator= rebinds the referenced data, so walk down by recursion with fresh
-// Node handles instead of reassigning one.
-void set_at(YAML::Node node, std::span<const std::string> parts, const YAML::Node& value) {
-  if (parts.size() == 1) {
-    node[parts[0]] = value;
-    return;
-  }
-  YAML::Node child = node[parts[0]];
-  // A parent that is not a mapping is the file's own error; the parser reports it there.
-  if (child.IsDefined() && !child.IsMap() && !child.IsNull()) return;
-  set_at(child, parts.subspan(1), value);
-}
-
-// Puts each --set value into the tree at its path, after checking the path is a task key.
-void apply_overrides(YAML::Node& root, std::span<const Override> overrides) {
-  std::vector<std::string> settable;
-  for (const auto& k : all_keys())
-    if (k.find('[') == std::string::npos) settable.push_back(k);
-  for (const auto& o : overrides) {
-    const Location at{o.label(), 0, 0};
-    if (std::find(settable.begin(), settable.end(), o.key) == settable.end()) {
-      std::string problem = "unknown task key '" + o.key + "'";
-      if (auto near = nearest(o.key, settable)) problem += "; did you mean '" + *near + "'?";
-      throw InputError(at, problem, "expected a key such as rules.turns, rules.max_steps or rewards.collision.robot");
-    }
-    YAML::Node value;
-    try {
-      value = YAML::Load(o.value);
-    } catch (const YAML::Exception& e) {
-      throw InputError(at, "the value is not valid YAML: " + e.msg, "expected a number, a name or {robot: X, human: Y}");
-    }
-    std::vector<std::string> parts;
-    for (size_t begin = 0;;) {
-      const size_t dot = o.key.find('.', begin);
-      parts.push_back(o.key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
-      if (dot == std::string::npos) break;
-      begin = dot + 1;
-    }
-    set_at(root, parts, value);
-  }
-}
-
-YAML::Node parse_yaml(std::string_view text, const std::string& source) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(std::string(text));
-  } catch (const YAML::DeepRecursion& e) {
-    throw InputError({source, e.mark.line + 1, e.mark.column + 1}, "the YAML is nested too deeply",
-                     "expected a task file of a few levels, as in tasks/workcell.yaml");
-  } catch (const YAML::Exception& e) {
-    const Location at = e.mark.is_null() ? Location{source, 0, 0} : Location{source, e.mark.line + 1, e.mark.column + 1};
-    throw InputError(at, "YAML syntax error: " + e.msg, "expected a valid YAML mapping, as in tasks/workcell.yaml");
-  }
-  if (docs.size() > 1) {
-    const YAML::Mark m = docs[1].Mark();
-    throw InputError({source, m.line >= 0 ? m.line + 1 : 0, 0},
-                     "the file holds " + std::to_string(docs.size()) + " YAML documents", "expected one task per file");
-  }
-  if (docs.empty() || docs[0].IsNull())
-    throw InputError({source, 0, 0}, "the file has no content, only comments or blank lines",
-                     "expected a task: a mapping with keys such as name, grid and rules");
-  if (!docs[0].IsMap())
-    throw InputError({source, docs[0].Mark().line + 1, docs[0].Mark().column + 1},
-                     "the top level is " + describe_type(docs[0]),
-                     "expected a mapping with keys such as name, grid and rules");
-  return docs[0];
+const YamlSchema& task_schema() {
+  static const YamlSchema schema{"task", all_keys(), "rules.turns, rules.max_steps or rewards.collision.robot"};
+  return schema;
 }
 
 Task parse_task(std::string_view text, const std::string& source, std::span<const Override> overrides,
                 const Task* defaults) {
   check_text(text, source);
-  YAML::Node root = parse_yaml(text, source);
-  apply_overrides(root, overrides);
-  const Reader reader(source, overrides);
+  YAML::Node root = parse_yaml_mapping(text, source, task_schema());
+  apply_overrides(root, overrides, task_schema());
+  const YamlReader reader(source, overrides, task_schema());
   try {
     return TaskParser(reader, root, defaults).parse();
   } catch (const YAML::Exception& e) {
@@ -698,12 +441,6 @@ Task load_task_file(const std::string& path, std::span<const Override> overrides
   return load_task_text(read_text_file(path, "task"), path, overrides);
 }
 
-Override parse_override(std::string_view argument) {
-  const auto eq = argument.find('=');
-  if (eq == std::string_view::npos || eq == 0)
-    throw InputError({"--set " + std::string(argument), 0, 0}, "the setting has no '='", "expected --set KEY=VALUE, such as --set rules.turns=simultaneous");
-  return {std::string(argument.substr(0, eq)), std::string(argument.substr(eq + 1))};
-}
 
 std::span<const std::string> task_keys() { return all_keys(); }
 

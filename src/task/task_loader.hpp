@@ -7,19 +7,9 @@
 #include <vector>
 
 #include "task/task.hpp"
+#include "util/override.hpp"
 
 namespace rarl {
-
-// One `--set KEY=VALUE` from the command line, e.g. {"rules.explored_by", "any"}. The value is
-// read as YAML, so `--set rewards.idle={robot: -5, human: -5}` works too.
-struct Override {
-  std::string key;
-  std::string value;
-  std::string label() const { return "--set " + key + "=" + value; }
-};
-
-// Splits "KEY=VALUE"; an argument without '=' is an InputError.
-Override parse_override(std::string_view argument);
 
 // The paper's case study (tasks/workcell.yaml, compiled in), optionally with overrides.
 Task builtin_task(std::span<const Override> overrides = {});

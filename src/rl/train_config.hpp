@@ -1,0 +1,54 @@
+#pragma once
+// Every training hyperparameter in one place, CleanRL style, with its default. Settable from a
+// YAML config file (`train:` mapping) and from `--set train.KEY=VALUE`; the resolved config is
+// saved with each run.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "task/task_loader.hpp"
+
+namespace rarl {
+
+struct TrainConfig {
+  uint64_t seed = 1;
+  int threads = 1;               // intra-op threads of the network maths
+  int num_games = 32;            // parallel games (CleanRL: num_envs)
+  int rollout_steps = 64;        // time steps per game per iteration (num_steps)
+  int64_t total_steps = 200000;  // environment time steps over the whole run
+  std::string network = "mlp";   // mlp (over the flattened image) | cnn
+  int hidden = 64;               // width of the hidden layers
+  double learning_rate = 1e-3;
+  bool anneal_lr = true;         // linear decay to 0 over the run
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  int epochs = 4;                // K: passes over each rollout
+  int minibatches = 4;
+  bool norm_adv = true;
+  double clip_coef = 0.2;
+  bool clip_vloss = true;
+  double vf_coef = 0.5;          // c1 of the paper's loss
+  double ent_coef = 0.02;        // c2 of the paper's loss
+  double max_grad_norm = 0.5;
+  double reward_scale = 0.1;     // rewards are multiplied by this before learning
+  int checkpoint_every = 20;     // iterations between checkpoints
+
+  bool operator==(const TrainConfig&) const = default;
+
+  int64_t batch_size() const { return static_cast<int64_t>(num_games) * rollout_steps; }
+  int64_t minibatch_size() const { return batch_size() / minibatches; }
+  int64_t iterations() const { return total_steps / batch_size(); }
+};
+
+// Applies a config file (may be empty: defaults) and then the `train.*` overrides.
+TrainConfig load_train_config(const std::string& path, std::span<const Override> overrides);
+TrainConfig train_config_from_text(std::string_view text, const std::string& source,
+                                   std::span<const Override> overrides);
+
+// The config as YAML, `train:` mapping, every key written; load_train_config reads it back.
+std::string to_yaml(const TrainConfig& config);
+
+std::span<const std::string> train_keys();  // "train.seed", ...
+
+}  // namespace rarl
