@@ -1,5 +1,6 @@
 # One library per layer, data flowing one way: util <- task <- game <- cli.
-add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp)
+add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp
+                             util/atomic_file.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rarl_util PUBLIC yaml-cpp)
 
@@ -9,13 +10,22 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RARL_WORKCELL_Y
 file(READ ${RARL_WORKCELL_YAML} RARL_BUILTIN_TASK_YAML)
 configure_file(task/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
 
-add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
-target_link_libraries(rarl_task PUBLIC rarl_util)
+add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp task/task_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
+target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE fmt::fmt)
 
 add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp)
 target_link_libraries(rarl_game PUBLIC rarl_task)
 
+# libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
+add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.cpp
+                           rl/checkpoint.cpp rl/trainer.cpp)
+target_link_libraries(rarl_rl PUBLIC rarl_game PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
+target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+
+add_library(rarl_eval STATIC eval/evaluate.cpp)
+target_link_libraries(rarl_eval PUBLIC rarl_rl)
+
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
-                    cli/rollout_command.cpp)
-target_link_libraries(rarl PRIVATE rarl_game CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+                    cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp)
+target_link_libraries(rarl PRIVATE rarl_eval CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

@@ -15,5 +15,7 @@ struct Command {
 
 void add_task_commands(CLI::App& app, std::vector<Command>& commands);
 void add_rollout_command(CLI::App& app, std::vector<Command>& commands);
+void add_train_command(CLI::App& app, std::vector<Command>& commands);
+void add_eval_command(CLI::App& app, std::vector<Command>& commands);
 
 }  // namespace rarl::cli

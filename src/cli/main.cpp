@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   std::vector<cli::Command> commands;
   cli::add_task_commands(app, commands);
   cli::add_rollout_command(app, commands);
+  cli::add_train_command(app, commands);
+  cli::add_eval_command(app, commands);
 
   try {
     app.parse(argc, argv);

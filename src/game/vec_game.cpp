@@ -1,6 +1,8 @@
 #include "game/vec_game.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <stdexcept>
 
 namespace rarl {
@@ -87,6 +89,35 @@ void VecGame::step(std::span<const Action> actions) {
     episode_lengths_[i] = state.time_step;
     reset_episode(*layout_, state, b);
   }
+}
+
+// The episode states are plain structs, so the snapshot is their bytes, then the visited bitsets
+// and the observations.
+std::string VecGame::snapshot() const {
+  static_assert(std::is_trivially_copyable_v<EpisodeState>);
+  std::string out;
+  auto put = [&out](const auto& v) {
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+  };
+  put(states_);
+  put(visited_);
+  put(observations_);
+  return out;
+}
+
+void VecGame::restore(std::string_view bytes) {
+  const size_t expected = states_.size() * sizeof(EpisodeState) + visited_.size() * sizeof(uint64_t) +
+                          observations_.size() * sizeof(float);
+  if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
+  size_t pos = 0;
+  auto get = [&](auto& v) {
+    const size_t n = v.size() * sizeof(v[0]);
+    std::memcpy(v.data(), bytes.data() + pos, n);
+    pos += n;
+  };
+  get(states_);
+  get(visited_);
+  get(observations_);
 }
 
 }  // namespace rarl

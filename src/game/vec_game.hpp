@@ -5,6 +5,8 @@
 // the present agents in the order of Layout::agents() (robot first). step() never allocates.
 #include <memory>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "game/episode.hpp"
@@ -44,6 +46,10 @@ class VecGame {
   std::span<const float> episode_shaped_returns() const { return episode_shaped_; }   // [game][slot]
   std::span<const StateId> episode_terminals() const { return episode_terminals_; }   // [game][slot], 0 = none
   std::span<const int32_t> episode_lengths() const { return episode_lengths_; }       // [game]
+
+  // Every live episode as bytes, so that training resumes exactly where a checkpoint left it.
+  std::string snapshot() const;
+  void restore(std::string_view bytes);  // throws std::runtime_error on a size mismatch
 
   // The live episode of game i (for tests and renders).
   const EpisodeState& episode(int i) const { return states_[i]; }

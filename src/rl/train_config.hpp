@@ -12,6 +12,7 @@
 namespace rarl {
 
 struct TrainConfig {
+  std::string mode = "single";   // single: the robot alone on the grid
   uint64_t seed = 1;
   int threads = 1;               // intra-op threads of the network maths
   int num_games = 32;            // parallel games (CleanRL: num_envs)

@@ -1,0 +1,114 @@
+// `rarl train`: PPO training of the robot; a run folder per run; --resume continues one.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli/commands.hpp"
+#include "cli/task_options.hpp"
+#include "rl/trainer.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string duration(double seconds) {
+  const int s = static_cast<int>(seconds + 0.5);
+  return s >= 3600 ? fmt::format("{}h{:02}m", s / 3600, s / 60 % 60) : fmt::format("{}m{:02}s", s / 60, s % 60);
+}
+
+struct Train {
+  TaskOptions task;
+  std::string config_file, mode = "single", out, resume;
+  std::optional<uint64_t> seed;
+
+  // --set KEY=VALUE goes to the training config for train.*, to the task otherwise.
+  std::pair<std::vector<Override>, std::vector<std::string>> split_sets() const {
+    std::vector<Override> train;
+    std::vector<std::string> rest;
+    for (const auto& s : task.sets) {
+      if (s.rfind("train.", 0) == 0) train.push_back(parse_override(s));
+      else rest.push_back(s);
+    }
+    if (seed) train.push_back({"train.seed", std::to_string(*seed)});
+    train.push_back({"train.mode", mode});
+    return {train, rest};
+  }
+
+  fs::path default_out(const std::string& name, uint64_t s) const {
+    const fs::path base = fs::path("runs") / fmt::format("{}-{}-seed{}", name, mode, s);
+    fs::path p = base;
+    for (int i = 2; fs::exists(p); ++i) p = base.string() + "-" + std::to_string(i);
+    return p;
+  }
+
+  int run() const {
+    std::unique_ptr<Trainer> trainer;
+    fs::path dir;
+    if (!resume.empty()) {
+      if (!task.file.empty() || !config_file.empty() || !task.sets.empty() || seed || !out.empty())
+        throw InputError({"train", 0, 0}, "--resume continues a run with its own config and task",
+                         "expected only --resume RUN");
+      dir = resume;
+      trainer = Trainer::resume(dir);
+      std::cerr << "resuming " << dir.string() << "\n";
+    } else {
+      auto [train_sets, task_sets] = split_sets();
+      const TrainConfig config = load_train_config(config_file, train_sets);
+      const Task t = TaskOptions{task.file, task_sets}.load();
+      dir = out.empty() ? default_out(t.name, config.seed) : fs::path(out);
+      trainer = std::make_unique<Trainer>(config, t, dir);
+      std::cerr << fmt::format("training the robot alone on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n",
+                               t.name, config.total_steps, config.num_games, config.rollout_steps, dir.string());
+    }
+    const bool tty = isatty(STDERR_FILENO);
+    int64_t last_printed = -1;
+    const TrainOutcome outcome = trainer->run([&](const TrainProgress& p) {
+      // On a terminal one line that updates in place; in a log, about twenty lines in all.
+      const int64_t tenth = p.iteration * 20 / std::max<int64_t>(1, p.iterations);
+      if (!tty && tenth == last_printed && p.iteration != p.iterations) return true;
+      last_printed = tenth;
+      std::cerr << fmt::format("{}step {:>9}/{}  {:>7.0f} steps/s  episodes {:>6}  mean return (last 50) {:>7.2f}  left {}{}",
+                               tty ? "\r" : "", p.step, p.total_steps, p.steps_per_second, p.episodes, p.mean_return,
+                               duration(p.seconds_left), tty ? "   " : "\n");
+      return true;
+    });
+    if (tty) std::cerr << "\n";
+    if (outcome.diverged) {
+      std::cerr << "error: " << outcome.message << "\n";
+      return 3;
+    }
+    std::cout << dir.string() << "\n";
+    std::cerr << "done: run folder " << dir.string() << "; evaluate with: rarl eval " << dir.string() << " --greedy\n";
+    return 0;
+  }
+};
+
+}  // namespace
+
+void add_train_command(CLI::App& app, std::vector<Command>& commands) {
+  auto t = std::make_shared<Train>();
+  CLI::App* cmd = app.add_subcommand("train", "train the robot with PPO; writes a run folder");
+  t->task.add_to(*cmd);
+  cmd->add_option("--config", t->config_file, "training config (YAML with a train: mapping); default: built-in")
+      ->type_name("FILE");
+  cmd->add_option("--mode", t->mode, "single: the robot alone on the grid")->check(CLI::IsMember({"single"}));
+  cmd->add_option("--seed", t->seed, "random seed (train.seed)");
+  cmd->add_option("--out", t->out, "run folder; default runs/TASK-MODE-seedN")->type_name("DIR");
+  cmd->add_option("--resume", t->resume, "continue the run in RUN from its last checkpoint")->type_name("RUN");
+  cmd->footer(
+      "--set train.KEY=VALUE sets a hyperparameter (see the README for the list); other --set keys change the task.\n"
+      "Exit code 0 when done, 2 on bad input, 3 when a NaN or infinite loss stopped training.\n\n"
+      "Examples:\n"
+      "  rarl train                                 the robot alone on the built-in case study\n"
+      "  rarl train --seed 3 --set train.total_steps=500000 --out runs/long\n"
+      "  rarl train --resume runs/long");
+  commands.push_back({cmd, [t] { return t->run(); }});
+}
+
+}  // namespace rarl::cli

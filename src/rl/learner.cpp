@@ -1,0 +1,285 @@
+// The only translation unit of the learner that includes libtorch.
+#include "rl/learner.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "rl/ppo_loss.hpp"
+
+namespace rarl {
+
+PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
+                 const torch::Tensor& advantages, const torch::Tensor& new_values,
+                 const torch::Tensor& old_values, const torch::Tensor& returns,
+                 const torch::Tensor& entropy, const TrainConfig& c) {
+  PpoLoss l;
+  const torch::Tensor log_ratio = new_log_probs - old_log_probs;
+  const torch::Tensor ratio = log_ratio.exp();
+  const torch::Tensor surrogate = -advantages * ratio;
+  const torch::Tensor clipped = -advantages * torch::clamp(ratio, 1 - c.clip_coef, 1 + c.clip_coef);
+  l.policy = torch::max(surrogate, clipped).mean();
+  const torch::Tensor error = (new_values - returns).pow(2);
+  if (c.clip_vloss) {
+    const torch::Tensor v_clipped = old_values + torch::clamp(new_values - old_values, -c.clip_coef, c.clip_coef);
+    l.value = 0.5 * torch::max(error, (v_clipped - returns).pow(2)).mean();
+  } else {
+    l.value = 0.5 * error.mean();
+  }
+  l.entropy = entropy.mean();
+  l.total = l.policy - c.ent_coef * l.entropy + c.vf_coef * l.value;
+  {
+    torch::NoGradGuard no_grad;
+    l.approx_kl = ((ratio - 1) - log_ratio).mean();
+    l.clip_fraction = ((ratio - 1).abs() > c.clip_coef).to(torch::kFloat).mean();
+  }
+  return l;
+}
+
+namespace {
+
+// Orthogonal weights with the given gain and zero biases, as CleanRL's layer_init.
+template <class Module>
+Module init(Module m, double gain) {
+  torch::NoGradGuard no_grad;
+  torch::nn::init::orthogonal_(m->weight, gain);
+  torch::nn::init::zeros_(m->bias);
+  return m;
+}
+
+torch::nn::Sequential mlp_body(int in, int hidden) {
+  const double g = std::sqrt(2.0);
+  return torch::nn::Sequential(init(torch::nn::Linear(in, hidden), g), torch::nn::Tanh(),
+                               init(torch::nn::Linear(hidden, hidden), g), torch::nn::Tanh());
+}
+
+torch::nn::Sequential cnn_body(ObservationShape s, int hidden) {
+  const double g = std::sqrt(2.0);
+  using torch::nn::Conv2dOptions;
+  return torch::nn::Sequential(
+      init(torch::nn::Conv2d(Conv2dOptions(s.channels, 16, 3).padding(1)), g), torch::nn::ReLU(),
+      init(torch::nn::Conv2d(Conv2dOptions(16, 32, 3).padding(1)), g), torch::nn::ReLU(), torch::nn::Flatten(),
+      init(torch::nn::Linear(32 * s.rows * s.cols, hidden), g), torch::nn::ReLU());
+}
+
+// Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
+// convolutional body, as CleanRL's Atari agent.
+struct ActorCriticImpl : torch::nn::Module {
+  ActorCriticImpl(const TrainConfig& c, ObservationShape s) : shape(s), cnn(c.network == "cnn") {
+    if (cnn) {
+      actor_body = register_module("body", cnn_body(s, c.hidden));
+      critic_body = actor_body;
+    } else {
+      actor_body = register_module("actor_body", mlp_body(s.size(), c.hidden));
+      critic_body = register_module("critic_body", mlp_body(s.size(), c.hidden));
+    }
+    actor_head = register_module("actor_head", init(torch::nn::Linear(c.hidden, kNumActions), 0.01));
+    critic_head = register_module("critic_head", init(torch::nn::Linear(c.hidden, 1), 1.0));
+  }
+
+  torch::Tensor shaped(const torch::Tensor& flat) const {
+    return cnn ? flat.view({flat.size(0), shape.channels, shape.rows, shape.cols}) : flat;
+  }
+
+  // Logits and values together (the CNN computes its body once).
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) {
+    const torch::Tensor x = shaped(flat);
+    const torch::Tensor a = actor_body->forward(x);
+    const torch::Tensor v = cnn ? a : critic_body->forward(x);
+    return {actor_head->forward(a), critic_head->forward(v).squeeze(-1)};
+  }
+
+  torch::Tensor logits(const torch::Tensor& flat) { return actor_head->forward(actor_body->forward(shaped(flat))); }
+  torch::Tensor values(const torch::Tensor& flat) {
+    return critic_head->forward(critic_body->forward(shaped(flat))).squeeze(-1);
+  }
+
+  ObservationShape shape;
+  bool cnn;
+  torch::nn::Sequential actor_body{nullptr}, critic_body{nullptr};
+  torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
+};
+TORCH_MODULE(ActorCritic);
+
+torch::Tensor view_floats(std::span<const float> data, std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat);
+}
+
+}  // namespace
+
+struct Learner::Impl {
+  Impl(const TrainConfig& c, ObservationShape s)
+      : config(c),
+        shape(s),
+        generator(at::detail::createCPUGenerator(c.seed)),
+        net((torch::manual_seed(c.seed), ActorCritic(c, s))),
+        optimizer(net->parameters(), torch::optim::AdamOptions(c.learning_rate).eps(1e-5)) {}
+
+  TrainConfig config;
+  ObservationShape shape;
+  at::Generator generator;
+  ActorCritic net;
+  torch::optim::Adam optimizer;
+};
+
+Learner::Learner(const TrainConfig& config, ObservationShape shape) : impl_(std::make_unique<Impl>(config, shape)) {
+  torch::set_num_threads(config.threads);
+}
+
+Learner::~Learner() = default;
+
+void Learner::act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
+                  std::span<float> log_probs, std::span<float> values) {
+  torch::NoGradGuard no_grad;
+  const auto [logits, v] = impl_->net->forward(view_floats(observations, {n, impl_->shape.size()}));
+  const torch::Tensor logp = torch::log_softmax(logits, -1);
+  const torch::Tensor chosen =
+      greedy ? logp.argmax(-1) : torch::multinomial(logp.exp(), 1, true, impl_->generator).squeeze(-1);
+  const torch::Tensor chosen_logp = logp.gather(-1, chosen.unsqueeze(-1)).squeeze(-1).contiguous();
+  const auto* a = chosen.data_ptr<int64_t>();
+  const auto* lp = chosen_logp.data_ptr<float>();
+  const torch::Tensor vc = v.contiguous();
+  const auto* vv = vc.data_ptr<float>();
+  for (int i = 0; i < n; ++i) {
+    actions[i] = static_cast<Action>(a[i]);
+    if (!log_probs.empty()) log_probs[i] = lp[i];
+    if (!values.empty()) values[i] = vv[i];
+  }
+}
+
+void Learner::value(std::span<const float> observations, int n, std::span<float> values) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor v = impl_->net->values(view_floats(observations, {n, impl_->shape.size()})).contiguous();
+  std::copy_n(v.data_ptr<float>(), n, values.begin());
+}
+
+std::array<float, kNumActions> Learner::probabilities(std::span<const float> observation) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor p =
+      torch::softmax(impl_->net->logits(view_floats(observation, {1, impl_->shape.size()})), -1).contiguous();
+  std::array<float, kNumActions> out{};
+  std::copy_n(p.data_ptr<float>(), kNumActions, out.begin());
+  return out;
+}
+
+UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
+  const TrainConfig& c = impl_->config;
+  auto& net = impl_->net;
+  for (auto& group : impl_->optimizer.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+
+  const int64_t n = static_cast<int64_t>(b.steps) * b.games;
+  const torch::Tensor obs = view_floats(b.observations, {n, impl_->shape.size()});
+  const torch::Tensor actions = torch::from_blob(const_cast<int64_t*>(b.actions.data()), {n}, torch::kLong);
+  const torch::Tensor old_logp = view_floats(b.log_probs, {n});
+  const torch::Tensor old_values = view_floats(b.values, {n});
+  const torch::Tensor advantages = view_floats(b.advantages, {n});
+  const torch::Tensor returns = view_floats(b.returns, {n});
+  const int64_t mb = std::max<int64_t>(1, n / c.minibatches);
+
+  UpdateStats stats;
+  int count = 0;
+  for (int epoch = 0; epoch < c.epochs; ++epoch) {
+    const torch::Tensor order = torch::randperm(n, impl_->generator, torch::kLong);
+    for (int64_t start = 0; start + mb <= n; start += mb) {
+      const torch::Tensor idx = order.slice(0, start, start + mb);
+      const auto [logits, values] = net->forward(obs.index_select(0, idx));
+      const torch::Tensor logp_all = torch::log_softmax(logits, -1);
+      const torch::Tensor logp = logp_all.gather(-1, actions.index_select(0, idx).unsqueeze(-1)).squeeze(-1);
+      const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1);
+      torch::Tensor adv = advantages.index_select(0, idx);
+      if (c.norm_adv && mb > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+      const PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values,
+                                    old_values.index_select(0, idx), returns.index_select(0, idx), entropy, c);
+      if (!std::isfinite(loss.total.item<double>())) {
+        stats.finite = false;
+        return stats;
+      }
+      impl_->optimizer.zero_grad();
+      loss.total.backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), c.max_grad_norm);
+      impl_->optimizer.step();
+      stats.policy_loss += loss.policy.item<double>();
+      stats.value_loss += loss.value.item<double>();
+      stats.entropy += loss.entropy.item<double>();
+      stats.approx_kl += loss.approx_kl.item<double>();
+      stats.clip_fraction += loss.clip_fraction.item<double>();
+      ++count;
+    }
+  }
+  if (count > 0) {
+    stats.policy_loss /= count;
+    stats.value_loss /= count;
+    stats.entropy /= count;
+    stats.approx_kl /= count;
+    stats.clip_fraction /= count;
+  }
+  const double var_returns = returns.var().item<double>();
+  stats.explained_variance = var_returns == 0 ? 0.0 : 1.0 - (returns - old_values).var().item<double>() / var_returns;
+  return stats;
+}
+
+namespace {
+
+std::string archive_bytes(torch::serialize::OutputArchive& archive) {
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+void read_archive(torch::serialize::InputArchive& archive, std::string_view bytes) {
+  std::istringstream in{std::string(bytes)};
+  archive.load_from(in);
+}
+
+}  // namespace
+
+std::string Learner::save_policy() const {
+  torch::serialize::OutputArchive archive;
+  impl_->net->save(archive);
+  return archive_bytes(archive);
+}
+
+void Learner::load_policy(std::string_view bytes) {
+  try {
+    torch::serialize::InputArchive archive;
+    read_archive(archive, bytes);
+    impl_->net->load(archive);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("the policy does not fit this network: ") + e.what_without_backtrace());
+  }
+}
+
+std::string Learner::save() const {
+  torch::serialize::OutputArchive archive, net, optimizer;
+  impl_->net->save(net);
+  impl_->optimizer.save(optimizer);
+  archive.write("net", net);
+  archive.write("optimizer", optimizer);
+  archive.write("generator", impl_->generator.get_state());
+  return archive_bytes(archive);
+}
+
+void Learner::load(std::string_view bytes) {
+  try {
+    torch::serialize::InputArchive archive, net, optimizer;
+    read_archive(archive, bytes);
+    archive.read("net", net);
+    archive.read("optimizer", optimizer);
+    torch::Tensor state;
+    archive.read("generator", state);
+    impl_->net->load(net);
+    impl_->optimizer.load(optimizer);
+    impl_->generator.set_state(state);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("the learner state does not fit this network: ") + e.what_without_backtrace());
+  }
+}
+
+int64_t Learner::num_parameters() const {
+  int64_t n = 0;
+  for (const auto& p : impl_->net->parameters()) n += p.numel();
+  return n;
+}
+
+}  // namespace rarl

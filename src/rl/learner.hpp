@@ -1,0 +1,59 @@
+#pragma once
+// A PPO actor-critic learner for one agent (paper section 3.3). The public interface is free of
+// torch types so that only learner.cpp compiles the (slow) libtorch headers.
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "game/action.hpp"
+#include "rl/rollout_buffer.hpp"
+#include "rl/train_config.hpp"
+
+namespace rarl {
+
+struct ObservationShape {
+  int channels, rows, cols;
+  int size() const { return channels * rows * cols; }
+};
+
+struct UpdateStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double explained_variance = 0;
+  bool finite = true;  // false when a loss was NaN or infinite: the update was not applied
+};
+
+class Learner {
+ public:
+  Learner(const TrainConfig& config, ObservationShape shape);
+  ~Learner();
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  // For n observations ([n][obs] floats): an action each (sampled, or the most probable when
+  // greedy), its log-probability and the critic's value.
+  void act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
+           std::span<float> log_probs, std::span<float> values);
+  void value(std::span<const float> observations, int n, std::span<float> values);
+  // The policy's action probabilities for one observation.
+  std::array<float, kNumActions> probabilities(std::span<const float> observation);
+
+  // K epochs of shuffled minibatches over the buffer (advantages already computed).
+  UpdateStats update(const RolloutBuffer& buffer, double learning_rate);
+
+  // Parameters, optimiser state and the sampling generator, as bytes; load() throws
+  // std::runtime_error on data that does not fit this learner.
+  std::string save() const;
+  void load(std::string_view bytes);
+  std::string save_policy() const;  // parameters only
+  void load_policy(std::string_view bytes);
+
+  int64_t num_parameters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rarl

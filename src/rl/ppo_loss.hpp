@@ -1,0 +1,25 @@
+#pragma once
+// The PPO loss of the paper (Schulman et al. 2017): L = L_clip - c1 L_vf + c2 S, minimised as
+// policy_loss + vf_coef * value_loss - ent_coef * entropy. Separate from the learner so tests
+// can check each term against hand-computed values.
+#include <torch/torch.h>
+
+#include "rl/train_config.hpp"
+
+namespace rarl {
+
+struct PpoLoss {
+  torch::Tensor policy;      // clipped surrogate, as a loss (negated objective), mean
+  torch::Tensor value;       // 0.5 * squared error, optionally clipped, mean
+  torch::Tensor entropy;     // mean entropy
+  torch::Tensor total;
+  torch::Tensor approx_kl;   // mean((ratio - 1) - log ratio), no gradient
+  torch::Tensor clip_fraction;
+};
+
+PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
+                 const torch::Tensor& advantages, const torch::Tensor& new_values,
+                 const torch::Tensor& old_values, const torch::Tensor& returns,
+                 const torch::Tensor& entropy, const TrainConfig& config);
+
+}  // namespace rarl

@@ -1,0 +1,49 @@
+// The clipped surrogate, value and entropy terms of the PPO loss against hand-computed values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rl/ppo_loss.hpp"
+
+namespace rarl {
+namespace {
+
+torch::Tensor t(std::vector<float> v) { return torch::tensor(v); }
+
+TEST(PpoLoss, ClippedSurrogateValueAndEntropy) {
+  TrainConfig c;
+  c.clip_coef = 0.2;
+  c.vf_coef = 0.5;
+  c.ent_coef = 0.01;
+  c.clip_vloss = false;
+  // Ratios 1.5 (A = +1: clipped to 1.2), 0.5 (A = +2: unclipped 0.5), 1.5 (A = -1: unclipped 1.5).
+  const auto old_logp = t({0, 0, 0});
+  const auto new_logp = t({std::log(1.5f), std::log(0.5f), std::log(1.5f)});
+  const auto adv = t({1, 2, -1});
+  const auto values = t({1, 2, 3}), old_values = t({1, 2, 3}), returns = t({2, 2, 1});
+  const auto entropy = t({1.0, 0.5, 1.5});
+  const PpoLoss l = ppo_loss(new_logp, old_logp, adv, values, old_values, returns, entropy, c);
+  // policy loss: mean(max(-A r, -A clip(r))) = mean(-1.2, -1.0, 1.5) = -0.7/3
+  EXPECT_NEAR(l.policy.item<double>(), (-1.2 - 1.0 + 1.5) / 3, 1e-6);
+  // value loss: 0.5 * mean((v - R)^2) = 0.5 * (1 + 0 + 4) / 3
+  EXPECT_NEAR(l.value.item<double>(), 0.5 * 5 / 3, 1e-6);
+  EXPECT_NEAR(l.entropy.item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(l.total.item<double>(), (-0.7 / 3) - 0.01 * 1.0 + 0.5 * (2.5 / 3), 1e-6);
+  // Ratios 1.5, 0.5, 1.5 all lie outside [0.8, 1.2].
+  EXPECT_NEAR(l.clip_fraction.item<double>(), 1.0, 1e-6);
+  const double kl = ((0.5 - std::log(1.5)) + (-0.5 - std::log(0.5)) + (0.5 - std::log(1.5))) / 3;
+  EXPECT_NEAR(l.approx_kl.item<double>(), kl, 1e-6);
+}
+
+TEST(PpoLoss, ClippedValueLossTakesTheLargerError) {
+  TrainConfig c;
+  c.clip_coef = 0.2;
+  c.clip_vloss = true;
+  // New value 2 moved 1 from the old 1: clipped to 1.2. Return 3: errors (2-3)^2 = 1 and
+  // (1.2-3)^2 = 3.24; the loss keeps the larger one.
+  const PpoLoss l = ppo_loss(t({0}), t({0}), t({1}), t({2}), t({1}), t({3}), t({0}), c);
+  EXPECT_NEAR(l.value.item<double>(), 0.5 * 3.24, 1e-5);
+}
+
+}  // namespace
+}  // namespace rarl
