@@ -84,7 +84,7 @@ std::string deterministic_metrics(const fs::path& dir) {
   std::string out;
   for (std::string line; std::getline(in, line);) {
     auto j = nlohmann::json::parse(line);
-    j.erase("charts/steps_per_second");
+    for (const char* timing : {"charts/steps_per_second", "charts/rollout_seconds", "charts/update_seconds"}) j.erase(timing);
     out += j.dump() + "\n";
   }
   return out;
@@ -171,6 +171,24 @@ TEST_F(DamagedCheckpoint, ACheckpointOfAnotherNetworkDoesNotFit) {
                           {"learner", "not a torch archive"},
                           {"games", ""}});
   EXPECT_NE(resume_error().find("does not fit"), std::string::npos) << resume_error();
+}
+
+}  // namespace
+}  // namespace rarl
+
+namespace rarl {
+namespace {
+
+// The acceptance: alone on the case study, with the default config and seed, the robot
+// learns the 7-move red path 1 -> 2 -> 12 -> 13 -> 14 -> 18 -> 19 -> 20 (greedy evaluation).
+TEST(Training, CaseStudyRobotAloneLearnsTheRedPath) {
+  const fs::path dir = fresh_dir("red_path");
+  Trainer(TrainConfig{}, builtin_task(), dir).run();
+  TrainedRun run = load_run(dir);
+  const Evaluation ev = evaluate_robot_alone(run.task, *run.robot, 10, /*greedy=*/true);
+  EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2, 12, 13, 14, 18, 19, 20}));
+  EXPECT_EQ(ev.robot.terminals.at(20), 10);
+  EXPECT_DOUBLE_EQ(ev.robot.mean_return, -2);
 }
 
 }  // namespace

@@ -189,7 +189,7 @@ struct Step {
 
 }  // namespace
 
-void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffers& buffers) {
+void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffers& buffers, const int* starts) {
   for (int a = 0; a < kNumAgents; ++a) {
     if (!layout.present[a]) continue;
     uint64_t* bits = buffers.visited[a];
@@ -207,7 +207,7 @@ void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffe
   state = EpisodeState{};
   for (int a = 0; a < kNumAgents; ++a) {
     if (!layout.present[a]) continue;
-    const int cell = layout.start_cell[a];
+    const int cell = starts ? starts[a] : layout.start_cell[a];
     state.agent[a].cell = static_cast<int16_t>(cell);
     state.agent[a].active = true;
     set_bit(buffers.visited[a], cell);  // a start is part of its agent's path from time step 0

@@ -65,8 +65,10 @@ struct EpisodeBuffers {
   uint64_t* visited[kNumAgents];   // each Layout::visited_words words
 };
 
-// Starts a new episode. Clears only what the last episode wrote, so it costs O(path length).
-void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffers& buffers);
+// Starts a new episode with each present agent on its start cell, or on starts[agent] when
+// given (exploring starts). Clears only what the last episode wrote: O(path length).
+void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffers& buffers,
+                   const int* starts = nullptr);
 
 // Plays one time step. actions[agent] is ignored for agents that do not act.
 // Precondition: !state.over().

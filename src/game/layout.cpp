@@ -40,6 +40,7 @@ Layout::Layout(const Task& t, Mode m)
       if (n.row < 0 || n.row >= rows || n.col < 0 || n.col >= cols) continue;
       if (t.is_open(t.cell_index(n))) move_target[c * kNumMoves + a] = static_cast<int16_t>(t.cell_index(n));
     }
+    if (!t.terminal(t.state_at(c))) open_non_terminal.push_back(static_cast<int16_t>(c));
     if (const Terminal* term = t.terminal(t.state_at(c))) {
       // Alone on the grid every terminal ends the episode; together only the designated ones.
       const bool ends = mode != Mode::multi || t.is_designated(term->state);

@@ -43,6 +43,7 @@ struct Layout {
   std::vector<uint8_t> is_terminal;      // [cell]
   std::vector<double> terminal_reward;   // [agent * cells + cell]
   std::vector<float> static_channels;    // [kNumChannels * cells], kSelf and kOther zero
+  std::vector<int16_t> open_non_terminal;  // cells an exploring start may use
 
   bool is_present(Agent a) const { return present[index_of(a)]; }
   // The present agents in slot order (robot first); batched buffers index agents by slot.

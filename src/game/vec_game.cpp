@@ -50,8 +50,35 @@ EpisodeBuffers VecGame::buffers(int game) {
   return b;
 }
 
+void VecGame::set_exploring_starts(double probability, uint64_t seed) {
+  explore_threshold_ = probability >= 1 ? UINT64_MAX : static_cast<uint64_t>(probability * 18446744073709551616.0);
+  rng_ = seed;
+}
+
+uint64_t VecGame::next_random() {  // splitmix64: tiny state, so snapshots stay exact
+  uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+void VecGame::reset_game(int i, const EpisodeBuffers& b) {
+  if (explore_threshold_ == 0 || next_random() >= explore_threshold_) {
+    reset_episode(*layout_, states_[i], b);
+    return;
+  }
+  const auto& cells = layout_->open_non_terminal;
+  int starts[kNumAgents] = {-1, -1};
+  for (int a = 0; a < kNumAgents; ++a) {
+    if (!layout_->present[a]) continue;
+    do starts[a] = cells[next_random() % cells.size()];
+    while (a == 1 && starts[0] == starts[1]);  // agents never share a cell
+  }
+  reset_episode(*layout_, states_[i], b, starts);
+}
+
 void VecGame::reset() {
-  for (int i = 0; i < num_games_; ++i) reset_episode(*layout_, states_[i], buffers(i));
+  for (int i = 0; i < num_games_; ++i) reset_game(i, buffers(i));
 }
 
 void VecGame::step(std::span<const Action> actions) {
@@ -87,7 +114,7 @@ void VecGame::step(std::span<const Action> actions) {
       episode_terminals_[k] = state.agent[a].last_terminal;
     }
     episode_lengths_[i] = state.time_step;
-    reset_episode(*layout_, state, b);
+    reset_game(i, b);
   }
 }
 
@@ -102,12 +129,13 @@ std::string VecGame::snapshot() const {
   put(states_);
   put(visited_);
   put(observations_);
+  out.append(reinterpret_cast<const char*>(&rng_), sizeof rng_);
   return out;
 }
 
 void VecGame::restore(std::string_view bytes) {
   const size_t expected = states_.size() * sizeof(EpisodeState) + visited_.size() * sizeof(uint64_t) +
-                          observations_.size() * sizeof(float);
+                          observations_.size() * sizeof(float) + sizeof rng_;
   if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
   size_t pos = 0;
   auto get = [&](auto& v) {
@@ -118,6 +146,7 @@ void VecGame::restore(std::string_view bytes) {
   get(states_);
   get(visited_);
   get(observations_);
+  std::memcpy(&rng_, bytes.data() + pos, sizeof rng_);
 }
 
 }  // namespace rarl

@@ -25,6 +25,10 @@ class VecGame {
   int observation_size() const { return layout_->obs_size; }
   const Layout& layout() const { return *layout_; }
 
+  // Exploring starts (a training aid): each episode starts, with probability `probability`,
+  // from random distinct open non-terminal cells instead of the task's starts.
+  void set_exploring_starts(double probability, uint64_t seed);
+
   void reset();
   // actions: [num_games][num_agents]. The action of an agent that does not act is ignored.
   void step(std::span<const Action> actions);
@@ -68,6 +72,11 @@ class VecGame {
   std::vector<StateId> episode_terminals_;
   std::vector<int32_t> episode_lengths_;
   StepOutcome outcome_;
+  uint64_t explore_threshold_ = 0;  // exploring start when the next random number is below it
+  uint64_t rng_ = 0;                // splitmix64 state; part of the snapshot
+
+  void reset_game(int i, const EpisodeBuffers& b);
+  uint64_t next_random();
 };
 
 }  // namespace rarl

@@ -65,7 +65,10 @@ torch::nn::Sequential cnn_body(ObservationShape s, int hidden) {
 // Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
 // convolutional body, as CleanRL's Atari agent.
 struct ActorCriticImpl : torch::nn::Module {
-  ActorCriticImpl(const TrainConfig& c, ObservationShape s) : shape(s), cnn(c.network == "cnn") {
+  ActorCriticImpl(const TrainConfig& c, ObservationShape s) : shape(s), cnn(c.network == "cnn"), norm_obs(c.norm_obs) {
+    obs_mean = register_buffer("obs_mean", torch::zeros({s.size()}));
+    obs_var = register_buffer("obs_var", torch::ones({s.size()}));
+    obs_count = register_buffer("obs_count", torch::zeros({1}, torch::kDouble));
     if (cnn) {
       actor_body = register_module("body", cnn_body(s, c.hidden));
       critic_body = actor_body;
@@ -77,8 +80,24 @@ struct ActorCriticImpl : torch::nn::Module {
     critic_head = register_module("critic_head", init(torch::nn::Linear(c.hidden, 1), 1.0));
   }
 
+  // Running observation normalisation: constant inputs (the obstacle and terminal channels)
+  // fall to zero and the few cells that tell states apart stand out.
+  void observe(const torch::Tensor& flat) {
+    torch::NoGradGuard no_grad;
+    const double n = static_cast<double>(flat.size(0));
+    const double m = obs_count.item<double>();
+    const torch::Tensor batch_mean = flat.mean(0);
+    const torch::Tensor batch_var = flat.var(0, /*unbiased=*/false);
+    const torch::Tensor delta = batch_mean - obs_mean;
+    const double total = m + n;
+    obs_mean.add_(delta * (n / total));
+    obs_var.copy_((obs_var * m + batch_var * n + delta.pow(2) * (m * n / total)) / total);
+    obs_count.fill_(total);
+  }
+
   torch::Tensor shaped(const torch::Tensor& flat) const {
-    return cnn ? flat.view({flat.size(0), shape.channels, shape.rows, shape.cols}) : flat;
+    const torch::Tensor x = norm_obs ? torch::clamp((flat - obs_mean) / torch::sqrt(obs_var + 1e-8), -10, 10) : flat;
+    return cnn ? x.view({x.size(0), shape.channels, shape.rows, shape.cols}) : x;
   }
 
   // Logits and values together (the CNN computes its body once).
@@ -95,7 +114,8 @@ struct ActorCriticImpl : torch::nn::Module {
   }
 
   ObservationShape shape;
-  bool cnn;
+  bool cnn, norm_obs;
+  torch::Tensor obs_mean, obs_var, obs_count;
   torch::nn::Sequential actor_body{nullptr}, critic_body{nullptr};
   torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
 };
@@ -122,8 +142,12 @@ struct Learner::Impl {
   torch::optim::Adam optimizer;
 };
 
+// OpenBLAS keeps its own thread pool; a weak reference finds it when it is the BLAS in use.
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
 Learner::Learner(const TrainConfig& config, ObservationShape shape) : impl_(std::make_unique<Impl>(config, shape)) {
   torch::set_num_threads(config.threads);
+  if (openblas_set_num_threads) openblas_set_num_threads(config.threads);
 }
 
 Learner::~Learner() = default;
@@ -145,6 +169,10 @@ void Learner::act(std::span<const float> observations, int n, bool greedy, std::
     if (!log_probs.empty()) log_probs[i] = lp[i];
     if (!values.empty()) values[i] = vv[i];
   }
+}
+
+void Learner::observe(std::span<const float> observations, int n) {
+  if (impl_->config.norm_obs) impl_->net->observe(view_floats(observations, {n, impl_->shape.size()}));
 }
 
 void Learner::value(std::span<const float> observations, int n, std::span<float> values) {

@@ -36,6 +36,8 @@ class Learner {
   void act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
            std::span<float> log_probs, std::span<float> values);
   void value(std::span<const float> observations, int n, std::span<float> values);
+  // Adds n observations to the running statistics that normalise the network's input.
+  void observe(std::span<const float> observations, int n);
   // The policy's action probabilities for one observation.
   std::array<float, kNumActions> probabilities(std::span<const float> observation);
 

@@ -39,12 +39,14 @@ const std::vector<Field>& fields() {
       {"epochs", &TrainConfig::epochs, 1, 1000},
       {"minibatches", &TrainConfig::minibatches, 1, 1e6},
       {"norm_adv", &TrainConfig::norm_adv, 0, 0},
+      {"norm_obs", &TrainConfig::norm_obs, 0, 0},
       {"clip_coef", &TrainConfig::clip_coef, 1e-6, 10},
       {"clip_vloss", &TrainConfig::clip_vloss, 0, 0},
       {"vf_coef", &TrainConfig::vf_coef, 0, 100},
       {"ent_coef", &TrainConfig::ent_coef, 0, 100},
       {"max_grad_norm", &TrainConfig::max_grad_norm, 1e-9, 1e9},
       {"reward_scale", &TrainConfig::reward_scale, 1e-9, 1e6},
+      {"exploring_starts", &TrainConfig::exploring_starts, 0, 1},
       {"checkpoint_every", &TrainConfig::checkpoint_every, 1, 1e9},
   };
   return f;

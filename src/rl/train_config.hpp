@@ -27,12 +27,14 @@ struct TrainConfig {
   int epochs = 4;                // K: passes over each rollout
   int minibatches = 4;
   bool norm_adv = true;
+  bool norm_obs = true;          // running mean/std normalisation of the network's input
   double clip_coef = 0.2;
   bool clip_vloss = true;
   double vf_coef = 0.5;          // c1 of the paper's loss
   double ent_coef = 0.02;        // c2 of the paper's loss
   double max_grad_norm = 0.5;
   double reward_scale = 0.1;     // rewards are multiplied by this before learning
+  double exploring_starts = 0.5; // share of training episodes begun on random cells
   int checkpoint_every = 20;     // iterations between checkpoints
 
   bool operator==(const TrainConfig&) const = default;

@@ -34,7 +34,10 @@ struct Trainer::State {
         buffer(c.rollout_steps, c.num_games, games.observation_size()),
         actions(c.num_games),
         final_obs(static_cast<size_t>(c.num_games) * games.observation_size()),
-        final_values(c.num_games) {}
+        final_values(c.num_games) {
+    games.set_exploring_starts(c.exploring_starts, c.seed);
+    games.reset();
+  }
 
   TrainConfig config;
   Task task;
@@ -80,6 +83,7 @@ struct Trainer::State {
     for (int t = 0; t < config.rollout_steps; ++t) {
       const size_t first = buffer.at(t, 0);
       std::memcpy(buffer.observations.data() + first * obs, games.observations().data(), n * obs * sizeof(float));
+      learner.observe(games.observations(), n);
       learner.act(games.observations(), n, false, actions,
                   std::span(buffer.log_probs).subspan(first, n), std::span(buffer.values).subspan(first, n));
       games.step(actions);
@@ -176,8 +180,10 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     const auto t0 = Clock::now();
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
     s.collect();
+    const auto t1 = Clock::now();
     compute_gae(s.buffer, c.gamma, c.gae_lambda);
     const UpdateStats u = s.learner.update(s.buffer, lr);
+    const auto t2 = Clock::now();
     if (!u.finite) {
       outcome.diverged = true;
       outcome.message = "training stopped at step " + std::to_string(s.global_step) +
@@ -199,6 +205,8 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     j["losses/explained_variance"] = u.explained_variance;
     j["charts/learning_rate"] = lr;
     j["charts/steps_per_second"] = sps;
+    j["charts/rollout_seconds"] = std::chrono::duration<double>(t1 - t0).count();
+    j["charts/update_seconds"] = std::chrono::duration<double>(t2 - t1).count();
     s.metrics << j.dump() << '\n';
     if (s.iteration % c.checkpoint_every == 0 || s.iteration == iterations) s.save_checkpoint();
     if (on_progress) {
