@@ -121,8 +121,10 @@ struct ActorCriticImpl : torch::nn::Module {
 };
 TORCH_MODULE(ActorCritic);
 
-torch::Tensor view_floats(std::span<const float> data, std::vector<int64_t> shape) {
-  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat);
+// A torch-owned copy: torch's kernels split reductions by the alignment of their data, so
+// computing on views of our own buffers would make equal runs differ in the last bits.
+torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat).clone();
 }
 
 }  // namespace
@@ -155,7 +157,7 @@ Learner::~Learner() = default;
 void Learner::act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
                   std::span<float> log_probs, std::span<float> values) {
   torch::NoGradGuard no_grad;
-  const auto [logits, v] = impl_->net->forward(view_floats(observations, {n, impl_->shape.size()}));
+  const auto [logits, v] = impl_->net->forward(copy_floats(observations, {n, impl_->shape.size()}));
   const torch::Tensor logp = torch::log_softmax(logits, -1);
   const torch::Tensor chosen =
       greedy ? logp.argmax(-1) : torch::multinomial(logp.exp(), 1, true, impl_->generator).squeeze(-1);
@@ -172,19 +174,19 @@ void Learner::act(std::span<const float> observations, int n, bool greedy, std::
 }
 
 void Learner::observe(std::span<const float> observations, int n) {
-  if (impl_->config.norm_obs) impl_->net->observe(view_floats(observations, {n, impl_->shape.size()}));
+  if (impl_->config.norm_obs) impl_->net->observe(copy_floats(observations, {n, impl_->shape.size()}));
 }
 
 void Learner::value(std::span<const float> observations, int n, std::span<float> values) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor v = impl_->net->values(view_floats(observations, {n, impl_->shape.size()})).contiguous();
+  const torch::Tensor v = impl_->net->values(copy_floats(observations, {n, impl_->shape.size()})).contiguous();
   std::copy_n(v.data_ptr<float>(), n, values.begin());
 }
 
 std::array<float, kNumActions> Learner::probabilities(std::span<const float> observation) {
   torch::NoGradGuard no_grad;
   const torch::Tensor p =
-      torch::softmax(impl_->net->logits(view_floats(observation, {1, impl_->shape.size()})), -1).contiguous();
+      torch::softmax(impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()})), -1).contiguous();
   std::array<float, kNumActions> out{};
   std::copy_n(p.data_ptr<float>(), kNumActions, out.begin());
   return out;
@@ -197,12 +199,12 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
 
   const int64_t n = static_cast<int64_t>(b.steps) * b.games;
-  const torch::Tensor obs = view_floats(b.observations, {n, impl_->shape.size()});
-  const torch::Tensor actions = torch::from_blob(const_cast<int64_t*>(b.actions.data()), {n}, torch::kLong);
-  const torch::Tensor old_logp = view_floats(b.log_probs, {n});
-  const torch::Tensor old_values = view_floats(b.values, {n});
-  const torch::Tensor advantages = view_floats(b.advantages, {n});
-  const torch::Tensor returns = view_floats(b.returns, {n});
+  const torch::Tensor obs = copy_floats(b.observations, {n, impl_->shape.size()});
+  const torch::Tensor actions = torch::from_blob(const_cast<int64_t*>(b.actions.data()), {n}, torch::kLong).clone();
+  const torch::Tensor old_logp = copy_floats(b.log_probs, {n});
+  const torch::Tensor old_values = copy_floats(b.values, {n});
+  const torch::Tensor advantages = copy_floats(b.advantages, {n});
+  const torch::Tensor returns = copy_floats(b.returns, {n});
   const int64_t mb = std::max<int64_t>(1, n / c.minibatches);
 
   UpdateStats stats;
