@@ -147,10 +147,16 @@ struct Learner::Impl {
 // OpenBLAS keeps its own thread pool; a weak reference finds it when it is the BLAS in use.
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
-Learner::Learner(const TrainConfig& config, ObservationShape shape) : impl_(std::make_unique<Impl>(config, shape)) {
-  torch::set_num_threads(config.threads);
-  if (openblas_set_num_threads) openblas_set_num_threads(config.threads);
+// Before any maths, the network's initialisation included, so a run does not depend on
+// what ran before it in the process.
+static int use_threads(int threads) {
+  torch::set_num_threads(threads);
+  if (openblas_set_num_threads) openblas_set_num_threads(threads);
+  return threads;
 }
+
+Learner::Learner(const TrainConfig& config, ObservationShape shape)
+    : impl_((use_threads(config.threads), std::make_unique<Impl>(config, shape))) {}
 
 Learner::~Learner() = default;
 
