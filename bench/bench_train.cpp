@@ -28,6 +28,7 @@ static double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line at a time, also into a log
   const int64_t steps = argc > 1 ? std::atoll(argv[1]) : 204800;
   const Task task = builtin_task();
   std::printf("training throughput, robot alone on the case study, default config, %lld steps per run\n",

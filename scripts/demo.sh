@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on the built-in case study. For now (training arrives with the
-# PPO issue) it checks and draws the task and plays the paper's two outcomes as scripts.
+# `make demo`: the main job on the built-in case study: check and draw the task, play the
+# paper's outcomes as scripts, then train the robot alone with PPO and evaluate it.
 set -euo pipefail
 rarl=${1:-build/release/src/cli/rarl}
 
@@ -19,4 +19,11 @@ say "Both agents: the human heads for the wrong product 10 and runs into the rob
 say "Both agents: the paper's converged outcome, the human reaches 20 ahead of the robot"
 "$rarl" rollout --human DRRDDD --robot DDRRDDD --format text
 
-printf '\nThe same as JSON Lines, for scripts:  %s rollout --human DRRDDD --robot DDRRDDD\n' "$rarl"
+say "PPO: the robot alone learns the red path (about ten seconds)"
+run=runs/demo-single
+rm -rf "$run"
+"$rarl" train --out "$run"
+"$rarl" eval "$run" --greedy --episodes 20
+
+printf '\nThe run folder is %s (config.yaml, task.yaml, metrics.jsonl, checkpoints/, policy.ckpt).\n' "$run"
+printf 'Records as JSON Lines, for scripts:  %s rollout --human DRRDDD --robot DDRRDDD\n' "$rarl"

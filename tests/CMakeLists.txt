@@ -9,7 +9,7 @@ target_link_libraries(rarl_tests PRIVATE rarl_game GTest::gtest_main)
 target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp)
+add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp)
 target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
                            RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

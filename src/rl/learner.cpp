@@ -148,10 +148,12 @@ struct Learner::Impl {
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
 // Before any maths, the network's initialisation included, so a run does not depend on
-// what ran before it in the process.
+// what ran before it in the process. OpenBLAS stays on one thread: at these matrix sizes its
+// pool only costs (measured: 2 threads ran training 3.5x slower on the 2-core machine); torch's
+// own intra-op threads follow train.threads.
 static int use_threads(int threads) {
   torch::set_num_threads(threads);
-  if (openblas_set_num_threads) openblas_set_num_threads(threads);
+  if (openblas_set_num_threads) openblas_set_num_threads(1);
   return threads;
 }
 
