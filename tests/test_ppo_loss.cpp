@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "rl/ppo_loss.hpp"
 
@@ -43,6 +44,36 @@ TEST(PpoLoss, ClippedValueLossTakesTheLargerError) {
   // (1.2-3)^2 = 3.24; the loss keeps the larger one.
   const PpoLoss l = ppo_loss(t({0}), t({0}), t({1}), t({2}), t({1}), t({3}), t({0}), c);
   EXPECT_NEAR(l.value.item<double>(), 0.5 * 3.24, 1e-5);
+}
+
+}  // namespace
+}  // namespace rarl
+
+#include <algorithm>
+
+#include "game/layout.hpp"
+#include "rl/learner.hpp"
+
+namespace rarl {
+namespace {
+
+// A NaN in the experience makes the loss NaN: the update reports it and changes nothing.
+TEST(LearnerUpdate, NonFiniteLossIsReportedAndNotApplied) {
+  TrainConfig c;
+  c.num_games = 2;
+  c.rollout_steps = 4;
+  c.minibatches = 1;
+  Learner learner(c, {kNumChannels, 2, 3});
+  RolloutBuffer b(4, 2, kNumChannels * 6);
+  std::fill(b.observations.begin(), b.observations.end(), 0.5f);
+  std::vector<Action> actions(2);
+  learner.act(std::span(b.observations).first(2 * b.obs_size), 2, false, actions,
+              std::span(b.log_probs).first(2), std::span(b.values).first(2));
+  std::fill(b.advantages.begin(), b.advantages.end(), std::numeric_limits<float>::quiet_NaN());
+  const std::string before = learner.save_policy();
+  const UpdateStats stats = learner.update(b, 1e-3);
+  EXPECT_FALSE(stats.finite);
+  EXPECT_EQ(learner.save_policy(), before);
 }
 
 }  // namespace

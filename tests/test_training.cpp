@@ -193,3 +193,16 @@ TEST(Training, CaseStudyRobotAloneLearnsTheRedPath) {
 
 }  // namespace
 }  // namespace rarl
+
+namespace rarl {
+namespace {
+
+TEST(Training, CnnSolvesTheBanditToo) {
+  TrainConfig c = small_config(8192);
+  c.network = "cnn";
+  const Evaluation ev = train_and_evaluate(testing::task_from(kBandit), c, "cnn_bandit");
+  EXPECT_EQ(ev.robot.terminals.at(2), 20);
+}
+
+}  // namespace
+}  // namespace rarl
