@@ -11,9 +11,7 @@ namespace rarl {
 namespace fs = std::filesystem;
 
 TrainedRun load_run(const fs::path& run_dir) {
-  if (!fs::exists(run_dir / run_files::kConfig))
-    throw InputError({run_dir.string(), 0, 0}, "is not a training run (it has no config.yaml)",
-                     "expected the folder a `rarl train` wrote");
+  run_files::require_run(run_dir);
   TrainedRun run{load_train_config((run_dir / run_files::kConfig).string(), {}),
                  load_task_file((run_dir / run_files::kTask).string()), nullptr};
   const fs::path policy = run_dir / run_files::kPolicy;

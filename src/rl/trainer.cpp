@@ -158,10 +158,14 @@ Trainer::Trainer(const TrainConfig& config, const Task& task, const fs::path& ru
   s_->open_metrics(0, true);
 }
 
-std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {
-  if (!fs::exists(run_dir / run_files::kConfig))
+void run_files::require_run(const fs::path& run_dir) {
+  if (!fs::exists(run_dir / kConfig))
     throw InputError({run_dir.string(), 0, 0}, "is not a training run (it has no config.yaml)",
                      "expected the folder a `rarl train` wrote");
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {
+  run_files::require_run(run_dir);
   const TrainConfig config = load_train_config((run_dir / run_files::kConfig).string(), {});
   const Task task = load_task_file((run_dir / run_files::kTask).string());
   auto state = std::make_unique<State>(config, task, run_dir);

@@ -57,6 +57,9 @@ inline constexpr const char* kTask = "task.yaml";
 inline constexpr const char* kMetrics = "metrics.jsonl";
 inline constexpr const char* kCheckpoint = "checkpoints/latest.ckpt";
 inline constexpr const char* kPolicy = "policy.ckpt";
+
+// Throws InputError unless `run_dir` holds a run that `rarl train` started.
+void require_run(const std::filesystem::path& run_dir);
 }  // namespace run_files
 
 }  // namespace rarl
