@@ -63,19 +63,23 @@ struct Train {
       const Task t = TaskOptions{task.file, task_sets}.load();
       dir = out.empty() ? default_out(t.name, config.seed) : fs::path(out);
       trainer = std::make_unique<Trainer>(config, t, dir);
-      std::cerr << fmt::format("training the robot alone on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n",
+      std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n",
+                               config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
+                                                            : std::string("the robot alone"),
                                t.name, config.total_steps, config.num_games, config.rollout_steps, dir.string());
     }
     const bool tty = isatty(STDERR_FILENO);
+    const bool adversarial = trainer->config().mode == "adversarial";
     int64_t last_printed = -1;
     const TrainOutcome outcome = trainer->run([&](const TrainProgress& p) {
       // On a terminal one line that updates in place; in a log, about twenty lines in all.
       const int64_t tenth = p.iteration * 20 / std::max<int64_t>(1, p.iterations);
       if (!tty && tenth == last_printed && p.iteration != p.iterations) return true;
       last_printed = tenth;
-      std::cerr << fmt::format("{}step {:>9}/{}  {:>7.0f} steps/s  episodes {:>6}  mean return (last 50) {:>7.2f}  left {}{}",
-                               tty ? "\r" : "", p.step, p.total_steps, p.steps_per_second, p.episodes, p.mean_return,
-                               duration(p.seconds_left), tty ? "   " : "\n");
+      const std::string human = adversarial ? fmt::format(" human {:>7.2f}", p.mean_return[1]) : "";
+      std::cerr << fmt::format("{}step {:>9}/{}  {:>7.0f} steps/s  episodes {:>6}  mean return (last 50) robot {:>7.2f}{}  left {}{}",
+                               tty ? "\r" : "", p.step, p.total_steps, p.steps_per_second, p.episodes, p.mean_return[0],
+                               human, duration(p.seconds_left), tty ? "   " : "\n");
       return true;
     });
     if (tty) std::cerr << "\n";
@@ -97,7 +101,9 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   t->task.add_to(*cmd);
   cmd->add_option("--config", t->config_file, "training config (YAML with a train: mapping); default: built-in")
       ->type_name("FILE");
-  cmd->add_option("--mode", t->mode, "single: the robot alone on the grid")->check(CLI::IsMember({"single"}));
+  cmd->add_option("--mode", t->mode,
+                  "single: the robot alone on the grid; adversarial: the robot against a learning human")
+      ->check(CLI::IsMember({"single", "adversarial"}));
   cmd->add_option("--seed", t->seed, "random seed (train.seed)");
   cmd->add_option("--out", t->out, "run folder; default runs/TASK-MODE-seedN")->type_name("DIR");
   cmd->add_option("--resume", t->resume, "continue the run in RUN from its last checkpoint")->type_name("RUN");
@@ -106,6 +112,7 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
       "Exit code 0 when done, 2 on bad input, 3 when a NaN or infinite loss stopped training.\n\n"
       "Examples:\n"
       "  rarl train                                 the robot alone on the built-in case study\n"
+      "  rarl train --mode adversarial --set train.schedule=alternating\n"
       "  rarl train --seed 3 --set train.total_steps=500000 --out runs/long\n"
       "  rarl train --resume runs/long");
   commands.push_back({cmd, [t] { return t->run(); }});

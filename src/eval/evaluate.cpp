@@ -21,7 +21,7 @@ TrainedRun load_run(const fs::path& run_dir) {
   run.robot = std::make_unique<Learner>(run.config, ObservationShape{kNumChannels, run.task.rows, run.task.cols});
   const Sections sections = read_checkpoint(policy);
   try {
-    run.robot->load_policy(section(sections, "policy", policy));
+    run.robot->load_policy(section(sections, run_files::policy_section(Agent::robot), policy));
   } catch (const std::runtime_error& e) {
     throw InputError({policy.string(), 0, 0}, e.what(), "expected the policy of the run's own network");
   }

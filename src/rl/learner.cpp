@@ -213,13 +213,21 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
   const torch::Tensor old_values = copy_floats(b.values, {n});
   const torch::Tensor advantages = copy_floats(b.advantages, {n});
   const torch::Tensor returns = copy_floats(b.returns, {n});
-  const int64_t mb = std::max<int64_t>(1, n / c.minibatches);
-
+  // Only the steps at which the agent acted are samples.
+  std::vector<int64_t> valid;
+  valid.reserve(n);
+  for (int64_t k = 0; k < n; ++k)
+    if (b.valid[k]) valid.push_back(k);
   UpdateStats stats;
+  const int64_t n_valid = static_cast<int64_t>(valid.size());
+  if (n_valid < 2) return stats;
+  const torch::Tensor valid_index = torch::tensor(valid, torch::kLong);
+  const int64_t mb = std::max<int64_t>(2, n_valid / c.minibatches);
+
   int count = 0;
   for (int epoch = 0; epoch < c.epochs; ++epoch) {
-    const torch::Tensor order = torch::randperm(n, impl_->generator, torch::kLong);
-    for (int64_t start = 0; start + mb <= n; start += mb) {
+    const torch::Tensor order = valid_index.index_select(0, torch::randperm(n_valid, impl_->generator, torch::kLong));
+    for (int64_t start = 0; start + mb <= n_valid; start += mb) {
       const torch::Tensor idx = order.slice(0, start, start + mb);
       const auto [logits, values] = net->forward(obs.index_select(0, idx));
       const torch::Tensor logp_all = torch::log_softmax(logits, -1);
@@ -252,8 +260,9 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
     stats.approx_kl /= count;
     stats.clip_fraction /= count;
   }
-  const double var_returns = returns.var().item<double>();
-  stats.explained_variance = var_returns == 0 ? 0.0 : 1.0 - (returns - old_values).var().item<double>() / var_returns;
+  const torch::Tensor r = returns.index_select(0, valid_index), v = old_values.index_select(0, valid_index);
+  const double var_returns = r.var().item<double>();
+  stats.explained_variance = var_returns == 0 ? 0.0 : 1.0 - (r - v).var().item<double>() / var_returns;
   return stats;
 }
 

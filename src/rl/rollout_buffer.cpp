@@ -12,6 +12,7 @@ RolloutBuffer::RolloutBuffer(int steps_, int games_, int obs_size_)
   rewards.resize(n);
   terminated.resize(n);
   truncated.resize(n);
+  valid.assign(n, 1);
   final_values.resize(n);
   last_values.resize(games);
   advantages.resize(n);
@@ -23,6 +24,11 @@ void compute_gae(RolloutBuffer& b, double gamma, double lambda) {
     double next_advantage = 0;
     for (int t = b.steps - 1; t >= 0; --t) {
       const size_t i = b.at(t, g);
+      if (!b.valid[i]) {
+        b.advantages[i] = b.returns[i] = 0;
+        next_advantage = 0;
+        continue;
+      }
       const bool ended = b.terminated[i] || b.truncated[i];
       double next_value;
       if (b.terminated[i]) next_value = 0;

@@ -15,7 +15,8 @@ struct RolloutBuffer {
   std::vector<float> observations;  // [step][game][obs]
   std::vector<int64_t> actions;     // [step][game]
   std::vector<float> log_probs, values, rewards;
-  std::vector<uint8_t> terminated, truncated;
+  std::vector<uint8_t> terminated, truncated;  // for this agent: its episode ended here
+  std::vector<uint8_t> valid;  // the agent acted at this step (a done agent waits: no sample)
   std::vector<float> final_values;  // V(final observation) where truncated, else unused
   std::vector<float> last_values;   // [game]: V(observation after the last step)
   std::vector<float> advantages, returns;
@@ -26,7 +27,8 @@ struct RolloutBuffer {
 // GAE(lambda) over the buffer (Schulman et al. 2016), into advantages and returns. The value
 // after step t is 0 when the episode terminated there, V(final observation) when it was
 // truncated (a time limit is not the end of the task), else V of the next step's observation;
-// the advantage chain does not cross an episode boundary.
+// the advantage chain does not cross an episode boundary. Steps that are not valid get 0 and
+// cut the chain (they only follow an agent's own ending).
 void compute_gae(RolloutBuffer& b, double gamma, double lambda);
 
 }  // namespace rarl

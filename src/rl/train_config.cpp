@@ -24,7 +24,10 @@ struct Field {
 // The one table of hyperparameters: names, members and valid ranges.
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
-      {"mode", &TrainConfig::mode, 0, 0, {"single"}},
+      {"mode", &TrainConfig::mode, 0, 0, {"single", "adversarial"}},
+      {"schedule", &TrainConfig::schedule, 0, 0, {"simultaneous", "alternating"}},
+      {"robot_iterations", &TrainConfig::robot_iterations, 1, 100000},
+      {"human_iterations", &TrainConfig::human_iterations, 1, 100000},
       {"seed", &TrainConfig::seed, 0, 9.2e18},
       {"threads", &TrainConfig::threads, 1, 64},
       {"num_games", &TrainConfig::num_games, 1, 65536},

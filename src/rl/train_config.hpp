@@ -12,7 +12,10 @@
 namespace rarl {
 
 struct TrainConfig {
-  std::string mode = "single";   // single: the robot alone on the grid
+  std::string mode = "single";   // single: the robot alone; adversarial: robot and human learners
+  std::string schedule = "simultaneous";  // adversarial: simultaneous | alternating (Pinto et al. 2017)
+  int robot_iterations = 1;      // alternating: robot-only iterations per phase (human frozen)
+  int human_iterations = 1;      // alternating: human-only iterations per phase (robot frozen)
   uint64_t seed = 1;
   int threads = 1;               // intra-op threads of the network maths
   int num_games = 32;            // parallel games (CleanRL: num_envs)

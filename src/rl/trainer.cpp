@@ -24,17 +24,42 @@ using Clock = std::chrono::steady_clock;
 
 constexpr size_t kReturnWindow = 50;
 
+Mode game_mode(const TrainConfig& c) { return c.mode == "adversarial" ? Mode::multi : Mode::single; }
+
+// One learning agent: its learner, its share of the rollout and its recent returns.
+struct AgentLearner {
+  AgentLearner(Agent a, const TrainConfig& c, ObservationShape shape, int obs_size)
+      : agent(a),
+        learner(seeded(c, a), shape),
+        buffer(c.rollout_steps, c.num_games, obs_size),
+        actions(c.num_games) {}
+
+  // Each agent samples from its own random stream.
+  static TrainConfig seeded(TrainConfig c, Agent a) {
+    if (a == Agent::human) c.seed += 1000003;
+    return c;
+  }
+
+  Agent agent;
+  Learner learner;
+  RolloutBuffer buffer;
+  std::vector<Action> actions;
+  std::deque<double> recent_returns;
+  std::string name() const { return std::string(name_of(agent)); }
+};
+
 struct Trainer::State {
   State(const TrainConfig& c, const Task& t, fs::path dir)
       : config(c),
         task(t),
         run_dir(std::move(dir)),
-        games(task, Mode::single, c.num_games),
-        learner(c, {kNumChannels, task.rows, task.cols}),
-        buffer(c.rollout_steps, c.num_games, games.observation_size()),
-        actions(c.num_games),
+        games(task, game_mode(c), c.num_games),
+        joint(static_cast<size_t>(c.num_games) * games.num_agents()),
         final_obs(static_cast<size_t>(c.num_games) * games.observation_size()),
         final_values(c.num_games) {
+    for (Agent a : games.agents())
+      agents.push_back(std::make_unique<AgentLearner>(a, c, ObservationShape{kNumChannels, task.rows, task.cols},
+                                                      games.observation_size()));
     games.set_exploring_starts(c.exploring_starts, c.seed);
     games.reset();
   }
@@ -43,15 +68,13 @@ struct Trainer::State {
   Task task;
   fs::path run_dir;
   VecGame games;
-  Learner learner;
-  RolloutBuffer buffer;
-  std::vector<Action> actions;
+  std::vector<std::unique_ptr<AgentLearner>> agents;  // in VecGame slot order
+  std::vector<Action> joint;                          // [game][slot]
   std::vector<float> final_obs, final_values;
   std::vector<int> truncated_games;
 
   // Counters that a checkpoint carries.
   int64_t iteration = 0, global_step = 0, episodes = 0;
-  std::deque<double> recent_returns;
   std::ofstream metrics;
 
   void open_metrics(uint64_t keep_bytes, bool fresh) {
@@ -60,55 +83,96 @@ struct Trainer::State {
     metrics.open(path, fresh ? std::ios::trunc : std::ios::app);
   }
 
-  void log_episode(int game) {
-    const double ret = games.episode_returns()[game];
-    ++episodes;
-    recent_returns.push_back(ret);
-    if (recent_returns.size() > kReturnWindow) recent_returns.pop_front();
-    Json j;
-    j["type"] = "episode";
-    j["step"] = global_step;
-    j["agent"] = "robot";
-    j["return"] = ret;
-    j["length"] = games.episode_lengths()[game];
-    j["terminal"] = games.episode_terminals()[game];
-    metrics << j.dump() << '\n';
+  // Which learners update in this iteration: all of them, or under the alternating schedule
+  // (Pinto et al. 2017) the robot for robot_iterations, then the human for human_iterations.
+  bool updates(const AgentLearner& a, int64_t it) const {
+    if (agents.size() == 1 || config.schedule == "simultaneous") return true;
+    const int64_t phase = it % (config.robot_iterations + config.human_iterations);
+    return (phase < config.robot_iterations) == (a.agent == Agent::robot);
   }
 
-  // One rollout of rollout_steps time steps in every game.
+  void log_episode(int game) {
+    ++episodes;
+    const int n = games.num_agents();
+    for (int slot = 0; slot < n; ++slot) {
+      AgentLearner& a = *agents[slot];
+      const size_t k = static_cast<size_t>(game) * n + slot;
+      const double ret = games.episode_returns()[k];
+      a.recent_returns.push_back(ret);
+      if (a.recent_returns.size() > kReturnWindow) a.recent_returns.pop_front();
+      Json j;
+      j["type"] = "episode";
+      j["step"] = global_step;
+      j["agent"] = a.name();
+      j["return"] = ret;
+      if (n > 1) j["shaped_return"] = games.episode_shaped_returns()[k];
+      j["length"] = games.episode_lengths()[game];
+      j["terminal"] = games.episode_terminals()[k];
+      metrics << j.dump() << '\n';
+    }
+  }
+
+  // One rollout of rollout_steps time steps in every game, for every agent.
   void collect() {
-    const int n = config.num_games;
+    const int n = config.num_games, slots = games.num_agents();
     const size_t obs = games.observation_size();
     const float scale = static_cast<float>(config.reward_scale);
     for (int t = 0; t < config.rollout_steps; ++t) {
-      const size_t first = buffer.at(t, 0);
-      std::memcpy(buffer.observations.data() + first * obs, games.observations().data(), n * obs * sizeof(float));
-      learner.observe(games.observations(), n);
-      learner.act(games.observations(), n, false, actions,
-                  std::span(buffer.log_probs).subspan(first, n), std::span(buffer.values).subspan(first, n));
-      games.step(actions);
-      global_step += n;
-      truncated_games.clear();
-      for (int i = 0; i < n; ++i) {
-        buffer.actions[first + i] = static_cast<int64_t>(actions[i]);
-        buffer.rewards[first + i] = games.shaped_rewards()[i] * scale;
-        buffer.terminated[first + i] = games.terminated()[i];
-        buffer.truncated[first + i] = games.truncated()[i];
-        if (games.truncated()[i]) truncated_games.push_back(i);
-        if (games.terminated()[i] || games.truncated()[i]) log_episode(i);
-      }
-      // Truncation bootstraps from the value of the observation the time limit cut off.
-      if (!truncated_games.empty()) {
-        const int k = static_cast<int>(truncated_games.size());
-        for (int j = 0; j < k; ++j)
-          std::memcpy(final_obs.data() + j * obs, games.final_observations().data() + truncated_games[j] * obs,
+      const size_t first = agents[0]->buffer.at(t, 0);
+      for (int slot = 0; slot < slots; ++slot) {
+        AgentLearner& a = *agents[slot];
+        float* dst = a.buffer.observations.data() + first * obs;
+        for (int i = 0; i < n; ++i)
+          std::memcpy(dst + i * obs, games.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
                       obs * sizeof(float));
-        learner.value(std::span(final_obs).first(k * obs), k, final_values);
-        for (int j = 0; j < k; ++j) buffer.final_values[first + truncated_games[j]] = final_values[j];
+        const std::span<const float> mine(dst, n * obs);
+        a.learner.observe(mine, n);
+        a.learner.act(mine, n, false, a.actions, std::span(a.buffer.log_probs).subspan(first, n),
+                      std::span(a.buffer.values).subspan(first, n));
+        for (int i = 0; i < n; ++i) joint[static_cast<size_t>(i) * slots + slot] = a.actions[i];
       }
+      games.step(joint);
+      global_step += n;
+      for (int slot = 0; slot < slots; ++slot) {
+        AgentLearner& a = *agents[slot];
+        RolloutBuffer& b = a.buffer;
+        truncated_games.clear();
+        for (int i = 0; i < n; ++i) {
+          const size_t k = static_cast<size_t>(i) * slots + slot;
+          const bool done = games.agent_done()[k];
+          b.actions[first + i] = static_cast<int64_t>(a.actions[i]);
+          b.valid[first + i] = games.acted()[k];
+          b.rewards[first + i] = games.shaped_rewards()[k] * scale;
+          // For this agent the episode ends when it is done or the game ends; a time limit is
+          // a truncation unless the agent finished in that very step.
+          b.terminated[first + i] = done || games.terminated()[i];
+          b.truncated[first + i] = !b.terminated[first + i] && games.truncated()[i];
+          if (b.truncated[first + i] && b.valid[first + i]) truncated_games.push_back(i);
+        }
+        // Truncation bootstraps from the value of the observation the time limit cut off.
+        if (!truncated_games.empty()) {
+          const int m = static_cast<int>(truncated_games.size());
+          for (int j = 0; j < m; ++j)
+            std::memcpy(final_obs.data() + j * obs,
+                        games.final_observations().data() + (static_cast<size_t>(truncated_games[j]) * slots + slot) * obs,
+                        obs * sizeof(float));
+          a.learner.value(std::span(final_obs).first(m * obs), m, final_values);
+          for (int j = 0; j < m; ++j) b.final_values[first + truncated_games[j]] = final_values[j];
+        }
+      }
+      for (int i = 0; i < n; ++i)
+        if (games.terminated()[i] || games.truncated()[i]) log_episode(i);
     }
-    learner.value(games.observations(), n, buffer.last_values);
+    for (int slot = 0; slot < slots; ++slot) {
+      AgentLearner& a = *agents[slot];
+      for (int i = 0; i < n; ++i)
+        std::memcpy(final_obs.data() + i * obs, games.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
+                    obs * sizeof(float));
+      a.learner.value(final_obs, n, a.buffer.last_values);
+    }
   }
+
+  std::string learner_section(const AgentLearner& a) const { return "learner_" + a.name(); }
 
   void save_checkpoint() {
     metrics.flush();
@@ -116,10 +180,11 @@ struct Trainer::State {
     counters["iteration"] = iteration;
     counters["global_step"] = global_step;
     counters["episodes"] = episodes;
-    counters["recent_returns"] = recent_returns;
+    for (const auto& a : agents) counters["recent_returns_" + a->name()] = a->recent_returns;
     counters["metrics_bytes"] = fs::file_size(run_dir / run_files::kMetrics);
-    write_checkpoint(run_dir / run_files::kCheckpoint,
-                     {{"trainer", counters.dump()}, {"learner", learner.save()}, {"games", games.snapshot()}});
+    Sections sections = {{"trainer", counters.dump()}, {"games", games.snapshot()}};
+    for (const auto& a : agents) sections.emplace_back(learner_section(*a), a->learner.save());
+    write_checkpoint(run_dir / run_files::kCheckpoint, sections);
   }
 
   void load_checkpoint() {
@@ -130,8 +195,10 @@ struct Trainer::State {
       iteration = counters.at("iteration").get<int64_t>();
       global_step = counters.at("global_step").get<int64_t>();
       episodes = counters.at("episodes").get<int64_t>();
-      for (double r : counters.at("recent_returns")) recent_returns.push_back(r);
-      learner.load(section(sections, "learner", path));
+      for (auto& a : agents) {
+        for (double r : counters.at("recent_returns_" + a->name())) a->recent_returns.push_back(r);
+        a->learner.load(section(sections, learner_section(*a), path));
+      }
       games.restore(section(sections, "games", path));
       open_metrics(counters.at("metrics_bytes").get<uint64_t>(), false);
     } catch (const InputError&) {
@@ -140,6 +207,12 @@ struct Trainer::State {
       throw InputError({path.string(), 0, 0}, std::string("the checkpoint does not fit this run: ") + e.what(),
                        "expected the checkpoint of the run in " + run_dir.string());
     }
+  }
+
+  void save_policies() {
+    Sections sections;
+    for (const auto& a : agents) sections.emplace_back(run_files::policy_section(a->agent), a->learner.save_policy());
+    write_checkpoint(run_dir / run_files::kPolicy, sections);
   }
 };
 
@@ -185,11 +258,15 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
     s.collect();
     const auto t1 = Clock::now();
-    compute_gae(s.buffer, c.gamma, c.gae_lambda);
-    const UpdateStats u = s.learner.update(s.buffer, lr);
+    std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;
+    for (auto& a : s.agents) {
+      if (!s.updates(*a, s.iteration)) continue;  // frozen in this phase: acts, does not learn
+      compute_gae(a->buffer, c.gamma, c.gae_lambda);
+      updates.emplace_back(a.get(), a->learner.update(a->buffer, lr));
+      if (!updates.back().second.finite) outcome.diverged = true;
+    }
     const auto t2 = Clock::now();
-    if (!u.finite) {
-      outcome.diverged = true;
+    if (outcome.diverged) {
       outcome.message = "training stopped at step " + std::to_string(s.global_step) +
                         ": a loss became NaN or infinite; the last good checkpoint is kept";
       break;
@@ -197,21 +274,24 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     ++s.iteration;
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     const double sps = static_cast<double>(c.batch_size()) / std::max(seconds, 1e-9);
-    Json j;
-    j["type"] = "update";
-    j["iteration"] = s.iteration;
-    j["step"] = s.global_step;
-    j["losses/policy"] = u.policy_loss;
-    j["losses/value"] = u.value_loss;
-    j["losses/entropy"] = u.entropy;
-    j["losses/approx_kl"] = u.approx_kl;
-    j["losses/clip_fraction"] = u.clip_fraction;
-    j["losses/explained_variance"] = u.explained_variance;
-    j["charts/learning_rate"] = lr;
-    j["charts/steps_per_second"] = sps;
-    j["charts/rollout_seconds"] = std::chrono::duration<double>(t1 - t0).count();
-    j["charts/update_seconds"] = std::chrono::duration<double>(t2 - t1).count();
-    s.metrics << j.dump() << '\n';
+    for (const auto& [a, u] : updates) {
+      Json j;
+      j["type"] = "update";
+      j["agent"] = a->name();
+      j["iteration"] = s.iteration;
+      j["step"] = s.global_step;
+      j["losses/policy"] = u.policy_loss;
+      j["losses/value"] = u.value_loss;
+      j["losses/entropy"] = u.entropy;
+      j["losses/approx_kl"] = u.approx_kl;
+      j["losses/clip_fraction"] = u.clip_fraction;
+      j["losses/explained_variance"] = u.explained_variance;
+      j["charts/learning_rate"] = lr;
+      j["charts/steps_per_second"] = sps;
+      j["charts/rollout_seconds"] = std::chrono::duration<double>(t1 - t0).count();
+      j["charts/update_seconds"] = std::chrono::duration<double>(t2 - t1).count();
+      s.metrics << j.dump() << '\n';
+    }
     if (s.iteration % c.checkpoint_every == 0 || s.iteration == iterations) s.save_checkpoint();
     if (on_progress) {
       TrainProgress p;
@@ -220,9 +300,10 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
       p.iteration = s.iteration;
       p.iterations = iterations;
       p.episodes = s.episodes;
-      p.mean_return = s.recent_returns.empty()
-                          ? 0.0
-                          : std::accumulate(s.recent_returns.begin(), s.recent_returns.end(), 0.0) / s.recent_returns.size();
+      for (const auto& a : s.agents) {
+        const auto& r = a->recent_returns;
+        p.mean_return[index_of(a->agent)] = r.empty() ? 0.0 : std::accumulate(r.begin(), r.end(), 0.0) / r.size();
+      }
       const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
       p.steps_per_second = (s.global_step - start_step) / std::max(elapsed, 1e-9);
       p.seconds_left = (p.total_steps - s.global_step) / std::max(p.steps_per_second, 1e-9);
@@ -235,8 +316,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
   }
   s.metrics.flush();
   outcome.steps = s.global_step;
-  if (!outcome.diverged && !outcome.stopped)
-    write_checkpoint(s.run_dir / run_files::kPolicy, {{"policy", s.learner.save_policy()}});
+  if (!outcome.diverged && !outcome.stopped) s.save_policies();
   return outcome;
 }
 

@@ -18,7 +18,7 @@ struct TrainProgress {
   int64_t step = 0, total_steps = 0;
   int64_t iteration = 0, iterations = 0;
   int64_t episodes = 0;
-  double mean_return = 0;  // of the last 50 episodes
+  double mean_return[kNumAgents] = {0, 0};  // per agent, of the last 50 episodes
   double steps_per_second = 0;
   double seconds_left = 0;
 };
@@ -57,6 +57,9 @@ inline constexpr const char* kTask = "task.yaml";
 inline constexpr const char* kMetrics = "metrics.jsonl";
 inline constexpr const char* kCheckpoint = "checkpoints/latest.ckpt";
 inline constexpr const char* kPolicy = "policy.ckpt";
+
+// The policy file's section for an agent's final policy.
+inline std::string policy_section(Agent a) { return a == Agent::robot ? "policy" : "human_policy"; }
 
 // Throws InputError unless `run_dir` holds a run that `rarl train` started.
 void require_run(const std::filesystem::path& run_dir);
