@@ -22,7 +22,7 @@ add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.
 target_link_libraries(rarl_rl PUBLIC rarl_game PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
-add_library(rarl_eval STATIC eval/evaluate.cpp)
+add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp)
 target_link_libraries(rarl_eval PUBLIC rarl_rl)
 
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp

@@ -1,4 +1,4 @@
-// `rarl eval RUN`: how a trained robot behaves, as text or JSON.
+// `rarl eval RUN [--human MODEL]`: how a trained robot behaves, alone or against a human model.
 #include <iostream>
 #include <memory>
 
@@ -7,51 +7,86 @@
 
 #include "cli/commands.hpp"
 #include "eval/evaluate.hpp"
+#include "eval/human_model.hpp"
 
 namespace rarl::cli {
 namespace {
 
+using Json = nlohmann::ordered_json;
+
+Json agent_json(const AgentEvaluation& a, int episodes) {
+  Json terminals = Json::object();
+  for (const auto& [s, n] : a.terminals) terminals[std::to_string(s)] = static_cast<double>(n) / episodes;
+  return {{"terminal_rate", terminals},
+          {"no_terminal_rate", static_cast<double>(a.no_terminal) / episodes},
+          {"mean_return", a.mean_return},
+          {"mean_length", a.mean_length}};
+}
+
+std::string agent_text(const char* who, const AgentEvaluation& a, const Task& t, int episodes) {
+  std::string out = fmt::format("{}:\n", who);
+  for (const auto& [s, n] : a.terminals)
+    out += fmt::format("  terminal {:>3}: {:5.1f}% of episodes{}\n", s, 100.0 * n / episodes,
+                       t.is_designated(s) ? "  (the correct product)" : "");
+  if (a.no_terminal) out += fmt::format("  no terminal: {:5.1f}%\n", 100.0 * a.no_terminal / episodes);
+  out += fmt::format("  mean return {:.2f}\n", a.mean_return);
+  return out;
+}
+
 struct Eval {
-  std::string run;
+  std::string run, human;
   int episodes = 100;
+  uint64_t seed = 1;
   bool greedy = false, json = false;
 
   int run_it() const {
     TrainedRun r = load_run(run);
-    const Evaluation ev = evaluate_robot_alone(r.task, *r.robot, episodes, greedy);
+    const std::string model = !human.empty() ? human : r.human ? "trained" : "";
+    Evaluation ev;
+    if (model.empty()) {
+      ev = evaluate_robot_alone(r.task, *r.robot, episodes, greedy);
+    } else {
+      auto h = make_human_model(model, r.task, r.human.get(), greedy, seed, "--human");
+      ev = evaluate_with_human(r.task, *r.robot, *h, episodes, greedy);
+    }
     if (json) {
-      nlohmann::ordered_json j;
+      Json j;
       j["run"] = run;
       j["episodes"] = ev.episodes;
       j["greedy"] = ev.greedy;
-      nlohmann::ordered_json terminals = nlohmann::ordered_json::object();
-      for (const auto& [s, n] : ev.robot.terminals) terminals[std::to_string(s)] = static_cast<double>(n) / ev.episodes;
-      j["robot"] = {{"terminal_rate", terminals},
-                    {"no_terminal_rate", static_cast<double>(ev.robot.no_terminal) / ev.episodes},
-                    {"mean_return", ev.robot.mean_return},
-                    {"mean_length", ev.robot.mean_length},
-                    {"sequence", ev.sequence}};
+      j["human_model"] = ev.human_model.empty() ? Json(nullptr) : Json(ev.human_model);
+      j["robot"] = agent_json(ev.robot, ev.episodes);
+      j["robot"]["sequence"] = ev.sequence;
+      if (!ev.human_model.empty()) {
+        j["human"] = agent_json(ev.human, ev.episodes);
+        j["completion_rate"] = ev.completion_rate;
+        j["mean_steps_to_completion"] = ev.mean_steps_to_completion;
+        j["collisions_per_episode"] = ev.collisions_per_episode;
+      }
       std::cout << j.dump(2) << "\n";
       return 0;
     }
-    std::cout << fmt::format("{} episodes, {} actions, task '{}'\n\nrobot:\n", ev.episodes,
-                             ev.greedy ? "greedy" : "sampled", r.task.name);
-    for (const auto& [s, n] : ev.robot.terminals)
-      std::cout << fmt::format("  terminal {:>3}: {:5.1f}% of episodes{}\n", s, 100.0 * n / ev.episodes,
-                               r.task.is_designated(s) ? "  (the correct product)" : "");
-    if (ev.robot.no_terminal)
-      std::cout << fmt::format("  no terminal: {:5.1f}% (truncated)\n", 100.0 * ev.robot.no_terminal / ev.episodes);
-    std::cout << fmt::format("  mean return {:.2f}, mean length {:.1f} steps\n\nassembly sequence (first episode):\n  ",
-                             ev.robot.mean_return, ev.robot.mean_length);
-    for (size_t i = 0; i < ev.sequence.size(); ++i) {
-      if (i == 0) {
-        std::cout << ev.sequence[0];
-        continue;
+    std::cout << fmt::format("{} episodes, {} actions, task '{}', {}\n\n", ev.episodes, ev.greedy ? "greedy" : "sampled",
+                             r.task.name, ev.human_model.empty() ? "the robot alone" : "human: " + ev.human_model);
+    std::cout << agent_text("robot", ev.robot, r.task, ev.episodes);
+    if (ev.human_model.empty()) {
+      std::cout << fmt::format("  mean length {:.1f} steps\n\nassembly sequence (first episode):\n  ", ev.robot.mean_length);
+      for (size_t i = 0; i < ev.sequence.size(); ++i) {
+        if (i == 0) {
+          std::cout << ev.sequence[0];
+          continue;
+        }
+        const Label* l = r.task.label(ev.sequence[i - 1], ev.sequence[i]);
+        std::cout << " -> " << ev.sequence[i] << (l ? fmt::format(" ({})", name_of(l->agent)) : "");
       }
-      const Label* l = r.task.label(ev.sequence[i - 1], ev.sequence[i]);
-      std::cout << " -> " << ev.sequence[i] << (l ? fmt::format(" ({})", name_of(l->agent)) : "");
+      std::cout << "\n";
+      return 0;
     }
-    std::cout << "\n";
+    std::cout << agent_text("human", ev.human, r.task, ev.episodes);
+    std::cout << fmt::format("\ncompletion (both agents at the correct product): {:.1f}%, mean {:.1f} steps; "
+                             "collisions per episode {:.2f}\n\nmoves of the first episode:\n",
+                             100 * ev.completion_rate, ev.mean_steps_to_completion, ev.collisions_per_episode);
+    for (const Move& m : ev.moves) std::cout << fmt::format("  {:>3}  {:<5} {} -> {}\n", m.step, name_of(m.agent), m.from, m.to);
     return 0;
   }
 };
@@ -62,10 +97,16 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
   auto e = std::make_shared<Eval>();
   CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained run: terminals reached, returns, the learned sequence");
   cmd->add_option("run", e->run, "the run folder written by rarl train")->required();
+  cmd->add_option("--human", e->human,
+                  "play against a human model: trained (adversarial runs' default), random, wrong-terminal[:ID], "
+                  "noisy-expert[:EPS], stubborn or scripted:ACTIONS")
+      ->type_name("MODEL");
   cmd->add_option("--episodes", e->episodes, "episodes to play")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", e->seed, "seed of the random human models");
   cmd->add_flag("--greedy", e->greedy, "take the most probable action instead of sampling");
   cmd->add_flag("--json", e->json, "print JSON instead of text");
-  cmd->footer("Example:\n  rarl eval runs/workcell-single-seed1 --greedy\n"
+  cmd->footer("Examples:\n  rarl eval runs/workcell-single-seed1 --greedy\n"
+              "  rarl eval runs/workcell-adversarial-seed1 --greedy --human wrong-terminal\n"
               "The labels in parentheses say which agent Figure 2 assigns each transition to.");
   commands.push_back({cmd, [e] { return e->run_it(); }});
 }

@@ -1,5 +1,6 @@
 #include "eval/evaluate.hpp"
 
+#include "eval/human_model.hpp"
 #include "game/game.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/trainer.hpp"
@@ -22,6 +23,10 @@ TrainedRun load_run(const fs::path& run_dir) {
   const Sections sections = read_checkpoint(policy);
   try {
     run.robot->load_policy(section(sections, run_files::policy_section(Agent::robot), policy));
+    if (run.config.mode == "adversarial") {
+      run.human = std::make_unique<Learner>(run.config, ObservationShape{kNumChannels, run.task.rows, run.task.cols});
+      run.human->load_policy(section(sections, run_files::policy_section(Agent::human), policy));
+    }
   } catch (const std::runtime_error& e) {
     throw InputError({policy.string(), 0, 0}, e.what(), "expected the policy of the run's own network");
   }
@@ -51,6 +56,68 @@ Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, 
     ev.robot.mean_return += s.returns[index_of(Agent::robot)] / episodes;
     ev.robot.mean_length += static_cast<double>(s.time_step) / episodes;
   }
+  return ev;
+}
+
+namespace {
+
+void add_episode(AgentEvaluation& a, const EpisodeState& s, Agent who, int episodes) {
+  const StateId terminal = s.agent[index_of(who)].last_terminal;
+  if (terminal) ++a.terminals[terminal];
+  else ++a.no_terminal;
+  a.mean_return += s.returns[index_of(who)] / episodes;
+  a.mean_length += static_cast<double>(s.time_step) / episodes;
+}
+
+}  // namespace
+
+Evaluation evaluate_with_human(const Task& task, Learner& robot, HumanModel& human, int episodes, bool greedy) {
+  Evaluation ev;
+  ev.episodes = episodes;
+  ev.greedy = greedy;
+  ev.human_model = human.name();
+  Game game(task, Mode::multi);
+  Action action[1];
+  float log_prob[1], value[1];
+  int completed = 0, collisions = 0;
+  double completion_steps = 0;
+  for (int e = 0; e < episodes; ++e) {
+    game.reset();
+    human.reset();
+    if (e == 0) ev.sequence.push_back(task.start.robot);
+    while (!game.over()) {
+      // Both choose on the state at the start of the time step; under alternating turns the
+      // robot's choice is then played on the state the human's move produced, as a cell
+      // controller that plans each step ahead would.
+      Action robot_action = Action::wait, human_action = Action::wait;
+      if (game.acts(Agent::robot)) {
+        robot.act(game.observation(Agent::robot), 1, greedy, action, log_prob, value);
+        robot_action = action[0];
+      }
+      if (game.acts(Agent::human)) human_action = human.act(game);
+      const int step = game.state().time_step;
+      const StepOutcome& out = game.step(robot_action, human_action);
+      for (Agent a : {Agent::human, Agent::robot}) {
+        const AgentRecord& rec = out.agent[index_of(a)];
+        if (!rec.acted) continue;
+        collisions += rec.events == kCollision;  // a blocked move: the collision and nothing else
+        if (e == 0 && rec.to != rec.from) {
+          ev.moves.push_back({step, a, task.state_at(rec.from), task.state_at(rec.to)});
+          if (a == Agent::robot) ev.sequence.push_back(task.state_at(rec.to));
+        }
+      }
+    }
+    const EpisodeState& s = game.state();
+    add_episode(ev.robot, s, Agent::robot, episodes);
+    add_episode(ev.human, s, Agent::human, episodes);
+    if (s.terminated && s.agent[0].done && s.agent[1].done) {
+      ++completed;
+      completion_steps += s.time_step;
+    }
+  }
+  ev.completion_rate = static_cast<double>(completed) / episodes;
+  ev.mean_steps_to_completion = completed ? completion_steps / completed : 0.0;
+  ev.collisions_per_episode = static_cast<double>(collisions) / episodes;
   return ev;
 }
 

@@ -17,6 +17,7 @@ struct TrainedRun {
   TrainConfig config;
   Task task;
   std::unique_ptr<Learner> robot;
+  std::unique_ptr<Learner> human;  // adversarial runs only
 };
 TrainedRun load_run(const std::filesystem::path& run_dir);  // InputError when damaged
 
@@ -27,13 +28,29 @@ struct AgentEvaluation {
   double mean_length = 0;
 };
 
+// One agent's move in an evaluated episode.
+struct Move {
+  int step;
+  Agent agent;
+  StateId from, to;
+};
+
 struct Evaluation {
   int episodes = 0;
   bool greedy = false;
-  AgentEvaluation robot;
-  std::vector<StateId> sequence;  // states of the first episode, start first
+  std::string human_model;  // empty: the robot alone
+  AgentEvaluation robot, human;
+  double completion_rate = 0;         // episodes terminated with both agents done (alone: terminated)
+  double mean_steps_to_completion = 0;  // over completed episodes
+  double collisions_per_episode = 0;  // moves blocked by the other agent
+  std::vector<StateId> sequence;      // the robot's states in the first episode, start first
+  std::vector<Move> moves;            // the first episode's moves, in the order played
 };
 
 Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy);
+
+class HumanModel;
+// The robot's policy against a human model in the multi-agent game.
+Evaluation evaluate_with_human(const Task& task, Learner& robot, HumanModel& human, int episodes, bool greedy);
 
 }  // namespace rarl

@@ -1,0 +1,152 @@
+#include "eval/human_model.hpp"
+
+#include <charconv>
+#include <queue>
+
+#include "rl/learner.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl {
+
+std::vector<int> distances_to(const Layout& layout, int target) {
+  std::vector<int> d(layout.cells, -1);
+  std::queue<int> q;
+  d[target] = 0;
+  q.push(target);
+  while (!q.empty()) {
+    const int c = q.front();
+    q.pop();
+    for (int a = 0; a < kNumMoves; ++a) {
+      const int n = layout.move_target[c * kNumMoves + a];  // moves are symmetric
+      if (n >= 0 && d[n] < 0) d[n] = d[c] + 1, q.push(n);
+    }
+  }
+  return d;
+}
+
+Action shortest_path_action(const Layout& layout, const std::vector<int>& d, int cell) {
+  if (cell < 0 || d[cell] <= 0) return Action::wait;
+  for (int a = 0; a < kNumMoves; ++a) {
+    const int n = layout.move_target[cell * kNumMoves + a];
+    if (n >= 0 && d[n] >= 0 && d[n] < d[cell]) return static_cast<Action>(a);
+  }
+  return Action::wait;
+}
+
+namespace {
+
+Action random_action(std::mt19937_64& rng) {
+  return static_cast<Action>(std::uniform_int_distribution<int>(0, kNumActions - 1)(rng));
+}
+
+class RandomHuman : public HumanModel {
+ public:
+  explicit RandomHuman(uint64_t seed) : HumanModel("random"), rng_(seed) {}
+  Action act(const Game&) override { return random_action(rng_); }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+class StubbornHuman : public HumanModel {
+ public:
+  StubbornHuman() : HumanModel("stubborn") {}
+  Action act(const Game&) override { return Action::wait; }
+};
+
+class ScriptedHuman : public HumanModel {
+ public:
+  explicit ScriptedHuman(std::vector<Action> script, std::string name) : HumanModel(std::move(name)), script_(std::move(script)) {}
+  void reset() override { next_ = 0; }
+  Action act(const Game&) override { return next_ < script_.size() ? script_[next_++] : Action::wait; }
+
+ private:
+  std::vector<Action> script_;
+  size_t next_ = 0;
+};
+
+// Walks a shortest path to one cell, with probability epsilon of a random action instead.
+class PathHuman : public HumanModel {
+ public:
+  PathHuman(std::string name, std::vector<int> distance, double epsilon, uint64_t seed)
+      : HumanModel(std::move(name)), distance_(std::move(distance)), epsilon_(epsilon), rng_(seed) {}
+  Action act(const Game& g) override {
+    if (epsilon_ > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < epsilon_) return random_action(rng_);
+    return shortest_path_action(g.layout(), distance_, g.cell(Agent::human));
+  }
+
+ private:
+  std::vector<int> distance_;
+  double epsilon_;
+  std::mt19937_64 rng_;
+};
+
+class TrainedHuman : public HumanModel {
+ public:
+  TrainedHuman(Learner& learner, bool greedy) : HumanModel("trained"), learner_(learner), greedy_(greedy) {}
+  Action act(const Game& g) override {
+    Action a[1];
+    float lp[1], v[1];
+    learner_.act(g.observation(Agent::human), 1, greedy_, a, lp, v);
+    return a[0];
+  }
+
+ private:
+  Learner& learner_;
+  bool greedy_;
+};
+
+// The wrong product a human most likes: the non-designated terminal with the largest human reward.
+StateId favourite_wrong_terminal(const Task& t) {
+  StateId best = 0;
+  double reward = -1e300;
+  for (const auto& term : t.terminals)
+    if (!t.is_designated(term.state) && term.reward.human > reward) best = term.state, reward = term.reward.human;
+  return best;
+}
+
+}  // namespace
+
+std::vector<std::string> human_model_names() {
+  return {"trained", "random", "wrong-terminal", "noisy-expert", "stubborn", "scripted:ACTIONS"};
+}
+
+std::unique_ptr<HumanModel> make_human_model(std::string_view spec, const Task& task, Learner* trained, bool greedy,
+                                             uint64_t seed, const std::string& source) {
+  const auto colon = spec.find(':');
+  const std::string name(spec.substr(0, colon));
+  const std::string arg = colon == std::string_view::npos ? "" : std::string(spec.substr(colon + 1));
+  const Location at{source, 0, 0};
+  const Layout layout(task, Mode::multi);
+  auto number = [&](double fallback) {
+    if (arg.empty()) return fallback;
+    double v = 0;
+    const auto [end, ec] = std::from_chars(arg.data(), arg.data() + arg.size(), v);
+    if (ec != std::errc() || end != arg.data() + arg.size())
+      throw InputError(at, "'" + arg + "' in '" + std::string(spec) + "' is not a number", "expected e.g. noisy-expert:0.2");
+    return v;
+  };
+  if (name == "trained") {
+    if (!trained)
+      throw InputError(at, "this run has no trained human", "expected a run of `rarl train --mode adversarial`, or another model");
+    return std::make_unique<TrainedHuman>(*trained, greedy);
+  }
+  if (name == "random") return std::make_unique<RandomHuman>(seed);
+  if (name == "stubborn") return std::make_unique<StubbornHuman>();
+  if (name == "scripted") return std::make_unique<ScriptedHuman>(parse_actions(arg, source), "scripted:" + arg);
+  if (name == "wrong-terminal") {
+    const StateId target = arg.empty() ? favourite_wrong_terminal(task) : static_cast<StateId>(number(0));
+    if (!task.terminal(target))
+      throw InputError(at, "wrong-terminal:" + arg + " names no terminal of the task", "expected e.g. wrong-terminal:10");
+    return std::make_unique<PathHuman>("wrong-terminal:" + std::to_string(target), distances_to(layout, task.cell_of(target)), 0.0, seed);
+  }
+  if (name == "noisy-expert") {
+    const double eps = number(0.1);
+    if (eps < 0 || eps > 1) throw InputError(at, "epsilon " + arg + " is out of range", "expected a probability from 0 to 1");
+    return std::make_unique<PathHuman>("noisy-expert:" + (arg.empty() ? std::string("0.1") : arg), distances_to(layout, task.cell_of(task.designated.front())), eps, seed);
+  }
+  throw InputError(at, "unknown human model '" + name + "'",
+                   "expected trained, random, wrong-terminal[:ID], noisy-expert[:EPS], stubborn or scripted:ACTIONS");
+}
+
+}  // namespace rarl

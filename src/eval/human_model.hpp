@@ -1,0 +1,50 @@
+#pragma once
+// Human behaviour models for robustness evaluation: who the robot may meet in a workcell.
+//   trained          the adversary trained with the robot (from the run)
+//   random           uniform random actions
+//   wrong-terminal[:ID]  shortest path to a wrong product (default: the non-designated terminal
+//                    the human is paid most for; 10 in the case study)
+//   noisy-expert[:EPS]   shortest path to the designated terminal with probability 1 - EPS
+//                    (default 0.1), a random action otherwise
+//   stubborn         waits
+//   scripted:ACTIONS a fixed action string (then waits)
+#include <memory>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "game/game.hpp"
+
+namespace rarl {
+
+class Learner;
+
+class HumanModel {
+ public:
+  virtual ~HumanModel() = default;
+  virtual void reset() {}
+  virtual Action act(const Game& game) = 0;
+  const std::string& name() const { return name_; }
+
+ protected:
+  explicit HumanModel(std::string name) : name_(std::move(name)) {}
+
+ private:
+  std::string name_;
+};
+
+// Parses a model spec (see above); `trained` may be null when the run has no human learner.
+// Bad specs are InputErrors naming `source` (e.g. "--human").
+std::unique_ptr<HumanModel> make_human_model(std::string_view spec, const Task& task, Learner* trained,
+                                             bool greedy, uint64_t seed, const std::string& source);
+
+// The model names, for help texts and the robustness matrix.
+std::vector<std::string> human_model_names();
+
+// The action along a shortest path (through open cells, ignoring the other agent) from `cell`
+// to `target`; wait when there or when no path exists.
+Action shortest_path_action(const Layout& layout, const std::vector<int>& distance_to_target, int cell);
+std::vector<int> distances_to(const Layout& layout, int target_cell);
+
+}  // namespace rarl
