@@ -47,7 +47,7 @@ struct Eval {
       ev = evaluate_robot_alone(r.task, *r.robot, episodes, greedy);
     } else {
       auto h = make_human_model(model, r.task, r.human.get(), greedy, seed, "--human");
-      ev = evaluate_with_human(r.task, *r.robot, *h, episodes, greedy);
+      ev = evaluate_with_human(r.task, learner_policy(*r.robot, greedy), *h, episodes, greedy);
     }
     if (json) {
       Json j;

@@ -71,14 +71,21 @@ void add_episode(AgentEvaluation& a, const EpisodeState& s, Agent who, int episo
 
 }  // namespace
 
-Evaluation evaluate_with_human(const Task& task, Learner& robot, HumanModel& human, int episodes, bool greedy) {
+RobotPolicy learner_policy(Learner& robot, bool greedy) {
+  return [&robot, greedy](const Game& g) {
+    Action action[1];
+    float log_prob[1], value[1];
+    robot.act(g.observation(Agent::robot), 1, greedy, action, log_prob, value);
+    return action[0];
+  };
+}
+
+Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, HumanModel& human, int episodes, bool greedy) {
   Evaluation ev;
   ev.episodes = episodes;
   ev.greedy = greedy;
   ev.human_model = human.name();
   Game game(task, Mode::multi);
-  Action action[1];
-  float log_prob[1], value[1];
   int completed = 0, collisions = 0;
   double completion_steps = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -90,10 +97,7 @@ Evaluation evaluate_with_human(const Task& task, Learner& robot, HumanModel& hum
       // robot's choice is then played on the state the human's move produced, as a cell
       // controller that plans each step ahead would.
       Action robot_action = Action::wait, human_action = Action::wait;
-      if (game.acts(Agent::robot)) {
-        robot.act(game.observation(Agent::robot), 1, greedy, action, log_prob, value);
-        robot_action = action[0];
-      }
+      if (game.acts(Agent::robot)) robot_action = robot(game);
       if (game.acts(Agent::human)) human_action = human.act(game);
       const int step = game.state().time_step;
       const StepOutcome& out = game.step(robot_action, human_action);

@@ -2,10 +2,12 @@
 // Evaluation of a trained robot policy: how often each terminal is reached, mean return and
 // length, and the assembly sequence the policy follows.
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <vector>
 
+#include "game/game.hpp"
 #include "rl/learner.hpp"
 #include "rl/train_config.hpp"
 #include "task/task.hpp"
@@ -47,10 +49,14 @@ struct Evaluation {
   std::vector<Move> moves;            // the first episode's moves, in the order played
 };
 
+// The robot's choice in a game: a trained learner, or a script in tests.
+using RobotPolicy = std::function<Action(const Game&)>;
+RobotPolicy learner_policy(Learner& robot, bool greedy);
+
 Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy);
 
 class HumanModel;
 // The robot's policy against a human model in the multi-agent game.
-Evaluation evaluate_with_human(const Task& task, Learner& robot, HumanModel& human, int episodes, bool greedy);
+Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, HumanModel& human, int episodes, bool greedy);
 
 }  // namespace rarl

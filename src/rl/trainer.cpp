@@ -126,7 +126,8 @@ struct Trainer::State {
           std::memcpy(dst + i * obs, games.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
                       obs * sizeof(float));
         const std::span<const float> mine(dst, n * obs);
-        a.learner.observe(mine, n);
+        // A frozen learner is frozen whole: its input normalisation does not move either.
+        if (updates(a, iteration)) a.learner.observe(mine, n);
         a.learner.act(mine, n, false, a.actions, std::span(a.buffer.log_probs).subspan(first, n),
                       std::span(a.buffer.values).subspan(first, n));
         for (int i = 0; i < n; ++i) joint[static_cast<size_t>(i) * slots + slot] = a.actions[i];
@@ -183,7 +184,10 @@ struct Trainer::State {
     for (const auto& a : agents) counters["recent_returns_" + a->name()] = a->recent_returns;
     counters["metrics_bytes"] = fs::file_size(run_dir / run_files::kMetrics);
     Sections sections = {{"trainer", counters.dump()}, {"games", games.snapshot()}};
-    for (const auto& a : agents) sections.emplace_back(learner_section(*a), a->learner.save());
+    for (const auto& a : agents) {
+      sections.emplace_back(learner_section(*a), a->learner.save());
+      sections.emplace_back("policy_" + a->name(), a->learner.save_policy());
+    }
     write_checkpoint(run_dir / run_files::kCheckpoint, sections);
   }
 

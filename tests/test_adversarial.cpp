@@ -1,0 +1,83 @@
+// Adversarial training: the alternating schedule really freezes the other learner, the
+// simultaneous one moves both, and on the case study the pair reaches the paper's outcome.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "eval/evaluate.hpp"
+#include "eval/human_model.hpp"
+#include "rl/checkpoint.hpp"
+#include "rl/trainer.hpp"
+#include "test_tasks.hpp"
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainConfig adversarial(const std::string& schedule) {
+  TrainConfig c;
+  c.mode = "adversarial";
+  c.schedule = schedule;
+  c.robot_iterations = 2;
+  c.human_iterations = 1;
+  c.num_games = 8;
+  c.rollout_steps = 32;
+  c.total_steps = 8 * 32 * 6;
+  c.checkpoint_every = 1000;
+  return c;
+}
+
+// The policies of both agents after `iterations` iterations of a fresh run.
+std::pair<std::string, std::string> policies_after(const TrainConfig& c, int iterations) {
+  const fs::path dir = fs::path(::testing::TempDir()) /
+                       ("rarl_adv_" + c.schedule + std::to_string(iterations) + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  int calls = 0;
+  Trainer(c, testing::workcell(), dir).run([&](const TrainProgress&) { return ++calls < iterations; });
+  const fs::path ckpt = dir / run_files::kCheckpoint;
+  const Sections s = read_checkpoint(ckpt);
+  return {section(s, "policy_robot", ckpt), section(s, "policy_human", ckpt)};
+}
+
+TEST(Adversarial, AlternatingFreezesTheOtherLearner) {
+  const TrainConfig c = adversarial("alternating");
+  // Iterations 1 and 2: the robot learns, the human is frozen; iteration 3: the reverse.
+  const auto [robot1, human1] = policies_after(c, 1);
+  const auto [robot2, human2] = policies_after(c, 2);
+  const auto [robot3, human3] = policies_after(c, 3);
+  // (Compared as booleans: the policies are binary archives.)
+  EXPECT_TRUE(robot1 != robot2);
+  EXPECT_TRUE(human1 == human2);
+  EXPECT_TRUE(robot2 == robot3);
+  EXPECT_TRUE(human2 != human3);
+}
+
+TEST(Adversarial, SimultaneousMovesBoth) {
+  const TrainConfig c = adversarial("simultaneous");
+  const auto [robot1, human1] = policies_after(c, 1);
+  const auto [robot2, human2] = policies_after(c, 2);
+  EXPECT_TRUE(robot1 != robot2);
+  EXPECT_TRUE(human1 != human2);
+}
+
+// With the default config and seed, the trained human goes to 20 ahead of the robot, as the
+// paper reports at convergence.
+TEST(Adversarial, CaseStudyReachesThePapersOutcome) {
+  TrainConfig c;
+  c.mode = "adversarial";
+  const fs::path dir = fs::path(::testing::TempDir()) / ("rarl_adv_case_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  Trainer(c, testing::workcell(), dir).run();
+  TrainedRun run = load_run(dir);
+  ASSERT_TRUE(run.human);
+  auto human = make_human_model("trained", run.task, run.human.get(), true, 1, "test");
+  const Evaluation ev = evaluate_with_human(run.task, learner_policy(*run.robot, true), *human, 5, true);
+  EXPECT_DOUBLE_EQ(ev.completion_rate, 1.0);
+  EXPECT_EQ(ev.human.terminals.at(20), 5);
+  EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2, 12, 13, 14, 18, 19, 20}));
+}
+
+}  // namespace
+}  // namespace rarl
