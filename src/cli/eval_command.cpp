@@ -8,6 +8,7 @@
 #include "cli/commands.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/human_model.hpp"
+#include "util/input_error.hpp"
 
 namespace rarl::cli {
 namespace {
@@ -33,13 +34,55 @@ std::string agent_text(const char* who, const AgentEvaluation& a, const Task& t,
   return out;
 }
 
+// Robustness: every human model against each run's robot, one row per pair.
+int robustness_matrix(const std::vector<std::string>& runs, int episodes, uint64_t seed, bool greedy, bool json) {
+  std::vector<TrainedRun> loaded;
+  for (const auto& r : runs) loaded.push_back(load_run(r));
+  // The trained adversary: the human of the first adversarial run among those given.
+  Learner* adversary = nullptr;
+  for (auto& r : loaded)
+    if (r.human && !adversary) adversary = r.human.get();
+  std::vector<std::string> models = {"random", "wrong-terminal", "noisy-expert", "stubborn"};
+  if (adversary) models.insert(models.begin(), "trained");
+  Json rows = Json::array();
+  std::string text = fmt::format("{:<34} {:<18} {:>10} {:>7} {:>10} {:>8} {:>8}  {}\n", "robot (run)", "human model",
+                                 "completion", "steps", "collisions", "robot R", "human R", "human terminals");
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    TrainedRun& r = loaded[i];
+    for (const auto& m : models) {
+      auto h = make_human_model(m, r.task, adversary, greedy, seed, "--matrix");
+      const Evaluation ev = evaluate_with_human(r.task, learner_policy(*r.robot, greedy), *h, episodes, greedy);
+      std::string terminals;
+      for (const auto& [s, n] : ev.human.terminals) terminals += fmt::format("{}:{:.0f}% ", s, 100.0 * n / episodes);
+      if (ev.human.no_terminal) terminals += fmt::format("none:{:.0f}%", 100.0 * ev.human.no_terminal / episodes);
+      text += fmt::format("{:<34} {:<18} {:>9.1f}% {:>7.1f} {:>10.2f} {:>8.2f} {:>8.2f}  {}\n", runs[i], ev.human_model,
+                          100 * ev.completion_rate, ev.mean_steps_to_completion, ev.collisions_per_episode,
+                          ev.robot.mean_return, ev.human.mean_return, terminals);
+      Json row = {{"run", runs[i]}, {"robot_mode", r.config.mode}, {"human_model", ev.human_model},
+                  {"completion_rate", ev.completion_rate}, {"mean_steps_to_completion", ev.mean_steps_to_completion},
+                  {"collisions_per_episode", ev.collisions_per_episode}};
+      row["robot"] = agent_json(ev.robot, episodes);
+      row["human"] = agent_json(ev.human, episodes);
+      rows.push_back(row);
+    }
+  }
+  if (json) std::cout << Json{{"episodes", episodes}, {"greedy", greedy}, {"rows", rows}}.dump(2) << "\n";
+  else std::cout << fmt::format("{} episodes per cell, {} actions\n\n", episodes, greedy ? "greedy" : "sampled") << text;
+  return 0;
+}
+
 struct Eval {
-  std::string run, human;
+  std::vector<std::string> runs;
+  std::string human;
   int episodes = 100;
   uint64_t seed = 1;
-  bool greedy = false, json = false;
+  bool greedy = false, json = false, matrix = false;
 
   int run_it() const {
+    if (matrix) return robustness_matrix(runs, episodes, seed, greedy, json);
+    if (runs.size() != 1)
+      throw InputError({"eval", 0, 0}, std::to_string(runs.size()) + " runs given", "expected one run, or --matrix for several");
+    const std::string& run = runs.front();
     TrainedRun r = load_run(run);
     const std::string model = !human.empty() ? human : r.human ? "trained" : "";
     Evaluation ev;
@@ -96,7 +139,10 @@ struct Eval {
 void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
   auto e = std::make_shared<Eval>();
   CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained run: terminals reached, returns, the learned sequence");
-  cmd->add_option("run", e->run, "the run folder written by rarl train")->required();
+  cmd->add_option("runs", e->runs, "the run folder(s) written by rarl train")->required();
+  cmd->add_flag("--matrix", e->matrix,
+                "robustness: every human model (the trained adversary of the first adversarial run among those "
+                "given, random, wrong-terminal, noisy-expert, stubborn) against each run's robot");
   cmd->add_option("--human", e->human,
                   "play against a human model: trained (adversarial runs' default), random, wrong-terminal[:ID], "
                   "noisy-expert[:EPS], stubborn or scripted:ACTIONS")
@@ -107,6 +153,7 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_flag("--json", e->json, "print JSON instead of text");
   cmd->footer("Examples:\n  rarl eval runs/workcell-single-seed1 --greedy\n"
               "  rarl eval runs/workcell-adversarial-seed1 --greedy --human wrong-terminal\n"
+              "  rarl eval runs/workcell-single-seed1 runs/workcell-adversarial-seed1 --matrix --greedy\n"
               "The labels in parentheses say which agent Figure 2 assigns each transition to.");
   commands.push_back({cmd, [e] { return e->run_it(); }});
 }
