@@ -1,10 +1,12 @@
-// End-to-end training throughput on the built-in case study: environment steps per second
-// including PPO updates, with one and with two threads (median of three runs each), then the
-// wall time for the default config to train the robot alone and evaluate it greedily.
+// End-to-end training throughput on the built-in case study: environment time steps per second
+// including PPO updates, the robot alone and both agents learning, with one and with two
+// threads (median of three runs each); then the wall time for the default config to train the
+// robot alone and evaluate it greedily.
 // Run: make bench
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <filesystem>
 #include <vector>
 
@@ -31,23 +33,27 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line at a time, also into a log
   const int64_t steps = argc > 1 ? std::atoll(argv[1]) : 204800;
   const Task task = builtin_task();
-  std::printf("training throughput, robot alone on the case study, default config, %lld steps per run\n",
-              static_cast<long long>(steps));
-  for (int threads : {1, 2}) {
-    std::vector<double> rates;
-    for (int rep = 0; rep < 3; ++rep) {
-      TrainConfig c;
-      c.threads = threads;
-      c.total_steps = steps;
-      const fs::path dir = scratch("rate");
-      const auto t0 = std::chrono::steady_clock::now();
-      const TrainOutcome out = Trainer(c, task, dir).run();
-      rates.push_back(static_cast<double>(out.steps) / seconds_since(t0));
-      fs::remove_all(dir);
+  for (const char* mode : {"single", "adversarial"}) {
+    std::printf("training throughput, %s, case study, default config, %lld steps per run\n",
+                std::string(mode) == "single" ? "robot alone" : "robot and human learning (simultaneous)",
+                static_cast<long long>(steps));
+    for (int threads : {1, 2}) {
+      std::vector<double> rates;
+      for (int rep = 0; rep < 3; ++rep) {
+        TrainConfig c;
+        c.mode = mode;
+        c.threads = threads;
+        c.total_steps = steps;
+        const fs::path dir = scratch("rate");
+        const auto t0 = std::chrono::steady_clock::now();
+        const TrainOutcome out = Trainer(c, task, dir).run();
+        rates.push_back(static_cast<double>(out.steps) / seconds_since(t0));
+        fs::remove_all(dir);
+      }
+      std::sort(rates.begin(), rates.end());
+      std::printf("  threads %d: %8.0f environment time steps/s (median of 3; min %.0f, max %.0f)\n", threads, rates[1],
+                  rates.front(), rates.back());
     }
-    std::sort(rates.begin(), rates.end());
-    std::printf("  threads %d: %8.0f environment steps/s (median of 3; min %.0f, max %.0f)\n", threads, rates[1],
-                rates.front(), rates.back());
   }
 
   const fs::path dir = scratch("solve");
