@@ -10,6 +10,7 @@
 #include "rl/checkpoint.hpp"
 #include "rl/trainer.hpp"
 #include "test_tasks.hpp"
+#include "util/input_error.hpp"
 
 namespace rarl {
 namespace {
@@ -77,6 +78,50 @@ TEST(Adversarial, CaseStudyReachesThePapersOutcome) {
   EXPECT_DOUBLE_EQ(ev.completion_rate, 1.0);
   EXPECT_EQ(ev.human.terminals.at(20), 5);
   EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2, 12, 13, 14, 18, 19, 20}));
+}
+
+}  // namespace
+}  // namespace rarl
+
+namespace rarl {
+namespace {
+
+const char* kBandit = R"(
+name: bandit
+grid: ["3 1 2", "# 4 #"]
+terminals: [{state: 3, robot: 1, human: 1}, {state: 2, robot: 5, human: 1}]
+designated: [2]
+start: {robot: 1, human: 4}
+)";
+
+TEST(Adversarial, WarmStartBeginsFromAnEarlierRunsRobot) {
+  const Task task = testing::task_from(kBandit);
+  const fs::path source = fs::path(::testing::TempDir()) / ("rarl_warm_src_" + std::to_string(getpid()));
+  const fs::path warm = fs::path(::testing::TempDir()) / ("rarl_warm_" + std::to_string(getpid()));
+  fs::remove_all(source);
+  fs::remove_all(warm);
+  TrainConfig single;
+  single.num_games = 16;
+  single.rollout_steps = 32;
+  single.total_steps = 8192;
+  Trainer(single, task, source).run();
+
+  TrainConfig c = adversarial("simultaneous");
+  c.robot_init = source.string();
+  c.learning_rate = 1e-9;  // one negligible update: the robot is still the one it started from
+  c.total_steps = c.batch_size();
+  Trainer(c, task, warm).run();
+
+  const Game start(task, Mode::single);
+  const auto p_source = load_run(source).robot->probabilities(start.observation(Agent::robot));
+  const auto p_warm = load_run(warm).robot->probabilities(start.observation(Agent::robot));
+  EXPECT_GT(p_source[static_cast<int>(Action::right)], 0.9);
+  EXPECT_NEAR(p_warm[static_cast<int>(Action::right)], p_source[static_cast<int>(Action::right)], 0.02);
+
+  c.robot_init = (fs::path(::testing::TempDir()) / "no_such_run").string();
+  const fs::path bad = warm.string() + "_bad";
+  EXPECT_THROW(Trainer(c, task, bad), InputError);
+  EXPECT_FALSE(fs::exists(bad / run_files::kConfig));  // nothing half-written
 }
 
 }  // namespace

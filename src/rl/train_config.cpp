@@ -28,6 +28,8 @@ const std::vector<Field>& fields() {
       {"schedule", &TrainConfig::schedule, 0, 0, {"simultaneous", "alternating"}},
       {"robot_iterations", &TrainConfig::robot_iterations, 1, 100000},
       {"human_iterations", &TrainConfig::human_iterations, 1, 100000},
+      {"robot_init", &TrainConfig::robot_init},
+      {"human_init", &TrainConfig::human_init},
       {"seed", &TrainConfig::seed, 0, 9.2e18},
       {"threads", &TrainConfig::threads, 1, 64},
       {"num_games", &TrainConfig::num_games, 1, 65536},
@@ -81,9 +83,9 @@ void read_field(const YamlReader& r, const YAML::Node& n, const Field& f, TrainC
         if constexpr (std::is_same_v<T, bool>) {
           c.*member = r.boolean(n, path);
         } else if constexpr (std::is_same_v<T, std::string>) {
-          const std::string v = r.text(n, path);
+          const std::string v = n.IsNull() ? std::string() : r.text(n, path);
           std::vector<std::string> names(f.choices.begin(), f.choices.end());
-          if (std::find(names.begin(), names.end(), v) == names.end())
+          if (!names.empty() && std::find(names.begin(), names.end(), v) == names.end())
             r.fail(n, path, path + " is '" + v + "'", "expected " + join_alternatives(names));
           c.*member = v;
         } else if constexpr (std::is_same_v<T, double>) {
@@ -141,6 +143,8 @@ std::string to_yaml(const TrainConfig& c) {
           using T = std::remove_reference_t<decltype(c.*member)>;
           if constexpr (std::is_same_v<T, bool>)
             out += fmt::format("  {}: {}\n", f.key, (c.*member) ? "true" : "false");
+          else if constexpr (std::is_same_v<T, std::string>)
+            out += fmt::format("  {}: \"{}\"\n", f.key, c.*member);
           else
             out += fmt::format("  {}: {}\n", f.key, c.*member);
         },

@@ -16,6 +16,8 @@ struct TrainConfig {
   std::string schedule = "simultaneous";  // adversarial: simultaneous | alternating (Pinto et al. 2017)
   int robot_iterations = 1;      // alternating: robot-only iterations per phase (human frozen)
   int human_iterations = 1;      // alternating: human-only iterations per phase (robot frozen)
+  std::string robot_init;        // warm start: a run folder whose final robot policy to start from
+  std::string human_init;        // warm start: a run folder whose final human policy to start from
   uint64_t seed = 1;
   int threads = 1;               // intra-op threads of the network maths
   int num_games = 32;            // parallel games (CleanRL: num_envs)

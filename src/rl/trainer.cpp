@@ -60,8 +60,22 @@ struct Trainer::State {
     for (Agent a : games.agents())
       agents.push_back(std::make_unique<AgentLearner>(a, c, ObservationShape{kNumChannels, task.rows, task.cols},
                                                       games.observation_size()));
+    for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
     games.set_exploring_starts(c.exploring_starts, c.seed);
     games.reset();
+  }
+
+  // Starts an agent from the final policy of an earlier run (train.robot_init / human_init).
+  static void warm_start(AgentLearner& a, const std::string& run) {
+    if (run.empty()) return;
+    run_files::require_run(run);
+    const fs::path policy = fs::path(run) / run_files::kPolicy;
+    const Sections sections = read_checkpoint(policy);
+    try {
+      a.learner.load_policy(section(sections, run_files::policy_section(a.agent), policy));
+    } catch (const std::runtime_error& e) {
+      throw InputError({policy.string(), 0, 0}, e.what(), "expected a run trained with the same network");
+    }
   }
 
   TrainConfig config;
@@ -229,9 +243,9 @@ Trainer::Trainer(const TrainConfig& config, const Task& task, const fs::path& ru
     throw InputError({run_dir.string(), 0, 0}, "already holds a training run",
                      "expected a new folder (--out), or --resume to continue that run");
   fs::create_directories(run_dir / "checkpoints");
+  s_ = std::make_unique<State>(config, task, run_dir);  // first: a bad warm start writes nothing
   write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
   write_file_atomic(run_dir / run_files::kTask, to_yaml(task));
-  s_ = std::make_unique<State>(config, task, run_dir);
   s_->open_metrics(0, true);
 }
 
