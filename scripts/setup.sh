@@ -8,6 +8,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas-dev
+  libcairo2-dev libgif-dev fonts-dejavu-core
 )
 
 missing=()

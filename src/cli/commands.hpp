@@ -17,5 +17,6 @@ void add_task_commands(CLI::App& app, std::vector<Command>& commands);
 void add_rollout_command(CLI::App& app, std::vector<Command>& commands);
 void add_train_command(CLI::App& app, std::vector<Command>& commands);
 void add_eval_command(CLI::App& app, std::vector<Command>& commands);
+void add_picture_commands(CLI::App& app, std::vector<Command>& commands);
 
 }  // namespace rarl::cli

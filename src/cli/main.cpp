@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cli::add_rollout_command(app, commands);
   cli::add_train_command(app, commands);
   cli::add_eval_command(app, commands);
+  cli::add_picture_commands(app, commands);
 
   try {
     app.parse(argc, argv);

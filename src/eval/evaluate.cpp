@@ -47,7 +47,10 @@ Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, 
       robot.act(game.observation(Agent::robot), 1, greedy, action, log_prob, value);
       const StepOutcome& out = game.step(action[0]);
       const AgentRecord& rec = out.agent[index_of(Agent::robot)];
-      if (e == 0 && rec.to != rec.from) ev.sequence.push_back(task.state_at(rec.to));
+      if (e == 0 && rec.to != rec.from) {
+        ev.sequence.push_back(task.state_at(rec.to));
+        ev.moves.push_back({game.state().time_step - 1, Agent::robot, task.state_at(rec.from), task.state_at(rec.to)});
+      }
     }
     const EpisodeState& s = game.state();
     const StateId terminal = s.terminated ? s.agent[index_of(Agent::robot)].last_terminal : 0;

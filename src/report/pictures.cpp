@@ -1,0 +1,307 @@
+#include "report/pictures.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <gif_lib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+
+void set(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, alpha); }
+
+// A cairo surface of the kind the file extension asks for, written to a temporary name and
+// renamed into place when done.
+class Canvas {
+ public:
+  Canvas(const fs::path& path, int width, int height) : path_(path), tmp_(path.string() + ".tmp") {
+    svg_ = path.extension() == ".svg";
+    surface_ = svg_ ? cairo_svg_surface_create(tmp_.c_str(), width, height)
+                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+    cr_ = cairo_create(surface_);
+  }
+  ~Canvas() {
+    if (cr_) cairo_destroy(cr_);
+    if (surface_) cairo_surface_destroy(surface_);
+  }
+  cairo_t* cr() { return cr_; }
+
+  void finish() {
+    cairo_destroy(cr_);
+    cr_ = nullptr;
+    cairo_status_t status = CAIRO_STATUS_SUCCESS;
+    if (!svg_) status = cairo_surface_write_to_png(surface_, tmp_.c_str());
+    cairo_surface_finish(surface_);
+    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
+    cairo_surface_destroy(surface_);
+    surface_ = nullptr;
+    if (status != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error("cannot write " + path_.string() + ": " + cairo_status_to_string(status));
+    fs::rename(tmp_, path_);
+  }
+
+ private:
+  fs::path path_;
+  std::string tmp_;
+  bool svg_ = false;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+};
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool centre = false) {
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, centre ? x - e.width / 2 - e.x_bearing : x, centre ? y - e.height / 2 - e.y_bearing : y);
+  cairo_show_text(cr, s.c_str());
+}
+
+// Axis ticks at round numbers.
+std::vector<double> ticks(double lo, double hi, int target = 6) {
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10, std::floor(std::log10(raw)));
+  const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+  std::vector<double> out;
+  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9; t += step) out.push_back(t);
+  return out;
+}
+
+std::vector<double> running_mean(const std::vector<double>& v, size_t window) {
+  std::vector<double> out(v.size());
+  double sum = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    sum += v[i];
+    if (i >= window) sum -= v[i - window];
+    out[i] = sum / static_cast<double>(std::min(i + 1, window));
+  }
+  return out;
+}
+
+void draw_frame(cairo_t* cr, const Task& t, const Frame& f) {
+  const double c = kCellPixels;
+  for (int cell = 0; cell < t.num_cells(); ++cell) {
+    const Cell at = t.cell_coords(cell);
+    const StateId s = t.state_at(cell);
+    set(cr, !t.is_open(cell) ? kObstacleColour : t.terminal(s) ? kTerminalColour : kFreeColour);
+    cairo_rectangle(cr, at.col * c, at.row * c, c, c);
+    cairo_fill(cr);
+    if (t.is_open(cell)) {
+      cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
+      cairo_set_line_width(cr, 1);
+      cairo_rectangle(cr, at.col * c + 0.5, at.row * c + 0.5, c - 1, c - 1);
+      cairo_stroke(cr);
+      if (t.is_designated(s)) {  // the correct product: a dark frame inside the light blue
+        cairo_set_source_rgb(cr, 0.1, 0.3, 0.6);
+        cairo_set_line_width(cr, 2);
+        cairo_rectangle(cr, at.col * c + 3, at.row * c + 3, c - 6, c - 6);
+        cairo_stroke(cr);
+      }
+    }
+  }
+  auto centre = [&](int cell) {
+    const Cell at = t.cell_coords(cell);
+    return std::pair{(at.col + 0.5) * c, (at.row + 0.5) * c};
+  };
+  auto path = [&](const std::vector<int>& cells, Rgb colour, double offset) {
+    if (cells.size() < 2) return;
+    set(cr, colour, 0.55);
+    cairo_set_line_width(cr, c * 0.12);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const auto [x, y] = centre(cells[i]);
+      if (i == 0) cairo_move_to(cr, x + offset, y + offset);
+      else cairo_line_to(cr, x + offset, y + offset);
+    }
+    cairo_stroke(cr);
+  };
+  // The paths sit a little apart so that a shared corridor shows both.
+  path(f.robot_path, kRobotColour, -c * 0.12);
+  path(f.human_path, kHumanColour, c * 0.12);
+  cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+  for (int cell = 0; cell < t.num_cells(); ++cell) {
+    if (!t.is_open(cell)) continue;
+    const Cell at = t.cell_coords(cell);
+    text(cr, at.col * c + 3, at.row * c + 12, std::to_string(t.state_at(cell)), 10);
+  }
+  auto agent = [&](const std::vector<int>& cells, bool on_grid, Rgb colour) {
+    if (cells.empty() || !on_grid) return;
+    const auto [x, y] = centre(cells.back());
+    set(cr, colour);
+    cairo_arc(cr, x, y + c * 0.08, c * 0.28, 0, 2 * M_PI);
+    cairo_fill(cr);
+  };
+  agent(f.robot_path, f.robot_on_grid, kRobotColour);
+  agent(f.human_path, f.human_on_grid, kHumanColour);
+}
+
+}  // namespace
+
+ReturnSeries read_returns(const fs::path& metrics) {
+  std::ifstream in(metrics);
+  if (!in) throw std::runtime_error("cannot read " + metrics.string());
+  ReturnSeries s;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("\"episode\"") == std::string::npos) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || j.value("type", "") != "episode") continue;
+    (j.value("agent", "") == "human" ? s.human : s.robot).push_back(j.value("return", 0.0));
+  }
+  return s;
+}
+
+void plot_returns(const ReturnSeries& series, const fs::path& path, int width, int height) {
+  Canvas canvas(path, width, height);
+  cairo_t* cr = canvas.cr();
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const double left = 70, right = 20, top = 40, bottom = 50;
+  const double w = width - left - right, h = height - top - bottom;
+  const size_t n = std::max(series.robot.size(), series.human.size());
+  double lo = 0, hi = 0;
+  for (const auto* v : {&series.robot, &series.human})
+    for (double r : *v) lo = std::min(lo, r), hi = std::max(hi, r);
+  if (hi - lo < 1e-9) hi = lo + 1;
+  const double pad = (hi - lo) * 0.04;
+  lo -= pad, hi += pad;
+  auto X = [&](double i) { return left + w * (n > 1 ? i / (n - 1) : 0.5); };
+  auto Y = [&](double r) { return top + h * (hi - r) / (hi - lo); };
+
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, left, top, w, h);
+  cairo_stroke(cr);
+  for (double t : ticks(lo, hi)) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, left, Y(t));
+    cairo_line_to(cr, left + w, Y(t));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    text(cr, 8, Y(t) + 4, fmt::format("{:g}", t), 11);
+  }
+  if (n > 1)
+    for (double t : ticks(0, static_cast<double>(n - 1))) text(cr, X(t) - 10, top + h + 18, fmt::format("{:g}", t), 11);
+  text(cr, left + w / 2 - 30, height - 12, "episode", 12);
+  text(cr, left, 24, "Training: per-episode return (dots), mean of the last 50 episodes (lines)", 14);
+
+  for (const auto& [v, colour] : {std::pair{&series.robot, kRobotColour}, std::pair{&series.human, kHumanColour}}) {
+    set(cr, colour, 0.35);
+    // At most about 5,000 dots per agent keep the SVG small; the line uses every episode.
+    const size_t stride = std::max<size_t>(1, v->size() / 5000);
+    for (size_t i = 0; i < v->size(); i += stride) {
+      cairo_arc(cr, X(static_cast<double>(i)), Y((*v)[i]), 1.6, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    const std::vector<double> mean = running_mean(*v, 50);
+    set(cr, colour);
+    cairo_set_line_width(cr, 2);
+    for (size_t i = 0; i < mean.size(); ++i) {
+      if (i == 0) cairo_move_to(cr, X(0), Y(mean[0]));
+      else cairo_line_to(cr, X(static_cast<double>(i)), Y(mean[i]));
+    }
+    cairo_stroke(cr);
+  }
+  // Legend.
+  const double lx = left + w - 120, ly = top + 14;
+  int row = 0;
+  for (const auto& [name, v, colour] : {std::tuple{"robot", &series.robot, kRobotColour}, std::tuple{"human", &series.human, kHumanColour}}) {
+    if (v->empty()) continue;
+    set(cr, colour);
+    cairo_rectangle(cr, lx, ly + row * 18 - 8, 18, 4);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    text(cr, lx + 24, ly + row * 18, name, 12);
+    ++row;
+  }
+  canvas.finish();
+}
+
+void render_frame(const Task& task, const Frame& frame, const fs::path& path) {
+  Canvas canvas(path, task.cols * kCellPixels, task.rows * kCellPixels);
+  draw_frame(canvas.cr(), task, frame);
+  canvas.finish();
+}
+
+void write_gif(const Task& task, const std::vector<Frame>& frames, const fs::path& path, int delay_cs) {
+  const int w = task.cols * kCellPixels, h = task.rows * kCellPixels;
+  // A fixed palette: the picture's colours, the agents' colours blended on white and light
+  // blue (their paths), and greys for text; each pixel takes the nearest.
+  std::vector<Rgb> palette = {kFreeColour, kObstacleColour, kTerminalColour, kRobotColour, kHumanColour};
+  for (double a : {0.3, 0.55, 0.8})
+    for (Rgb base : {kFreeColour, kTerminalColour})
+      for (Rgb c : {kRobotColour, kHumanColour})
+        palette.push_back({static_cast<unsigned char>(base.r + (c.r - base.r) * a),
+                           static_cast<unsigned char>(base.g + (c.g - base.g) * a),
+                           static_cast<unsigned char>(base.b + (c.b - base.b) * a)});
+  for (int g = 32; g < 256; g += 32) palette.push_back({static_cast<unsigned char>(g), static_cast<unsigned char>(g), static_cast<unsigned char>(g)});
+  palette.push_back({26, 77, 153});  // the designated terminal's frame
+  while (palette.size() < 64) palette.push_back({255, 255, 255});
+
+  std::vector<GifColorType> colours(palette.size());
+  for (size_t i = 0; i < palette.size(); ++i) colours[i] = {palette[i].r, palette[i].g, palette[i].b};
+  ColorMapObject* map = GifMakeMapObject(static_cast<int>(colours.size()), colours.data());
+  const std::string tmp = path.string() + ".tmp";
+  int error = 0;
+  GifFileType* gif = EGifOpenFileName(tmp.c_str(), false, &error);
+  if (!gif) {
+    GifFreeMapObject(map);
+    throw std::runtime_error("cannot write " + path.string() + ": " + GifErrorString(error));
+  }
+  EGifSetGifVersion(gif, true);
+  bool ok = EGifPutScreenDesc(gif, w, h, 8, 0, map) == GIF_OK;
+  // Loop for ever (the NETSCAPE2.0 application extension).
+  const unsigned char loop[] = {1, 0, 0};
+  ok = ok && EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
+       EGifPutExtensionBlock(gif, 11, "NETSCAPE2.0") == GIF_OK && EGifPutExtensionBlock(gif, 3, loop) == GIF_OK &&
+       EGifPutExtensionTrailer(gif) == GIF_OK;
+
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  std::vector<GifPixelType> line(w);
+  for (size_t k = 0; k < frames.size() && ok; ++k) {
+    cairo_t* cr = cairo_create(surface);
+    draw_frame(cr, task, frames[k]);
+    cairo_destroy(cr);
+    cairo_surface_flush(surface);
+    GraphicsControlBlock gcb{};
+    gcb.DelayTime = k + 1 == frames.size() ? delay_cs * 4 : delay_cs;  // rest on the last frame
+    gcb.TransparentColor = NO_TRANSPARENT_COLOR;
+    GifByteType ext[4];
+    EGifGCBToExtension(&gcb, ext);
+    ok = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, ext) == GIF_OK && EGifPutImageDesc(gif, 0, 0, w, h, false, nullptr) == GIF_OK;
+    const unsigned char* data = cairo_image_surface_get_data(surface);
+    const int stride = cairo_image_surface_get_stride(surface);
+    for (int y = 0; y < h && ok; ++y) {
+      const auto* px = reinterpret_cast<const uint32_t*>(data + y * stride);
+      for (int x = 0; x < w; ++x) {
+        const int r = (px[x] >> 16) & 0xFF, g = (px[x] >> 8) & 0xFF, b = px[x] & 0xFF;
+        int best = 0, best_d = 1 << 30;
+        for (size_t i = 0; i < palette.size(); ++i) {
+          const int d = (r - palette[i].r) * (r - palette[i].r) + (g - palette[i].g) * (g - palette[i].g) +
+                        (b - palette[i].b) * (b - palette[i].b);
+          if (d < best_d) best_d = d, best = static_cast<int>(i);
+        }
+        line[x] = static_cast<GifPixelType>(best);
+      }
+      ok = EGifPutLine(gif, line.data(), w) == GIF_OK;
+    }
+  }
+  cairo_surface_destroy(surface);
+  ok = EGifCloseFile(gif, &error) == GIF_OK && ok;
+  GifFreeMapObject(map);
+  if (!ok) throw std::runtime_error("cannot write " + path.string());
+  fs::rename(tmp, path);
+}
+
+}  // namespace rarl
