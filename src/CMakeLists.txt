@@ -26,10 +26,11 @@ add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp)
 target_link_libraries(rarl_eval PUBLIC rarl_rl)
 
 # Pictures: cairo (PNG, SVG) and giflib (GIF), in one file.
-add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp)
+add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp)
 target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
-                    cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp)
+                    cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp
+                    cli/reproduce_command.cpp)
 target_link_libraries(rarl PRIVATE rarl_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

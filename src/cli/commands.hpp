@@ -18,5 +18,6 @@ void add_rollout_command(CLI::App& app, std::vector<Command>& commands);
 void add_train_command(CLI::App& app, std::vector<Command>& commands);
 void add_eval_command(CLI::App& app, std::vector<Command>& commands);
 void add_picture_commands(CLI::App& app, std::vector<Command>& commands);
+void add_reproduce_command(CLI::App& app, std::vector<Command>& commands);
 
 }  // namespace rarl::cli

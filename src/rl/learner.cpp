@@ -2,6 +2,7 @@
 #include "rl/learner.hpp"
 
 #include <cmath>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -96,7 +97,10 @@ struct ActorCriticImpl : torch::nn::Module {
   }
 
   torch::Tensor shaped(const torch::Tensor& flat) const {
-    const torch::Tensor x = norm_obs ? torch::clamp((flat - obs_mean) / torch::sqrt(obs_var + 1e-8), -10, 10) : flat;
+    // An input that never varied in training carries nothing the network learned: it maps to 0
+    // (rather than to +-10, which an unseen value would otherwise become).
+    const torch::Tensor scale = torch::where(obs_var > 1e-6, torch::rsqrt(obs_var + 1e-8), torch::zeros_like(obs_var));
+    const torch::Tensor x = norm_obs ? torch::clamp((flat - obs_mean) * scale, -10, 10) : flat;
     return cnn ? x.view({x.size(0), shape.channels, shape.rows, shape.cols}) : x;
   }
 
@@ -129,12 +133,22 @@ torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shap
 
 }  // namespace
 
+// torch's weight initialisation draws from its global generator: seeding it and building the
+// network must not interleave with another learner being built on another thread.
+static std::mutex global_generator_mutex;
+
+static ActorCritic seeded_network(const TrainConfig& c, ObservationShape s) {
+  std::lock_guard lock(global_generator_mutex);
+  torch::manual_seed(c.seed);
+  return ActorCritic(c, s);
+}
+
 struct Learner::Impl {
   Impl(const TrainConfig& c, ObservationShape s)
       : config(c),
         shape(s),
         generator(at::detail::createCPUGenerator(c.seed)),
-        net((torch::manual_seed(c.seed), ActorCritic(c, s))),
+        net(seeded_network(c, s)),
         optimizer(net->parameters(), torch::optim::AdamOptions(c.learning_rate).eps(1e-5)) {}
 
   TrainConfig config;

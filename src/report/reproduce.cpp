@@ -1,0 +1,210 @@
+#include "report/reproduce.hpp"
+
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "eval/evaluate.hpp"
+#include "eval/human_model.hpp"
+#include "report/episode_frames.hpp"
+#include "report/pictures.hpp"
+#include "rl/trainer.hpp"
+#include "util/atomic_file.hpp"
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+struct Job {
+  std::string mode;
+  int seed;
+  fs::path dir;
+};
+
+struct Row {
+  std::string robot, human_model;
+  int seed;
+  Evaluation ev;
+};
+
+std::string pct(double x) { return fmt::format("{:.0f}%", 100 * x); }
+
+std::string terminals_text(const AgentEvaluation& a, int episodes) {
+  std::string s;
+  for (const auto& [state, n] : a.terminals) s += fmt::format("{}{}: {}", s.empty() ? "" : ", ", state, pct(double(n) / episodes));
+  if (a.no_terminal) s += fmt::format("{}none: {}", s.empty() ? "" : ", ", pct(double(a.no_terminal) / episodes));
+  return s;
+}
+
+Json agent_json(const AgentEvaluation& a, int episodes) {
+  Json t = Json::object();
+  for (const auto& [s, n] : a.terminals) t[std::to_string(s)] = double(n) / episodes;
+  return {{"terminal_rate", t}, {"mean_return", a.mean_return}};
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+// The finding, stated from the numbers: where the trained pair ends, and what fixed humans do.
+std::string finding(const std::vector<Row>& rows, int seeds) {
+  int paper = 0;
+  for (const Row& r : rows)
+    if (r.robot == "adversarial" && r.human_model == "trained" && r.ev.completion_rate == 1.0 &&
+        r.ev.human.terminals.count(20) && r.ev.human.terminals.at(20) == r.ev.episodes)
+      ++paper;
+  std::string s = fmt::format(
+      "With the trained adversary, {} of {} seeds reach the paper's outcome: the human goes to the correct "
+      "product and the robot follows, every greedy episode completed.",
+      paper, seeds);
+  for (const Row& r : rows) {
+    if (r.seed != 1 || r.robot != "adversarial") continue;
+    if (r.ev.completion_rate == 0 && r.ev.collisions_per_episode > 0)
+      s += fmt::format(" Against the {} human no episode completes: {:.0f} blocked moves per episode, and the robot "
+                       "is paid {:+.0f} for them (its collision reward exceeds its move reward).",
+                       r.human_model, r.ev.collisions_per_episode, r.ev.robot.mean_return);
+  }
+  return s;
+}
+
+}  // namespace
+
+fs::path reproduce(const Task& task, const ReproduceOptions& o) {
+  fs::create_directories(o.out / "runs");
+  auto say = [&](const std::string& line) {
+    if (o.progress) o.progress(line);
+  };
+
+  // Train every run, o.workers at a time; each run is single-threaded and deterministic.
+  std::vector<Job> jobs;
+  for (int seed = 1; seed <= o.seeds; ++seed)
+    for (const char* mode : {"single", "adversarial"})
+      jobs.push_back({mode, seed, o.out / "runs" / fmt::format("{}-seed{}", mode, seed)});
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t i; (i = next++) < jobs.size();) {
+      const Job& j = jobs[i];
+      try {
+        fs::remove_all(j.dir);
+        TrainConfig c = o.config;
+        c.mode = j.mode;
+        c.seed = static_cast<uint64_t>(j.seed);
+        Trainer(c, task, j.dir).run();
+        std::lock_guard lock(mutex);
+        say(fmt::format("trained {} seed {} -> {}", j.mode, j.seed, j.dir.string()));
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::max(1, o.workers); ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // Evaluate every robot against every human model (the trained adversary of the same seed).
+  std::vector<Row> rows;
+  const std::vector<std::string> models = {"trained", "random", "wrong-terminal", "noisy-expert", "stubborn"};
+  for (int seed = 1; seed <= o.seeds; ++seed) {
+    TrainedRun single = load_run(o.out / "runs" / fmt::format("single-seed{}", seed));
+    TrainedRun adversarial = load_run(o.out / "runs" / fmt::format("adversarial-seed{}", seed));
+    for (auto* run : {&single, &adversarial}) {
+      for (const auto& m : models) {
+        auto human = make_human_model(m, task, adversarial.human.get(), true, static_cast<uint64_t>(seed), "reproduce");
+        rows.push_back({run->config.mode, human->name(), seed,
+                        evaluate_with_human(task, learner_policy(*run->robot, true), *human, o.episodes, true)});
+      }
+    }
+    say(fmt::format("evaluated seed {}", seed));
+  }
+
+  // Figures: Figure 3 per seed, and the first seed's adversarial episode as in Figure 2.
+  for (int seed = 1; seed <= o.seeds; ++seed) {
+    const ReturnSeries series = read_returns(o.out / "runs" / fmt::format("adversarial-seed{}", seed) / run_files::kMetrics);
+    plot_returns(series, o.out / fmt::format("figure3-seed{}.png", seed));
+    plot_returns(series, o.out / fmt::format("figure3-seed{}.svg", seed));
+  }
+  const Row& shown = *std::find_if(rows.begin(), rows.end(), [](const Row& r) {
+    return r.seed == 1 && r.robot == "adversarial" && r.human_model == "trained";
+  });
+  const std::vector<Frame> frames = episode_frames(task, shown.ev.moves, true);
+  render_frame(task, frames.front(), o.out / "start.png");
+  render_frame(task, frames.back(), o.out / "grid.png");
+  render_frame(task, frames.back(), o.out / "grid.svg");
+  write_gif(task, frames, o.out / "episode.gif");
+  say("drew the figures");
+
+  // The tables, three ways.
+  Json results;
+  results["task"] = task.name;
+  results["seeds"] = o.seeds;
+  results["episodes_per_cell"] = o.episodes;
+  results["total_steps_per_run"] = o.config.total_steps;
+  results["finding"] = finding(rows, o.seeds);
+  results["rows"] = Json::array();
+  std::string md = fmt::format("# Reproduction: {}\n\n{}\n\n", task.name, finding(rows, o.seeds));
+  md += "| seed | robot | human model | completion | steps | collisions / episode | robot return | human return | human ends at |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  std::string table = "<table><tr><th>seed</th><th>robot</th><th>human model</th><th>completion</th><th>steps</th>"
+                      "<th>collisions / episode</th><th>robot return</th><th>human return</th><th>human ends at</th></tr>\n";
+  for (const Row& r : rows) {
+    const Evaluation& ev = r.ev;
+    const std::string cells[] = {std::to_string(r.seed), r.robot == "single" ? "trained alone" : "trained with the human",
+                                 r.human_model, pct(ev.completion_rate),
+                                 ev.completion_rate > 0 ? fmt::format("{:.1f}", ev.mean_steps_to_completion) : "-",
+                                 fmt::format("{:.2f}", ev.collisions_per_episode), fmt::format("{:.2f}", ev.robot.mean_return),
+                                 fmt::format("{:.2f}", ev.human.mean_return), terminals_text(ev.human, ev.episodes)};
+    md += "|";
+    table += "<tr>";
+    for (const auto& c : cells) md += " " + c + " |", table += "<td>" + html_escape(c) + "</td>";
+    md += "\n";
+    table += "</tr>\n";
+    results["rows"].push_back({{"seed", r.seed}, {"robot", r.robot}, {"human_model", r.human_model},
+                               {"completion_rate", ev.completion_rate}, {"mean_steps_to_completion", ev.mean_steps_to_completion},
+                               {"collisions_per_episode", ev.collisions_per_episode}, {"robot", agent_json(ev.robot, ev.episodes)},
+                               {"human", agent_json(ev.human, ev.episodes)}});
+  }
+  table += "</table>\n";
+  std::string figures;
+  for (int seed = 1; seed <= o.seeds; ++seed)
+    figures += fmt::format("<figure><a href=\"figure3-seed{0}.svg\"><img src=\"figure3-seed{0}.png\" width=\"720\"></a>"
+                           "<figcaption>Seed {0}: per-episode return (dots) and mean of the last 50 episodes (lines); "
+                           "robot red, human green.</figcaption></figure>\n",
+                           seed);
+  const std::string html = fmt::format(R"(<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>rarl reproduction: {0}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:4px 8px;font-size:14px}}figure{{display:inline-block;margin:1em}}</style></head>
+<body><h1>Robust adversarial RL for collaborative assembly: reproduction on '{0}'</h1>
+<p>{1}</p>
+<p>{2} seeds; each run {3} environment time steps; {4} greedy episodes per table cell.
+Files: <a href="results.md">results.md</a>, <a href="results.json">results.json</a>.</p>
+<h2>The trained pair (seed 1), as in the paper's Figure 2</h2>
+<figure><img src="start.png"><figcaption>Start</figcaption></figure>
+<figure><a href="grid.svg"><img src="grid.png"></a><figcaption>End: the paths (robot red, human green)</figcaption></figure>
+<figure><img src="episode.gif"><figcaption>The episode</figcaption></figure>
+<h2>Training, as in the paper's Figure 3</h2>
+{5}
+<h2>Robustness: every robot against every human model</h2>
+{6}
+</body></html>
+)",
+                                       html_escape(task.name), html_escape(finding(rows, o.seeds)), o.seeds,
+                                       o.config.total_steps, o.episodes, figures, table);
+  write_file_atomic(o.out / "results.json", results.dump(2) + "\n");
+  write_file_atomic(o.out / "results.md", md);
+  write_file_atomic(o.out / "index.html", html);
+  return o.out / "index.html";
+}
+
+}  // namespace rarl
