@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `make demo`: the main job on the built-in case study: check and draw the task, play the
-# paper's outcomes as scripts, then train the robot alone with PPO and evaluate it.
+# paper's outcomes as scripts, then reproduce the paper (rarl reproduce) and say where the
+# report is.
 set -euo pipefail
 rarl=${1:-build/release/src/cli/rarl}
 
@@ -19,11 +20,9 @@ say "Both agents: the human heads for the wrong product 10 and runs into the rob
 say "Both agents: the paper's converged outcome, the human reaches 20 ahead of the robot"
 "$rarl" rollout --human DRRDDD --robot DDRRDDD --format text
 
-say "PPO: the robot alone learns the red path (about ten seconds)"
-run=runs/demo-single
-rm -rf "$run"
-"$rarl" train --out "$run"
-"$rarl" eval "$run" --greedy --episodes 20
+say "The reproduction: 3 seeds x (robot alone, robot with a learning human), every human model (about a minute)"
+"$rarl" reproduce --seeds 3 --out reports/demo
+sed -n '3p' reports/demo/results.md
 
-printf '\nThe run folder is %s (config.yaml, task.yaml, metrics.jsonl, checkpoints/, policy.ckpt).\n' "$run"
-printf 'Records as JSON Lines, for scripts:  %s rollout --human DRRDDD --robot DDRRDDD\n' "$rarl"
+printf '\nThe report: %s/reports/demo/index.html (figures, the GIF, the tables; also results.md and results.json)\n' "$PWD"
+printf 'Its run folders: reports/demo/runs/ (try: %s eval reports/demo/runs/adversarial-seed1 --greedy)\n' "$rarl"

@@ -18,7 +18,7 @@ gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The learning tests: libtorch compiles slowly, so its tests share one executable.
 add_executable(rarl_rl_tests test_gae.cpp test_ppo_loss.cpp test_train_config.cpp test_training.cpp
-                             test_human_models.cpp test_adversarial.cpp test_pictures.cpp)
+                             test_human_models.cpp test_adversarial.cpp test_pictures.cpp test_reproduce.cpp)
 target_link_libraries(rarl_rl_tests PRIVATE rarl_report GTest::gtest_main nlohmann_json::nlohmann_json
                       PkgConfig::CAIRO GIF::GIF ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
