@@ -86,16 +86,8 @@ TEST(Adversarial, CaseStudyReachesThePapersOutcome) {
 namespace rarl {
 namespace {
 
-const char* kBandit = R"(
-name: bandit
-grid: ["3 1 2", "# 4 #"]
-terminals: [{state: 3, robot: 1, human: 1}, {state: 2, robot: 5, human: 1}]
-designated: [2]
-start: {robot: 1, human: 4}
-)";
-
 TEST(Adversarial, WarmStartBeginsFromAnEarlierRunsRobot) {
-  const Task task = testing::task_from(kBandit);
+  const Task task = testing::task_from(testing::kBandit);
   const fs::path source = fs::path(::testing::TempDir()) / ("rarl_warm_src_" + std::to_string(getpid()));
   const fs::path warm = fs::path(::testing::TempDir()) / ("rarl_warm_" + std::to_string(getpid()));
   fs::remove_all(source);

@@ -252,6 +252,9 @@ TEST(RolloutCli, UsageErrors) {
   const auto bad_set = run_rarl({"rollout", "--robot", "D", "--set", "rules.explored=any"});
   EXPECT_EQ(bad_set.exit_code, 2);
   EXPECT_NE(bad_set.err.find("did you mean 'rules.explored_by'?"), std::string::npos) << bad_set.err;
+  const auto train_key = run_rarl({"rollout", "--robot", "D", "--set", "train.seed=3"});
+  EXPECT_EQ(train_key.exit_code, 2);
+  EXPECT_NE(train_key.err.find("train.* keys belong to rarl train"), std::string::npos) << train_key.err;
   const auto bad_value = run_rarl({"rollout", "--robot", "D", "--set", "rules.turns=sideways"});
   EXPECT_EQ(bad_value.exit_code, 2);
   EXPECT_EQ(bad_value.err.rfind("error: --set rules.turns=sideways: ", 0), 0u) << bad_value.err;

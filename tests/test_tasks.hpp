@@ -35,6 +35,15 @@ rewards:
   explored: {robot: 0.25, human: -0.75}
 )";
 
+// Robot at 1 between a poor terminal 3 (+1) and a good one 2 (+5): one step decides.
+inline const char* kBandit = R"(
+name: bandit
+grid: ["3 1 2", "# 4 #"]
+terminals: [{state: 3, robot: 1, human: 1}, {state: 2, robot: 5, human: 1}]
+designated: [2]
+start: {robot: 1, human: 4}
+)";
+
 inline Task task_from(const char* text, std::initializer_list<Override> overrides = {}) {
   return load_task_text(text, "<test task>", std::vector<Override>(overrides));
 }

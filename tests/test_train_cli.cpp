@@ -7,16 +7,13 @@
 #include <fstream>
 
 #include "cli_runner.hpp"
+#include "test_tasks.hpp"
 
 namespace rarl {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::run_rarl;
-
-const char* kBandit = "name: bandit\ngrid: [\"3 1 2\", \"# 4 #\"]\n"
-                      "terminals: [{state: 3, robot: 1, human: 1}, {state: 2, robot: 5, human: 1}]\n"
-                      "designated: [2]\nstart: {robot: 1, human: 4}\n";
 
 class TrainCli : public ::testing::Test {
  protected:
@@ -25,7 +22,7 @@ class TrainCli : public ::testing::Test {
     fs::remove_all(dir);
     fs::create_directories(dir);
     task = (dir / "bandit.yaml").string();
-    std::ofstream(task) << kBandit;
+    std::ofstream(task) << testing::kBandit;
     run = (dir / "run").string();
   }
   testing::CliResult train(std::vector<std::string> extra = {}) {

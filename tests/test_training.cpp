@@ -37,15 +37,6 @@ TrainConfig small_config(int64_t steps) {
   return c;
 }
 
-// Robot at 1 between a poor terminal 3 (+1) and a good one 2 (+5): one step decides.
-const char* kBandit = R"(
-name: bandit
-grid: ["3 1 2", "# 4 #"]
-terminals: [{state: 3, robot: 1, human: 1}, {state: 2, robot: 5, human: 1}]
-designated: [2]
-start: {robot: 1, human: 4}
-)";
-
 // Five moves right along a corridor walled by -10 on both sides.
 const char* kLongCorridor = R"(
 name: corridor
@@ -66,7 +57,7 @@ Evaluation train_and_evaluate(const Task& task, const TrainConfig& c, const std:
 }
 
 TEST(Training, SolvesATwoArmedBandit) {
-  const Evaluation ev = train_and_evaluate(testing::task_from(kBandit), small_config(8192), "bandit");
+  const Evaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), small_config(8192), "bandit");
   EXPECT_EQ(ev.robot.terminals.at(2), 20);
   EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2}));
 }
@@ -120,15 +111,15 @@ TEST(Training, ResumeContinuesExactlyWhereTheCheckpointLeftOff) {
 
 TEST(Training, ANewRunRefusesAFolderThatHoldsOne) {
   const fs::path dir = fresh_dir("twice");
-  Trainer(small_config(512), testing::task_from(kBandit), dir).run();
-  EXPECT_THROW(Trainer(small_config(512), testing::task_from(kBandit), dir), InputError);
+  Trainer(small_config(512), testing::task_from(testing::kBandit), dir).run();
+  EXPECT_THROW(Trainer(small_config(512), testing::task_from(testing::kBandit), dir), InputError);
 }
 
 class DamagedCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = fresh_dir("damaged");
-    Trainer(small_config(1024), testing::task_from(kBandit), dir).run();
+    Trainer(small_config(1024), testing::task_from(testing::kBandit), dir).run();
     path = dir / run_files::kCheckpoint;
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
@@ -200,7 +191,7 @@ namespace {
 TEST(Training, CnnSolvesTheBanditToo) {
   TrainConfig c = small_config(8192);
   c.network = "cnn";
-  const Evaluation ev = train_and_evaluate(testing::task_from(kBandit), c, "cnn_bandit");
+  const Evaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), c, "cnn_bandit");
   EXPECT_EQ(ev.robot.terminals.at(2), 20);
 }
 

@@ -84,14 +84,7 @@ struct Eval {
       throw InputError({"eval", 0, 0}, std::to_string(runs.size()) + " runs given", "expected one run, or --matrix for several");
     const std::string& run = runs.front();
     TrainedRun r = load_run(run);
-    const std::string model = !human.empty() ? human : r.human ? "trained" : "";
-    Evaluation ev;
-    if (model.empty()) {
-      ev = evaluate_robot_alone(r.task, *r.robot, episodes, greedy);
-    } else {
-      auto h = make_human_model(model, r.task, r.human.get(), greedy, seed, "--human");
-      ev = evaluate_with_human(r.task, learner_policy(*r.robot, greedy), *h, episodes, greedy);
-    }
+    const Evaluation ev = evaluate_run(r, human, episodes, greedy, seed);
     if (json) {
       Json j;
       j["run"] = run;

@@ -5,7 +5,6 @@
 
 #include "cli/commands.hpp"
 #include "eval/evaluate.hpp"
-#include "eval/human_model.hpp"
 #include "report/episode_frames.hpp"
 #include "report/pictures.hpp"
 #include "rl/trainer.hpp"
@@ -43,15 +42,8 @@ struct Render {
   uint64_t seed = 1;
   int run_it() const {
     TrainedRun r = load_run(run);
-    const std::string model = !human.empty() ? human : r.human ? "trained" : "";
-    Evaluation ev;
-    if (model.empty()) {
-      ev = evaluate_robot_alone(r.task, *r.robot, 1, true);
-    } else {
-      auto h = make_human_model(model, r.task, r.human.get(), true, seed, "--human");
-      ev = evaluate_with_human(r.task, learner_policy(*r.robot, true), *h, 1, true);
-    }
-    const std::vector<Frame> frames = episode_frames(r.task, ev.moves, !model.empty());
+    const Evaluation ev = evaluate_run(r, human, 1, true, seed);
+    const std::vector<Frame> frames = episode_frames(r.task, ev.moves, !ev.human_model.empty());
     const fs::path dir = output_dir(out, run);
     render_frame(r.task, frames.front(), dir / "start.png");
     render_frame(r.task, frames.back(), dir / "grid.png");

@@ -15,20 +15,14 @@ struct Reproduce {
   int seeds = 3, episodes = 100, workers = 2;
 
   int run() const {
-    std::vector<Override> train_sets;
-    std::vector<std::string> task_sets;
-    for (const auto& s : task.sets) {
-      if (s.rfind("train.", 0) == 0) train_sets.push_back(parse_override(s));
-      else task_sets.push_back(s);
-    }
     ReproduceOptions o;
     o.seeds = seeds;
     o.episodes = episodes;
     o.workers = workers;
     o.out = out;
-    o.config = load_train_config(config_file, train_sets);
+    o.config = load_train_config(config_file, task.train_overrides());
     o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
-    const Task t = TaskOptions{task.file, task_sets}.load();
+    const Task t = task.load();
     std::cerr << "reproducing on '" << t.name << "': " << seeds << " seeds x (robot alone, robot with a learning human)\n";
     const auto index = reproduce(t, o);
     std::cout << index.string() << "\n";
@@ -41,6 +35,7 @@ struct Reproduce {
 
 void add_reproduce_command(CLI::App& app, std::vector<Command>& commands) {
   auto r = std::make_shared<Reproduce>();
+  r->task.takes_train_settings = true;
   CLI::App* cmd = app.add_subcommand("reproduce", "the paper's experiment: train alone and adversarially for several seeds, "
                                                   "evaluate against every human model, write an HTML report");
   r->task.add_to(*cmd);

@@ -1,6 +1,7 @@
 #include "cli/task_options.hpp"
 
 #include "task/task_loader.hpp"
+#include "util/input_error.hpp"
 
 namespace rarl::cli {
 
@@ -16,9 +17,24 @@ void TaskOptions::add_to(CLI::App& app, bool positional) {
       ->allow_extra_args(false);
 }
 
+// --set KEY=VALUE changes the training config for train.* keys, the task otherwise.
+static bool is_train_setting(const std::string& s) { return s.rfind("train.", 0) == 0; }
+
+std::vector<Override> TaskOptions::train_overrides() const {
+  std::vector<Override> out;
+  for (const auto& s : sets)
+    if (is_train_setting(s)) out.push_back(parse_override(s));
+  return out;
+}
+
 Task TaskOptions::load() const {
   std::vector<Override> overrides;
-  for (const auto& s : sets) overrides.push_back(parse_override(s));
+  for (const auto& s : sets) {
+    if (!is_train_setting(s)) overrides.push_back(parse_override(s));
+    else if (!takes_train_settings)
+      throw InputError({"--set " + s, 0, 0}, "a training setting here, where nothing is trained",
+                       "expected task keys such as rules.turns; train.* keys belong to rarl train and rarl reproduce");
+  }
   return file.empty() ? builtin_task(overrides) : load_task_file(file, overrides);
 }
 

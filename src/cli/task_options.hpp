@@ -6,15 +6,19 @@
 #include <vector>
 
 #include "task/task.hpp"
+#include "util/override.hpp"
 
 namespace rarl::cli {
 
 struct TaskOptions {
   std::string file;               // empty: the built-in case study
   std::vector<std::string> sets;  // "KEY=VALUE"
+  bool takes_train_settings = false;  // rarl train and reproduce also take --set train.KEY=VALUE
 
   void add_to(CLI::App& app, bool positional = false);
-  Task load() const;  // throws InputError
+  Task load() const;  // throws InputError, ignoring train.* settings
+  // The `--set train.KEY=VALUE` settings, for the training config.
+  std::vector<Override> train_overrides() const;
   std::string source() const;
 };
 

@@ -27,17 +27,11 @@ struct Train {
   std::string config_file, mode = "single", out, resume;
   std::optional<uint64_t> seed;
 
-  // --set KEY=VALUE goes to the training config for train.*, to the task otherwise.
-  std::pair<std::vector<Override>, std::vector<std::string>> split_sets() const {
-    std::vector<Override> train;
-    std::vector<std::string> rest;
-    for (const auto& s : task.sets) {
-      if (s.rfind("train.", 0) == 0) train.push_back(parse_override(s));
-      else rest.push_back(s);
-    }
+  std::vector<Override> train_overrides() const {
+    std::vector<Override> train = task.train_overrides();
     if (seed) train.push_back({"train.seed", std::to_string(*seed)});
     train.push_back({"train.mode", mode});
-    return {train, rest};
+    return train;
   }
 
   fs::path default_out(const std::string& name, uint64_t s) const {
@@ -58,9 +52,8 @@ struct Train {
       trainer = Trainer::resume(dir);
       std::cerr << "resuming " << dir.string() << "\n";
     } else {
-      auto [train_sets, task_sets] = split_sets();
-      const TrainConfig config = load_train_config(config_file, train_sets);
-      const Task t = TaskOptions{task.file, task_sets}.load();
+      const TrainConfig config = load_train_config(config_file, train_overrides());
+      const Task t = task.load();
       dir = out.empty() ? default_out(t.name, config.seed) : fs::path(out);
       trainer = std::make_unique<Trainer>(config, t, dir);
       std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n",
@@ -97,6 +90,7 @@ struct Train {
 
 void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   auto t = std::make_shared<Train>();
+  t->task.takes_train_settings = true;
   CLI::App* cmd = app.add_subcommand("train", "train the robot with PPO; writes a run folder");
   t->task.add_to(*cmd);
   cmd->add_option("--config", t->config_file, "training config (YAML with a train: mapping); default: built-in")

@@ -74,6 +74,13 @@ void add_episode(AgentEvaluation& a, const EpisodeState& s, Agent who, int episo
 
 }  // namespace
 
+Evaluation evaluate_run(TrainedRun& run, const std::string& human_spec, int episodes, bool greedy, uint64_t seed) {
+  const std::string model = !human_spec.empty() ? human_spec : run.human ? "trained" : "";
+  if (model.empty()) return evaluate_robot_alone(run.task, *run.robot, episodes, greedy);
+  auto human = make_human_model(model, run.task, run.human.get(), greedy, seed, "--human");
+  return evaluate_with_human(run.task, learner_policy(*run.robot, greedy), *human, episodes, greedy);
+}
+
 RobotPolicy learner_policy(Learner& robot, bool greedy) {
   return [&robot, greedy](const Game& g) {
     Action action[1];

@@ -55,6 +55,10 @@ RobotPolicy learner_policy(Learner& robot, bool greedy);
 
 Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy);
 
+// A run's robot: alone when `human_spec` is empty and the run has no trained human, otherwise
+// against that model (an adversarial run defaults to its trained human).
+Evaluation evaluate_run(TrainedRun& run, const std::string& human_spec, int episodes, bool greedy, uint64_t seed);
+
 class HumanModel;
 // The robot's policy against a human model in the multi-agent game.
 Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, HumanModel& human, int episodes, bool greedy);
