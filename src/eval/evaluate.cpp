@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 TrainedRun load_run(const fs::path& run_dir) {
   run_files::require_run(run_dir);
   TrainedRun run{load_train_config((run_dir / run_files::kConfig).string(), {}),
-                 load_task_file((run_dir / run_files::kTask).string()), nullptr};
+                 load_task_file((run_dir / run_files::kTask).string()), nullptr, nullptr};
   const fs::path policy = run_dir / run_files::kPolicy;
   if (!fs::exists(policy))
     throw InputError({run_dir.string(), 0, 0}, "has no final policy yet (training did not finish)",
