@@ -10,7 +10,6 @@
 namespace rarl {
 namespace {
 
-using testing::cell_of;
 using testing::state_of;
 using testing::task_from;
 using testing::workcell;

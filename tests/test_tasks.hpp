@@ -53,7 +53,6 @@ inline Task workcell(std::initializer_list<Override> overrides = {}) {
   return builtin_task(std::vector<Override>(overrides));
 }
 
-inline int cell_of(const Game& g, StateId s) { return g.layout().task.cell_of(s); }
 inline StateId state_of(const Game& g, Agent a) {
   return g.cell(a) < 0 ? 0 : g.layout().task.state_at(g.cell(a));
 }

@@ -74,13 +74,10 @@ std::string draw_task(const Task& t, bool color) {
                        t.is_designated(term.state) ? "   designated: ends a multi-agent episode" : "");
   }
   out += "rewards per action (robot / human):\n";
-  const std::pair<const char*, PerAgent<double>> events[] = {{"illegal", t.rewards.illegal},
-                                                             {"idle", t.rewards.idle},
-                                                             {"move", t.rewards.move},
-                                                             {"explored", t.rewards.explored},
-                                                             {"collision", t.rewards.collision}};
-  for (const auto& [name, v] : events)
+  for (const auto& [name, member] : kRewardEvents) {
+    const PerAgent<double>& v = t.rewards.*member;
     out += fmt::format("  {:<10} {:>5} / {:<5}\n", name, format_reward(v.robot), format_reward(v.human));
+  }
   const Rules& r = t.rules;
   out += fmt::format(
       "rules:\n  turns {}, explored_by {}, collision_reward_to {}, episode_ends_when {},\n"

@@ -33,35 +33,6 @@ TrainedRun load_run(const fs::path& run_dir) {
   return run;
 }
 
-Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy) {
-  Evaluation ev;
-  ev.episodes = episodes;
-  ev.greedy = greedy;
-  Game game(task, Mode::single);
-  Action action[1];
-  float log_prob[1], value[1];
-  for (int e = 0; e < episodes; ++e) {
-    game.reset();
-    if (e == 0) ev.sequence.push_back(task.start.robot);
-    while (!game.over()) {
-      robot.act(game.observation(Agent::robot), 1, greedy, action, log_prob, value);
-      const StepOutcome& out = game.step(action[0]);
-      const AgentRecord& rec = out.agent[index_of(Agent::robot)];
-      if (e == 0 && rec.to != rec.from) {
-        ev.sequence.push_back(task.state_at(rec.to));
-        ev.moves.push_back({game.state().time_step - 1, Agent::robot, task.state_at(rec.from), task.state_at(rec.to)});
-      }
-    }
-    const EpisodeState& s = game.state();
-    const StateId terminal = s.terminated ? s.agent[index_of(Agent::robot)].last_terminal : 0;
-    if (terminal) ++ev.robot.terminals[terminal];
-    else ++ev.robot.no_terminal;
-    ev.robot.mean_return += s.returns[index_of(Agent::robot)] / episodes;
-    ev.robot.mean_length += static_cast<double>(s.time_step) / episodes;
-  }
-  return ev;
-}
-
 namespace {
 
 void add_episode(AgentEvaluation& a, const EpisodeState& s, Agent who, int episodes) {
@@ -81,34 +52,34 @@ Evaluation evaluate_run(TrainedRun& run, const std::string& human_spec, int epis
   return evaluate_with_human(run.task, learner_policy(*run.robot, greedy), *human, episodes, greedy);
 }
 
-RobotPolicy learner_policy(Learner& robot, bool greedy) {
-  return [&robot, greedy](const Game& g) {
+RobotPolicy learner_policy(Learner& learner, bool greedy, Agent who) {
+  return [&learner, greedy, who](const Game& g) {
     Action action[1];
     float log_prob[1], value[1];
-    robot.act(g.observation(Agent::robot), 1, greedy, action, log_prob, value);
+    learner.act(g.observation(who), 1, greedy, action, log_prob, value);
     return action[0];
   };
 }
 
-Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, HumanModel& human, int episodes, bool greedy) {
+// One loop for both: the robot alone (no human model) or against a human model.
+static Evaluation play(const Task& task, const RobotPolicy& robot, HumanModel* human, int episodes, bool greedy) {
   Evaluation ev;
   ev.episodes = episodes;
   ev.greedy = greedy;
-  ev.human_model = human.name();
-  Game game(task, Mode::multi);
+  ev.human_model = human ? human->name() : "";
+  Game game(task, human ? Mode::multi : Mode::single);
   int completed = 0, collisions = 0;
   double completion_steps = 0;
   for (int e = 0; e < episodes; ++e) {
     game.reset();
-    human.reset();
+    if (human) human->reset();
     if (e == 0) ev.sequence.push_back(task.start.robot);
     while (!game.over()) {
       // Both choose on the state at the start of the time step; under alternating turns the
       // robot's choice is then played on the state the human's move produced, as a cell
       // controller that plans each step ahead would.
-      Action robot_action = Action::wait, human_action = Action::wait;
-      if (game.acts(Agent::robot)) robot_action = robot(game);
-      if (game.acts(Agent::human)) human_action = human.act(game);
+      const Action robot_action = game.acts(Agent::robot) ? robot(game) : Action::wait;
+      const Action human_action = human && game.acts(Agent::human) ? human->act(game) : Action::wait;
       const int step = game.state().time_step;
       const StepOutcome& out = game.step(robot_action, human_action);
       for (Agent a : {Agent::human, Agent::robot}) {
@@ -123,8 +94,10 @@ Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, Human
     }
     const EpisodeState& s = game.state();
     add_episode(ev.robot, s, Agent::robot, episodes);
-    add_episode(ev.human, s, Agent::human, episodes);
-    if (s.terminated && s.agent[0].done && s.agent[1].done) {
+    if (human) add_episode(ev.human, s, Agent::human, episodes);
+    bool all_done = s.terminated;
+    for (Agent a : game.layout().agents()) all_done &= s.agent[index_of(a)].done;
+    if (all_done) {
       ++completed;
       completion_steps += s.time_step;
     }
@@ -133,6 +106,14 @@ Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, Human
   ev.mean_steps_to_completion = completed ? completion_steps / completed : 0.0;
   ev.collisions_per_episode = static_cast<double>(collisions) / episodes;
   return ev;
+}
+
+Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy) {
+  return play(task, learner_policy(robot, greedy), nullptr, episodes, greedy);
+}
+
+Evaluation evaluate_with_human(const Task& task, const RobotPolicy& robot, HumanModel& human, int episodes, bool greedy) {
+  return play(task, robot, &human, episodes, greedy);
 }
 
 }  // namespace rarl

@@ -42,16 +42,16 @@ struct Evaluation {
   bool greedy = false;
   std::string human_model;  // empty: the robot alone
   AgentEvaluation robot, human;
-  double completion_rate = 0;         // episodes terminated with both agents done (alone: terminated)
+  double completion_rate = 0;         // episodes terminated with every agent on the grid done
   double mean_steps_to_completion = 0;  // over completed episodes
   double collisions_per_episode = 0;  // moves blocked by the other agent
   std::vector<StateId> sequence;      // the robot's states in the first episode, start first
   std::vector<Move> moves;            // the first episode's moves, in the order played
 };
 
-// The robot's choice in a game: a trained learner, or a script in tests.
+// An agent's choice in a game: a trained learner, or a script in tests.
 using RobotPolicy = std::function<Action(const Game&)>;
-RobotPolicy learner_policy(Learner& robot, bool greedy);
+RobotPolicy learner_policy(Learner& learner, bool greedy, Agent who = Agent::robot);
 
 Evaluation evaluate_robot_alone(const Task& task, Learner& robot, int episodes, bool greedy);
 

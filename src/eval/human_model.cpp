@@ -3,6 +3,7 @@
 #include <charconv>
 #include <queue>
 
+#include "eval/evaluate.hpp"
 #include "rl/learner.hpp"
 #include "util/input_error.hpp"
 
@@ -83,17 +84,11 @@ class PathHuman : public HumanModel {
 
 class TrainedHuman : public HumanModel {
  public:
-  TrainedHuman(Learner& learner, bool greedy) : HumanModel("trained"), learner_(learner), greedy_(greedy) {}
-  Action act(const Game& g) override {
-    Action a[1];
-    float lp[1], v[1];
-    learner_.act(g.observation(Agent::human), 1, greedy_, a, lp, v);
-    return a[0];
-  }
+  TrainedHuman(Learner& learner, bool greedy) : HumanModel("trained"), policy_(learner_policy(learner, greedy, Agent::human)) {}
+  Action act(const Game& g) override { return policy_(g); }
 
  private:
-  Learner& learner_;
-  bool greedy_;
+  RobotPolicy policy_;
 };
 
 // The wrong product a human most likes: the non-designated terminal with the largest human reward.
@@ -106,10 +101,6 @@ StateId favourite_wrong_terminal(const Task& t) {
 }
 
 }  // namespace
-
-std::vector<std::string> human_model_names() {
-  return {"trained", "random", "wrong-terminal", "noisy-expert", "stubborn", "scripted:ACTIONS"};
-}
 
 std::unique_ptr<HumanModel> make_human_model(std::string_view spec, const Task& task, Learner* trained, bool greedy,
                                              uint64_t seed, const std::string& source) {

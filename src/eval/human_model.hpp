@@ -39,9 +39,6 @@ class HumanModel {
 std::unique_ptr<HumanModel> make_human_model(std::string_view spec, const Task& task, Learner* trained,
                                              bool greedy, uint64_t seed, const std::string& source);
 
-// The model names, for help texts and the robustness matrix.
-std::vector<std::string> human_model_names();
-
 // The action along a shortest path (through open cells, ignoring the other agent) from `cell`
 // to `target`; wait when there or when no path exists.
 Action shortest_path_action(const Layout& layout, const std::vector<int>& distance_to_target, int cell);

@@ -35,11 +35,6 @@ const StepOutcome& Game::step(Action robot, Action human) {
   return last_;
 }
 
-bool Game::visited(Agent a, int cell) const {
-  const uint64_t* bits = visited_.data() + index_of(a) * layout_->visited_words;
-  return (bits[cell >> 6] >> (cell & 63)) & 1u;
-}
-
 std::span<const float> Game::observation(Agent a) const {
   return {observations_.data() + index_of(a) * layout_->obs_size, static_cast<size_t>(layout_->obs_size)};
 }

@@ -26,7 +26,6 @@ class Game {
   // The agent still acts: present, not done, episode not over.
   bool acts(Agent a) const { return !over() && state_.agent[index_of(a)].active; }
   int cell(Agent a) const { return state_.agent[index_of(a)].cell; }
-  bool visited(Agent a, int cell) const;
   // The 4 x rows x cols image seen by agent `a` (section 5); all static for an absent agent.
   std::span<const float> observation(Agent a) const;
 

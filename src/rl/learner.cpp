@@ -337,10 +337,4 @@ void Learner::load(std::string_view bytes) {
   }
 }
 
-int64_t Learner::num_parameters() const {
-  int64_t n = 0;
-  for (const auto& p : impl_->net->parameters()) n += p.numel();
-  return n;
-}
-
 }  // namespace rarl

@@ -51,8 +51,6 @@ class Learner {
   std::string save_policy() const;  // parameters only
   void load_policy(std::string_view bytes);
 
-  int64_t num_parameters() const;
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

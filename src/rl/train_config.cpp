@@ -153,6 +153,5 @@ std::string to_yaml(const TrainConfig& c) {
   return out;
 }
 
-std::span<const std::string> train_keys() { return all_keys(); }
 
 }  // namespace rarl

@@ -57,6 +57,4 @@ TrainConfig train_config_from_text(std::string_view text, const std::string& sou
 // The config as YAML, `train:` mapping, every key written; load_train_config reads it back.
 std::string to_yaml(const TrainConfig& config);
 
-std::span<const std::string> train_keys();  // "train.seed", ...
-
 }  // namespace rarl

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace rarl {
@@ -56,6 +57,11 @@ struct Rewards {
   PerAgent<double> illegal, idle, move, explored, collision;
   bool operator==(const Rewards&) const = default;
 };
+
+// Table 1's events in the task file's order and spelling.
+inline constexpr std::pair<const char*, PerAgent<double> Rewards::*> kRewardEvents[] = {
+    {"illegal", &Rewards::illegal}, {"idle", &Rewards::idle}, {"move", &Rewards::move},
+    {"explored", &Rewards::explored}, {"collision", &Rewards::collision}};
 
 struct Terminal {
   StateId state = 0;

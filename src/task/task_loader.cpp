@@ -275,13 +275,10 @@ class TaskParser {
   }
 
   void parse_rewards(Task& t) {
-    static constexpr std::pair<const char*, PerAgent<double> Rewards::*> kEvents[] = {
-        {"illegal", &Rewards::illegal}, {"idle", &Rewards::idle}, {"move", &Rewards::move},
-        {"explored", &Rewards::explored}, {"collision", &Rewards::collision}};
     if (defaults_) t.rewards = defaults_->rewards;
     const YAML::Node map = root_["rewards"];
     if (map.IsDefined()) r_.expect_map(map, "rewards");
-    for (const auto& [event, member] : kEvents) {
+    for (const auto& [event, member] : kRewardEvents) {
       const std::string path = std::string("rewards.") + event;
       const YAML::Node pair = map.IsDefined() ? map[event] : kUndefined;
       if (pair.IsDefined()) r_.expect_map(pair, path);
@@ -442,6 +439,5 @@ Task load_task_file(const std::string& path, std::span<const Override> overrides
 }
 
 
-std::span<const std::string> task_keys() { return all_keys(); }
 
 }  // namespace rarl

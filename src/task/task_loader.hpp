@@ -27,8 +27,4 @@ Task load_task_text(std::string_view text, const std::string& source,
 // The task as a complete task file; load_task_text reads it back to an equal Task.
 std::string to_yaml(const Task& task);
 
-// Every key a task file may hold, as dotted paths ("rules.max_steps"); list items are written
-// "terminals[]". The same table checks file keys and `--set` keys.
-std::span<const std::string> task_keys();
-
 }  // namespace rarl

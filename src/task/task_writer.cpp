@@ -44,11 +44,7 @@ std::string to_yaml(const Task& t) {
   out += "]\n";
   out += fmt::format("start: {{robot: {}, human: {}}}\n", t.start.robot, t.start.human);
   out += "rewards:\n";
-  out += "  illegal: " + pair(t.rewards.illegal) + "\n";
-  out += "  idle: " + pair(t.rewards.idle) + "\n";
-  out += "  move: " + pair(t.rewards.move) + "\n";
-  out += "  explored: " + pair(t.rewards.explored) + "\n";
-  out += "  collision: " + pair(t.rewards.collision) + "\n";
+  for (const auto& [name, member] : kRewardEvents) out += fmt::format("  {}: {}\n", name, pair(t.rewards.*member));
   const Rules& r = t.rules;
   out += fmt::format(
       "rules:\n  turns: {}\n  explored_by: {}\n  collision_reward_to: {}\n  episode_ends_when: {}\n"
