@@ -10,11 +10,19 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RARL_WORKCELL_Y
 file(READ ${RARL_WORKCELL_YAML} RARL_BUILTIN_TASK_YAML)
 configure_file(task/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
 
-add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp task/task_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
+add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp task/task_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp
+                             task/assembly_task.cpp task/assembly_loader.cpp task/task_file.cpp task/product_import.cpp)
 target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE fmt::fmt)
 
-add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp)
-target_link_libraries(rarl_game PUBLIC rarl_task)
+add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp
+                             game/assembly/assembly_action.cpp game/assembly/assembly_layout.cpp
+                             game/assembly/assembly_rules.cpp game/assembly/assembly_game.cpp
+                             game/assembly/assembly_vec_game.cpp game/assembly/schedule.cpp)
+target_link_libraries(rarl_game PUBLIC rarl_task PRIVATE fmt::fmt)
+
+# Exact values, bounds and baselines of assembly tasks; the game knows nothing of it.
+add_library(rarl_solve STATIC solve/exact_solver.cpp solve/plan.cpp solve/baselines.cpp)
+target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt)
 
 # libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
 add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.cpp

@@ -4,8 +4,9 @@ include(GoogleTest)
 # One executable for the library tests (fast to link, one discovery pass) and one for the
 # tests that run the `rarl` binary.
 add_executable(rarl_tests
-  test_task_loader.cpp test_rules.cpp test_observation.cpp test_random_play.cpp test_vec_game.cpp)
-target_link_libraries(rarl_tests PRIVATE rarl_game GTest::gtest_main)
+  test_task_loader.cpp test_rules.cpp test_observation.cpp test_random_play.cpp test_vec_game.cpp
+  test_assembly_random_play.cpp test_assembly_solver.cpp)
+target_link_libraries(rarl_tests PRIVATE rarl_solve GTest::gtest_main)
 target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 

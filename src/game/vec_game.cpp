@@ -34,6 +34,9 @@ VecGame::VecGame(std::shared_ptr<const Layout> layout, int num_games)
   terminated_.assign(num_games, 0);
   truncated_.assign(num_games, 0);
   episode_lengths_.assign(num_games, 0);
+  masks_.assign(slots * kNumActions, 1);
+  deciding_.assign(slots, 1);
+  int_actions_.resize(slots);
   reset();
 }
 
@@ -52,18 +55,11 @@ EpisodeBuffers VecGame::buffers(int game) {
 
 void VecGame::set_exploring_starts(double probability, uint64_t seed) {
   explore_threshold_ = probability >= 1 ? UINT64_MAX : static_cast<uint64_t>(probability * 18446744073709551616.0);
-  rng_ = seed;
-}
-
-uint64_t VecGame::next_random() {  // splitmix64: tiny state, so snapshots stay exact
-  uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  rng_ = SplitMix64(seed);
 }
 
 void VecGame::reset_game(int i, const EpisodeBuffers& b) {
-  if (explore_threshold_ == 0 || next_random() >= explore_threshold_) {
+  if (explore_threshold_ == 0 || rng_.next() >= explore_threshold_) {
     reset_episode(*layout_, states_[i], b);
     return;
   }
@@ -71,14 +67,38 @@ void VecGame::reset_game(int i, const EpisodeBuffers& b) {
   int starts[kNumAgents] = {-1, -1};
   for (int a = 0; a < kNumAgents; ++a) {
     if (!layout_->present[a]) continue;
-    do starts[a] = cells[next_random() % cells.size()];
+    do starts[a] = cells[rng_.next() % cells.size()];
     while (a == 1 && starts[0] == starts[1]);  // agents never share a cell
   }
   reset_episode(*layout_, states_[i], b, starts);
 }
 
+void VecGame::publish_deciding(int game) {
+  const int n = num_agents();
+  for (int slot = 0; slot < n; ++slot) {
+    const size_t k = static_cast<size_t>(game) * n + slot;
+    const bool active = states_[game].agent[index_of(agents_[slot])].active;
+    deciding_[k] = active;
+    uint8_t* m = &masks_[k * kNumActions];
+    for (int a = 0; a < kNumActions; ++a) m[a] = active || a == static_cast<int>(Action::wait);
+  }
+}
+
 void VecGame::reset() {
-  for (int i = 0; i < num_games_; ++i) reset_game(i, buffers(i));
+  for (int i = 0; i < num_games_; ++i) {
+    reset_game(i, buffers(i));
+    publish_deciding(i);
+  }
+}
+
+void VecGame::step(std::span<const int32_t> actions) {
+  if (actions.size() != int_actions_.size())
+    throw std::invalid_argument("VecGame::step needs num_games * num_agents actions");
+  for (size_t i = 0; i < actions.size(); ++i) {
+    if (actions[i] < 0 || actions[i] >= kNumActions) throw std::invalid_argument("VecGame::step: no such action");
+    int_actions_[i] = static_cast<Action>(actions[i]);
+  }
+  step(std::span<const Action>(int_actions_));
 }
 
 void VecGame::step(std::span<const Action> actions) {
@@ -92,6 +112,7 @@ void VecGame::step(std::span<const Action> actions) {
     const EpisodeBuffers b = buffers(i);
     EpisodeState& state = states_[i];
     step_episode(*layout_, state, b, joint, outcome_);
+    bool became_done = false;
     for (int slot = 0; slot < n; ++slot) {
       const AgentRecord& rec = outcome_.agent[index_of(agents_[slot])];
       const size_t k = static_cast<size_t>(i) * n + slot;
@@ -99,10 +120,14 @@ void VecGame::step(std::span<const Action> actions) {
       shaped_[k] = static_cast<float>(rec.shaped_reward);
       acted_[k] = rec.acted;
       agent_done_[k] = (rec.events & kDone) != 0;
+      became_done |= agent_done_[k] != 0;
     }
     terminated_[i] = state.terminated;
     truncated_[i] = state.truncated;
-    if (!state.over()) continue;
+    if (!state.over()) {
+      if (became_done) publish_deciding(i);  // masks change only when an agent leaves the grid
+      continue;
+    }
     // Auto-reset: keep what the learner needs of the ended episode, then start the next.
     const size_t first = static_cast<size_t>(i) * n * obs_size;
     std::copy_n(observations_.begin() + first, n * obs_size, final_observations_.begin() + first);
@@ -115,6 +140,7 @@ void VecGame::step(std::span<const Action> actions) {
     }
     episode_lengths_[i] = state.time_step;
     reset_game(i, b);
+    publish_deciding(i);
   }
 }
 
@@ -147,6 +173,7 @@ void VecGame::restore(std::string_view bytes) {
   get(visited_);
   get(observations_);
   std::memcpy(&rng_, bytes.data() + pos, sizeof rng_);
+  for (int i = 0; i < num_games_; ++i) publish_deciding(i);
 }
 
 }  // namespace rarl

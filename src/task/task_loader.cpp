@@ -13,7 +13,7 @@ namespace {
 
 const std::vector<std::string>& all_keys() {
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {"name", "description", "grid", "terminals", "terminals[].state",
+    std::vector<std::string> k = {"kind", "name", "description", "grid", "terminals", "terminals[].state",
                                   "terminals[].robot", "terminals[].human", "designated", "start",
                                   "start.robot", "start.human", "rewards"};
     for (const char* event : {"illegal", "idle", "move", "explored", "collision"}) {
@@ -68,6 +68,8 @@ class TaskParser {
     const bool own_grid = root_["grid"].IsDefined();
     const Task* layout_defaults = own_grid ? nullptr : defaults_;
 
+    if (const YAML::Node kind = root_["kind"]; kind.IsDefined())
+      r_.choice<int>(kind, "kind", {{"grid", 0}});  // `kind: assembly` files go to assembly_loader
     Task t;
     t.name = optional_text("name", defaults_ ? &defaults_->name : nullptr);
     t.description = optional_text("description", defaults_ ? &defaults_->description : nullptr);

@@ -3,29 +3,18 @@
 #include <fmt/format.h>
 
 #include "task/task_loader.hpp"
+#include "util/yaml_reader.hpp"
 
 namespace rarl {
 
 namespace {
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
 std::string pair(const PerAgent<double>& v) { return fmt::format("{{robot: {}, human: {}}}", v.robot, v.human); }
 }  // namespace
 
 std::string to_yaml(const Task& t) {
   std::string out;
-  out += "name: " + quoted(t.name) + "\n";
-  out += "description: " + quoted(t.description) + "\n";
+  out += "name: " + yaml_quoted(t.name) + "\n";
+  out += "description: " + yaml_quoted(t.description) + "\n";
   out += "grid:\n";
   for (int r = 0; r < t.rows; ++r) {
     std::string row;

@@ -56,6 +56,19 @@ std::string item_path(std::string_view list, size_t i) {
   return std::string(list) + "[" + std::to_string(i + 1) + "]";
 }
 
+std::string yaml_quoted(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string describe_type(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Null: return "empty";

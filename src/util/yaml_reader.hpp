@@ -33,6 +33,9 @@ std::string join_path(std::string_view parent, std::string_view key);
 std::string item_path(std::string_view list, size_t i);  // 1-based: "terminals[1]"
 std::string describe_type(const YAML::Node& n);
 
+// `s` as a double-quoted YAML scalar, for the files the program writes.
+std::string yaml_quoted(std::string_view s);
+
 // YAML::Node() is a defined null node; an absent value must be an undefined one.
 extern const YAML::Node kUndefined;
 

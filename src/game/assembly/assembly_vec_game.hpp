@@ -1,0 +1,69 @@
+#pragma once
+// N assembly games stepped together behind the BatchedGame interface: the shared state of each
+// game (operation statuses, missing-predecessor counts), observations and action masks live in
+// flat buffers owned by the batch; a game that ends resets itself in the same step.
+// step() never allocates.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "game/assembly/assembly_rules.hpp"
+#include "game/batched_game.hpp"
+
+namespace rarl {
+
+class AssemblyVecGame final : public BatchedGame {
+ public:
+  AssemblyVecGame(const AssemblyTask& task, int num_games);
+  AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games);
+
+  int num_games() const override { return num_games_; }
+  std::span<const Agent> agents() const override { return kAgents; }
+  int observation_size() const override { return layout_->obs_size; }
+  int num_actions() const override { return layout_->num_actions; }
+  const AssemblyLayout& layout() const { return *layout_; }
+
+  void reset() override;
+  void step(std::span<const int32_t> actions) override;
+
+  std::span<const float> observations() const override { return observations_; }
+  std::span<const uint8_t> action_masks() const override { return masks_; }
+  std::span<const uint8_t> deciding() const override { return deciding_; }
+  std::span<const float> rewards() const override { return rewards_; }
+  std::span<const float> shaped_rewards() const override { return rewards_; }  // no shaping here
+  std::span<const uint8_t> acted() const override { return acted_; }
+  std::span<const uint8_t> terminated() const override { return terminated_; }
+  std::span<const uint8_t> truncated() const override { return truncated_; }
+  std::span<const float> final_observations() const override { return final_observations_; }
+  std::span<const float> episode_returns() const override { return episode_returns_; }
+  std::span<const float> episode_shaped_returns() const override { return episode_returns_; }
+  std::span<const int32_t> episode_lengths() const override { return episode_lengths_; }
+  // The makespan of each game that terminated in the last step (t when truncated).
+  std::span<const int32_t> episode_times() const { return episode_times_; }
+
+  std::string snapshot() const override;
+  void restore(std::string_view bytes) override;
+
+  // The live episode of game i and its operation statuses (for tests).
+  const AssemblyEpisode& episode(int i) const { return episodes_[i]; }
+  std::span<const uint8_t> statuses(int i) const { return {status_.data() + static_cast<size_t>(i) * layout_->n, static_cast<size_t>(layout_->n)}; }
+
+ private:
+  AssemblyBuffers buffers(int game);
+  void publish_deciding(int game);
+
+  std::shared_ptr<const AssemblyLayout> layout_;
+  int num_games_;
+  std::vector<AssemblyEpisode> episodes_;
+  std::vector<uint8_t> status_;    // [game][n]
+  std::vector<int16_t> missing_;   // [game][n]
+  std::vector<float> observations_, final_observations_;  // [game][slot][obs]
+  std::vector<uint8_t> masks_;                             // [game][slot][action]
+  std::vector<uint8_t> deciding_, acted_, terminated_, truncated_;
+  std::vector<float> rewards_, episode_returns_;
+  std::vector<int32_t> episode_lengths_, episode_times_;
+  AssemblyStepOutcome outcome_;
+};
+
+}  // namespace rarl

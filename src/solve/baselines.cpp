@@ -1,0 +1,53 @@
+#include "solve/baselines.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "solve/plan.hpp"
+
+namespace rarl {
+
+std::vector<int> tail_lengths(const AssemblyTask& task) {
+  const auto succ = task.successors();
+  const auto order = task.topological_order();
+  std::vector<int> tail(task.size(), 0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    int longest = 0;
+    for (OpIndex s : succ[*it]) longest = std::max(longest, tail[s]);
+    tail[*it] = task.op(*it).min_duration() + longest;
+  }
+  return tail;
+}
+
+// Ranks 0..n-1 from a sort key (smaller first), ties in list order.
+static PriorityRule rank_by(const std::vector<long long>& key) {
+  std::vector<int> order(key.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
+  PriorityRule rule;
+  rule.rank.assign(key.size(), 0);
+  for (size_t r = 0; r < order.size(); ++r) rule.rank[order[r]] = static_cast<int>(r);
+  return rule;
+}
+
+PriorityRule critical_path_rule(const AssemblyTask& task) {
+  const std::vector<int> tail = tail_lengths(task);
+  std::vector<long long> key(tail.begin(), tail.end());
+  for (auto& k : key) k = -k;  // longest first
+  return rank_by(key);
+}
+
+PriorityRule plan_rule(const AssemblyTask& task, const Schedule& plan) {
+  std::vector<long long> key(task.size(), INT64_MAX);
+  for (const auto& w : plan.work)
+    if (w.op >= 0 && (w.work == Work::start || w.work == Work::mistake)) key[w.op] = std::min<long long>(key[w.op], w.start);
+  return rank_by(key);
+}
+
+int cooperative_makespan(const AssemblyTask& task, const PriorityRule& rule) {
+  const AssemblyTask planned = planning_task(task);
+  const PlayedEpisode e = play(planned, rule_chooser(rule, Agent::robot), rule_chooser(rule, Agent::human));
+  return e.end.t;
+}
+
+}  // namespace rarl

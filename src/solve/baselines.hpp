@@ -1,0 +1,30 @@
+#pragma once
+// The conventional baselines of the model (section 4): robot rules a scheduling engineer would
+// deploy, whose nominal and worst-case makespans the learned robot is judged against.
+//   critical-path  a free robot starts, among the operations open to it, the one with the
+//                  longest remaining path to the end (each operation at its faster agent's
+//                  duration); ties go to the operation listed first
+//   nominal-plan   a free robot starts, among the operations open to it, the one the nominal
+//                  optimal plan starts earliest
+// Neither holds. A baseline's nominal makespan is that of both agents following its rule (the
+// conventional plan carried out by a cooperative human); its worst case is T_worst of the
+// robot's rule against every human within the budgets.
+#include <string>
+#include <vector>
+
+#include "game/assembly/schedule.hpp"
+#include "solve/exact_solver.hpp"
+
+namespace rarl {
+
+// Each operation's longest path to the end, itself included, at its faster agent's duration.
+std::vector<int> tail_lengths(const AssemblyTask& task);
+
+PriorityRule critical_path_rule(const AssemblyTask& task);
+// Ranks by start time in `plan` (operations it never starts go last, in list order).
+PriorityRule plan_rule(const AssemblyTask& task, const Schedule& plan);
+
+// The makespan when both agents follow the rule, no mistakes, no dawdling.
+int cooperative_makespan(const AssemblyTask& task, const PriorityRule& rule);
+
+}  // namespace rarl

@@ -1,0 +1,294 @@
+// Exact values: hand-computed figures on tiny tasks, the brute force of the plain reference
+// (one time unit at a time, no memoised jumps, no pruning) on every rule setting, the order
+// T_nom <= T_rob(0,0) <= T_rob(K,D) <= T_worst(baseline), and plans played through the game.
+#include <gtest/gtest.h>
+
+#include <ostream>
+#include <random>
+#include <sstream>
+
+#include "assembly_reference.hpp"
+#include "assembly_tasks.hpp"
+#include "solve/baselines.hpp"
+#include "solve/plan.hpp"
+#include "task/product_import.hpp"
+
+namespace rarl {
+namespace {
+
+using testing::assembly_from;
+using testing::with_budget;
+
+int nominal(const AssemblyTask& t) {
+  SolveRequest r;
+  r.objective = Objective::nominal;
+  const SolveResult res = ExactSolver(t, r).solve();
+  EXPECT_TRUE(res.exact) << res.why_not;
+  return res.value;
+}
+
+int robust(const AssemblyTask& t, int k, int d) {
+  SolveRequest r;
+  r.budget = {k, d};
+  const SolveResult res = ExactSolver(t, r).solve();
+  EXPECT_TRUE(res.exact) << res.why_not;
+  return res.value;
+}
+
+int worst(const AssemblyTask& t, const PriorityRule& rule, int k, int d) {
+  SolveRequest r;
+  r.objective = Objective::worst_case;
+  r.budget = {k, d};
+  r.robot = &rule;
+  const SolveResult res = ExactSolver(t, r).solve();
+  EXPECT_TRUE(res.exact) << res.why_not;
+  return res.value;
+}
+
+// A chain a -> b -> c; the robot takes 2 per operation, the human 3.
+const char* kChain = R"(
+kind: assembly
+name: chain
+operations:
+  - {id: a, robot: 2, human: 3}
+  - {id: b, after: [a], robot: 2, human: 3}
+  - {id: c, after: [b], robot: 2, human: 3}
+)";
+
+TEST(AssemblySolver, AChain) {
+  const AssemblyTask t = assembly_from(kChain);
+  EXPECT_EQ(nominal(t), 6);  // the robot alone: the human is slower and a chain cannot be shared
+  // d = 0: the human must take what is open. It starts a at t = 0 (no hold can stop that), so
+  // a ends at 3; the robot holds b at t = 2, which blocks the human at t = 3, and does b itself
+  // (3..5); the human must then start c at t = 5, ending at 8.
+  EXPECT_EQ(robust(t, 0, 0), 8);
+}
+
+TEST(AssemblySolver, HoldLowersTheRobustMakespan) {
+  // The chain without holds: the human takes every operation, 3 + 3 + 3.
+  EXPECT_EQ(robust(assembly_from(kChain, {{"rules.robot_hold", "false"}}), 0, 0), 9);
+  EXPECT_EQ(robust(assembly_from(kChain), 0, 0), 8);
+}
+
+TEST(AssemblySolver, TwoIndependentOperations) {
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: pair
+operations:
+  - {id: x, robot: 3, human: 3}
+  - {id: y, robot: 3, human: 3}
+)");
+  EXPECT_EQ(nominal(t), 3);
+  EXPECT_EQ(robust(t, 0, 0), 3);  // the human must start one at once; the robot takes the other
+  EXPECT_EQ(robust(t, 2, 0), 3);  // nothing comes before anything: no start can be a mistake
+  // One unit of delay: the human waits at t = 0, the robot starts x, and the human must start
+  // y at t = 1 (the robot is busy and cannot hold it): 1 + 3.
+  EXPECT_EQ(robust(t, 0, 1), 4);
+}
+
+TEST(AssemblySolver, AnOperationOnlyOneAgentCanDo) {
+  const AssemblyTask human_only = assembly_from("kind: assembly\nname: h\noperations: [{id: z, human: 4}]\n");
+  EXPECT_EQ(nominal(human_only), 4);
+  EXPECT_EQ(robust(human_only, 0, 0), 4);
+  EXPECT_EQ(robust(human_only, 0, 2), 6);  // the human dawdles its whole delay budget first
+  EXPECT_EQ(robust(human_only, 3, 2), 6);  // and no start of a lone operation is a mistake
+  const AssemblyTask robot_only = assembly_from("kind: assembly\nname: r\noperations: [{id: z, robot: 4}]\n");
+  EXPECT_EQ(robust(robot_only, 2, 5), 4);  // the human cannot touch it
+}
+
+TEST(AssemblySolver, IdlingOnPurposeIsOptimal) {
+  // At t = 0 the robot could start C, but it should wait one unit for B, the critical one:
+  // robot B 1..6, C 6..12; human A 0..1, D 6..11 -> 12. Starting C at once gives 16, which is
+  // what the never-idle critical-path rule does.
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: idle
+operations:
+  - {id: A, human: 1}
+  - {id: B, after: [A], robot: 5}
+  - {id: C, robot: 6, human: 20}
+  - {id: D, after: [B], human: 5}
+)");
+  EXPECT_EQ(nominal(t), 12);
+  EXPECT_EQ(cooperative_makespan(t, critical_path_rule(t)), 16);
+}
+
+TEST(AssemblySolver, AMistakeCostsItsDurationPlusItsRework) {
+  // Only the human can work. With one mistake it starts b before a (t = 0..3), must rework it
+  // (3..5), then does a and b: T_nom + 3 + 2.
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: mistake
+operations:
+  - {id: a, human: 2}
+  - {id: b, after: [a], human: 3, rework: 2}
+)");
+  EXPECT_EQ(nominal(t), 5);
+  EXPECT_EQ(robust(t, 0, 0), 5);
+  EXPECT_EQ(robust(t, 1, 0), 5 + 3 + 2);
+}
+
+TEST(AssemblySolver, TheFreeChoiceAmongCorrectWorkIsADisturbance) {
+  // With d = 0 the human must work, but it picks what: C takes it 20 units.
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: idle
+operations:
+  - {id: A, human: 1}
+  - {id: B, after: [A], robot: 5}
+  - {id: C, robot: 6, human: 20}
+  - {id: D, after: [B], human: 5}
+)");
+  EXPECT_EQ(robust(t, 0, 0), 20 + 1 + 5 + 5);
+}
+
+// The brute force agrees with the solver on every small task and rule setting.
+struct BruteCase {
+  std::string name;
+  AssemblyTask task;
+  int k, d;
+};
+
+void PrintTo(const BruteCase& c, std::ostream* os) { *os << c.name; }
+
+AssemblyTask random_task(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  GeneratorSettings g;
+  g.ops = 3 + static_cast<int>(rng() % 2);
+  g.order_strength = (rng() % 4) * 0.25;
+  g.max_time = 3;
+  g.seed = seed;
+  AgentAssignment who;
+  who.human_only = 0.25 * (rng() % 2);
+  who.robot_only = 0.25 * (rng() % 2);
+  who.robot_factor = (rng() % 2) ? 1.0 : 0.5;
+  who.seed = seed;
+  AssemblyTask t = to_assembly(generate_product(g), who);
+  t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+  return t;
+}
+
+std::vector<BruteCase> brute_cases() {
+  std::vector<std::pair<std::string, AssemblyTask>> tasks = {
+      {"chain", assembly_from(kChain)}, {"diamond", assembly_from(testing::kDiamond)},
+      {"gearbox", assembly_from(testing::kGearboxAssembly)}};
+  for (uint64_t seed = 1; seed <= 6; ++seed) tasks.push_back({"random" + std::to_string(seed), random_task(seed)});
+  std::vector<BruteCase> out;
+  for (const auto& [name, task] : tasks)
+    for (const char* turns : {"alternating", "simultaneous"})
+      for (bool hold : {true, false})
+        for (auto [k, d] : {std::pair{0, 0}, {1, 0}, {0, 2}, {1, 1}, {2, 1}}) {
+          AssemblyTask t = task;
+          t.rules.turns = std::string(turns) == "alternating" ? Turns::alternating : Turns::simultaneous;
+          t.rules.robot_hold = hold;
+          t.human = {k, d};
+          out.push_back({name + "_" + turns + (hold ? "_hold" : "_nohold") + "_K" + std::to_string(k) + "_D" + std::to_string(d), t, k, d});
+        }
+  return out;
+}
+
+int horizon_of(const AssemblyTask& t) {
+  int h = t.human.delay + 4;
+  for (const auto& op : t.operations)
+    h += (t.human.mistakes + 1) * (std::max(op.duration.robot, op.duration.human) + std::max(op.rework_time(Agent::robot), op.rework_time(Agent::human)));
+  return h;
+}
+
+class AssemblyBruteForce : public ::testing::TestWithParam<BruteCase> {};
+
+TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
+  const BruteCase& c = GetParam();
+  const int h = horizon_of(c.task);
+  reference::Game start(c.task);
+
+  reference::BruteForce nom(c.task, reference::Goal::nominal, h);
+  const int t_nom = nominal(c.task);
+  ASSERT_LT(t_nom, h);
+  EXPECT_EQ(t_nom, nom.value(start));
+
+  reference::BruteForce rob(c.task, reference::Goal::robust, h);
+  const int t_rob = robust(c.task, c.k, c.d);
+  ASSERT_LT(t_rob, h) << "the horizon is too short for this case";
+  EXPECT_EQ(t_rob, rob.value(start));
+
+  const PriorityRule rule = critical_path_rule(c.task);
+  reference::BruteForce wc(c.task, reference::Goal::worst, h, rule.rank);
+  const int t_worst = worst(c.task, rule, c.k, c.d);
+  ASSERT_LT(t_worst, h);
+  EXPECT_EQ(t_worst, wc.value(start));
+
+  EXPECT_LE(t_nom, t_rob);
+  EXPECT_LE(t_rob, t_worst);
+}
+
+INSTANTIATE_TEST_SUITE_P(SmallTasks, AssemblyBruteForce, ::testing::ValuesIn(brute_cases()),
+                         [](const ::testing::TestParamInfo<BruteCase>& info) { return info.param.name; });
+
+TEST(AssemblySolver, RobustMakespanGrowsWithTheBudgets) {
+  for (const char* text : {testing::kGearboxAssembly, testing::kTwoChains, kChain}) {
+    const AssemblyTask t = assembly_from(text);
+    const int t_nom = nominal(t);
+    int previous_k = 0;
+    for (int k = 0; k <= 2; ++k) {
+      int previous_d = 0;
+      for (int d = 0; d <= 3; ++d) {
+        const int v = robust(t, k, d);
+        EXPECT_GE(v, t_nom) << t.name << " K=" << k << " D=" << d;
+        EXPECT_GE(v, previous_d) << t.name << " K=" << k << " D=" << d;  // non-decreasing in D
+        if (d == 0) {
+          EXPECT_GE(v, previous_k) << t.name << " K=" << k;  // non-decreasing in K
+          previous_k = v;
+        }
+        previous_d = v;
+      }
+    }
+  }
+}
+
+// Played through the game, the solver's robot against the solver's worst human ends exactly
+// at T_rob; the nominal plan ends at T_nom; a baseline against its worst human at T_worst.
+TEST(AssemblySolver, PlansPlayedThroughTheGameEndAtTheirValues) {
+  for (const char* turns : {"alternating", "simultaneous"}) {
+    const AssemblyTask t = with_budget(testing::kGearboxAssembly, 1, 2, turns);
+    SolveRequest rob;
+    rob.budget = t.human;
+    ExactSolver robust_solver(t, rob);
+    const int t_rob = robust_solver.solve().value;
+    const PlayedEpisode line = play(t, solver_robot(robust_solver), solver_human(robust_solver));
+    EXPECT_TRUE(line.end.terminated);
+    EXPECT_EQ(line.end.t, t_rob) << turns;
+    EXPECT_EQ(line.schedule.end_time, t_rob);
+
+    SolveRequest nom;
+    nom.objective = Objective::nominal;
+    ExactSolver nominal_solver(t, nom);
+    const int t_nom = nominal_solver.solve().value;
+    const PlayedEpisode plan = play(planning_task(t), solver_robot(nominal_solver), solver_human(nominal_solver));
+    EXPECT_EQ(plan.end.t, t_nom) << turns;
+
+    const PriorityRule rule = critical_path_rule(t);
+    SolveRequest wc;
+    wc.objective = Objective::worst_case;
+    wc.budget = t.human;
+    wc.robot = &rule;
+    ExactSolver worst_solver(t, wc);
+    const int t_worst = worst_solver.solve().value;
+    const PlayedEpisode against = play(t, rule_chooser(rule, Agent::robot), solver_human(worst_solver));
+    EXPECT_EQ(against.end.t, t_worst) << turns;
+    // Any other human does no worse for the robot than the worst one.
+    const PlayedEpisode cooperative = play(t, rule_chooser(rule, Agent::robot), rule_chooser(rule, Agent::human));
+    EXPECT_LE(cooperative.end.t, t_worst);
+  }
+}
+
+TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {
+  SolveRequest r;
+  r.budget = {1, 2};
+  r.max_states = 10;
+  const SolveResult res = ExactSolver(assembly_from(testing::kGearboxAssembly), r).solve();
+  EXPECT_FALSE(res.exact);
+  EXPECT_NE(res.why_not.find("more than 10 states"), std::string::npos) << res.why_not;
+}
+
+}  // namespace
+}  // namespace rarl
