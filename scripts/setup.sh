@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
+  coinor-libcbc-dev libgraphviz-dev
 )
 
 missing=()

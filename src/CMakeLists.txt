@@ -1,4 +1,4 @@
-# One library per layer, data flowing one way: util <- task <- game <- cli.
+# One library per layer, data flowing one way: util <- task <- game <- solve / rl <- eval <- report <- cli.
 add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp
                              util/atomic_file.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -21,8 +21,9 @@ add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp ga
 target_link_libraries(rarl_game PUBLIC rarl_task PRIVATE fmt::fmt)
 
 # Exact values, bounds and baselines of assembly tasks; the game knows nothing of it.
-add_library(rarl_solve STATIC solve/exact_solver.cpp solve/plan.cpp solve/baselines.cpp)
-target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt)
+add_library(rarl_solve STATIC solve/exact_solver.cpp solve/plan.cpp solve/baselines.cpp solve/bounds.cpp solve/milp.cpp
+                             solve/values.cpp)
+target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt PkgConfig::CBC)
 
 # libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
 add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.cpp
@@ -33,12 +34,18 @@ target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp)
 target_link_libraries(rarl_eval PUBLIC rarl_rl)
 
-# Pictures: cairo (PNG, SVG) and giflib (GIF), in one file.
+# Pictures: cairo (PNG, SVG) and giflib (GIF); Graphviz lays out precedence graphs.
+add_library(rarl_canvas STATIC report/canvas.cpp)
+target_include_directories(rarl_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rarl_canvas PUBLIC PkgConfig::CAIRO)
+add_library(rarl_assembly_report STATIC report/assembly_pictures.cpp)
+target_link_libraries(rarl_assembly_report PUBLIC rarl_solve PRIVATE rarl_canvas PkgConfig::GVC fmt::fmt)
 add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp)
-target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
                     cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp
-                    cli/reproduce_command.cpp)
-target_link_libraries(rarl PRIVATE rarl_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+                    cli/reproduce_command.cpp cli/assembly_text.cpp cli/assembly_script.cpp cli/assembly_rollout.cpp
+                    cli/assembly_commands.cpp cli/assembly_picture_commands.cpp)
+target_link_libraries(rarl PRIVATE rarl_report rarl_assembly_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

@@ -17,20 +17,6 @@ std::string paint(const std::string& text, const char* style, bool color) {
   return color ? std::string(style) + text + kReset : text;
 }
 
-// Word-wraps a paragraph to `width` columns.
-std::string wrap(const std::string& text, size_t width) {
-  std::string out, line;
-  size_t i = 0;
-  while (i < text.size()) {
-    const size_t end = std::min(text.find(' ', i), text.size());
-    const std::string word = text.substr(i, end - i);
-    if (!line.empty() && line.size() + 1 + word.size() > width) out += line + "\n", line.clear();
-    line += (line.empty() ? "" : " ") + word;
-    i = end + 1;
-  }
-  return line.empty() ? out : out + line + "\n";
-}
-
 std::string format_reward(double v) { return fmt::format("{:+g}", v); }
 
 std::string cell_text(const Task& t, int cell, bool color) {
@@ -49,6 +35,20 @@ std::string cell_text(const Task& t, int cell, bool color) {
 }
 
 }  // namespace
+
+// Word-wraps a paragraph to `width` columns.
+std::string wrap(const std::string& text, size_t width) {
+  std::string out, line;
+  size_t i = 0;
+  while (i < text.size()) {
+    const size_t end = std::min(text.find(' ', i), text.size());
+    const std::string word = text.substr(i, end - i);
+    if (!line.empty() && line.size() + 1 + word.size() > width) out += line + "\n", line.clear();
+    line += (line.empty() ? "" : " ") + word;
+    i = end + 1;
+  }
+  return line.empty() ? out : out + line + "\n";
+}
 
 std::string draw_task(const Task& t, bool color) {
   std::string out;

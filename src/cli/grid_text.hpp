@@ -9,4 +9,7 @@ namespace rarl::cli {
 
 std::string draw_task(const Task& task, bool color);
 
+// Word-wraps a paragraph to `width` columns.
+std::string wrap(const std::string& text, size_t width);
+
 }  // namespace rarl::cli

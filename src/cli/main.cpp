@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   cli::add_eval_command(app, commands);
   cli::add_picture_commands(app, commands);
   cli::add_reproduce_command(app, commands);
+  cli::add_assembly_commands(app, commands);
 
   try {
     app.parse(argc, argv);

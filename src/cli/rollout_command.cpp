@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/assembly_rollout.hpp"
 #include "cli/commands.hpp"
 #include "cli/task_options.hpp"
 #include "game/action.hpp"
@@ -84,6 +85,14 @@ struct Rollout {
   std::optional<std::string> robot, human;
 
   int run() const {
+    const AnyTask any = task.load_any();
+    if (const AssemblyTask* assembly = std::get_if<AssemblyTask>(&any)) {
+      if (!mode.empty())
+        throw InputError({"rollout", 0, 0}, "--mode was given for an assembly task, where both agents always work",
+                         "expected no --mode");
+      return assembly_rollout(*assembly, robot, human, format == "text");
+    }
+    const Task& t = std::get<Task>(any);
     const Mode m = mode.empty() ? (human ? Mode::multi : Mode::single) : parse_mode(mode);
     const Location usage{"rollout", 0, 0};
     if (m == Mode::single && human)
@@ -96,7 +105,6 @@ struct Rollout {
     const std::vector<Action> robot_actions = robot ? parse_actions(*robot, "--robot") : std::vector<Action>{};
     const std::vector<Action> human_actions = human ? parse_actions(*human, "--human") : std::vector<Action>{};
 
-    const Task t = task.load();
     const bool text = format == "text";
     if (text) std::cout << fmt::format(kTextRow, "step", "agent", "action", "states", "events", "reward", "shaped", "");
     Game game(t, m);
@@ -154,13 +162,15 @@ struct Rollout {
 
 void add_rollout_command(CLI::App& app, std::vector<Command>& commands) {
   auto r = std::make_shared<Rollout>();
-  CLI::App* cmd = app.add_subcommand("rollout", "play scripted actions and print each agent action as JSON Lines");
+  CLI::App* cmd = app.add_subcommand("rollout", "play scripted actions and print each agent action as JSON Lines (grid or assembly)");
   r->task.add_to(*cmd);
   cmd->add_option("--mode", r->mode,
                   "single (robot alone), single-human (human alone) or multi (both); "
                   "default: multi when --human is given, else single")
       ->check(CLI::IsMember({"single", "single-human", "multi"}));
-  cmd->add_option("--robot", r->robot, "the robot's actions: letters U D L R W (spaces and commas ignored)")
+  cmd->add_option("--robot", r->robot,
+                  "the robot's actions: on a grid, letters U D L R W (spaces and commas ignored); on an assembly, "
+                  "tokens start:ID, rework:ID, hold:ID, wait separated by commas")
       ->type_name("ACTIONS");
   cmd->add_option("--human", r->human, "the human's actions, as for --robot")->type_name("ACTIONS");
   cmd->add_option("--format", r->format, "jsonl (one JSON object per line, the default) or text (a table)")
@@ -172,7 +182,13 @@ void add_rollout_command(CLI::App& app, std::vector<Command>& commands) {
       "Examples:\n"
       "  rarl rollout --robot DDRRDDD                       the red path, robot alone\n"
       "  rarl rollout --mode multi --human DRRDDD --robot DDRRDDD\n"
-      "  rarl rollout --human UU --robot W --set rules.turns=simultaneous");
+      "  rarl rollout --human UU --robot W --set rules.turns=simultaneous\n\n"
+      "On an assembly task (kind: assembly) each agent's tokens are taken in turn whenever it decides;\n"
+      "each line: t, agent, action, op, event (start, mistake, finish, defective, rework, hold, wait,\n"
+      "delay), mistakes_left, delay_left, reward; the summary has makespan (null unless complete),\n"
+      "terminated, truncated, mistakes_used, delay_used and returns. An action the rules refuse is an\n"
+      "error (exit code 2) and nothing of it is printed.\n"
+      "  rarl rollout --task tasks/gearbox_assembly.yaml --human start:housing,wait --robot wait,start:shaft");
   commands.push_back({cmd, [r] { return r->run(); }});
 }
 

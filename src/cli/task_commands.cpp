@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/assembly_text.hpp"
 #include "cli/commands.hpp"
 #include "cli/grid_text.hpp"
 #include "cli/task_options.hpp"
@@ -20,12 +21,17 @@ bool use_color(const std::string& when) {
   return isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
 }
 
-std::string summary(const Task& t) {
+std::string grid_summary(const Task& t) {
   std::string designated;
   for (StateId s : t.designated) designated += (designated.empty() ? "" : ", ") + std::to_string(s);
   return t.name + ": " + std::to_string(t.rows) + " x " + std::to_string(t.cols) + " grid, " +
          std::to_string(t.num_states()) + " states, " + std::to_string(t.terminals.size()) +
          " terminals, designated " + designated;
+}
+
+std::string summary(const AnyTask& t) {
+  if (const Task* grid = std::get_if<Task>(&t)) return grid_summary(*grid);
+  return assembly_summary(std::get<AssemblyTask>(t));
 }
 
 }  // namespace
@@ -42,12 +48,13 @@ void add_task_commands(CLI::App& app, std::vector<Command>& commands) {
   CLI::App* validate = task->add_subcommand("validate", "check task files; prints one located error per bad file");
   validate->add_option("files", v->files, "task files (YAML)")->required();
   validate->add_option("--set", v->sets, "override a task value before checking")->type_name("KEY=VALUE");
-  validate->footer("Example:\n  rarl task validate tasks/workcell.yaml\nExit code 0 when all files are valid, 2 otherwise.");
+  validate->footer("Examples:\n  rarl task validate tasks/workcell.yaml\n  rarl task validate tasks/*.yaml\n"
+                   "Grid and assembly (kind: assembly) files alike. Exit code 0 when all files are valid, 2 otherwise.");
   commands.push_back({validate, [v] {
                         int status = 0;
                         for (const auto& f : v->files) {
                           try {
-                            const Task t = TaskOptions{f, v->sets}.load();
+                            const AnyTask t = TaskOptions{f, v->sets}.load_any();
                             std::cout << f << ": ok (" << summary(t) << ")\n";
                           } catch (const InputError& e) {
                             std::cerr << "error: " << e.what() << "\n";
@@ -62,14 +69,18 @@ void add_task_commands(CLI::App& app, std::vector<Command>& commands) {
     std::string color = "auto";
   };
   auto s = std::make_shared<Show>();
-  CLI::App* show = task->add_subcommand("show", "draw a task's grid with ids, starts and terminals, and list its rules");
+  CLI::App* show = task->add_subcommand(
+      "show", "describe a task: a grid with ids, starts and terminals, or an assembly's operations and precedence");
   s->task.add_to(*show, /*positional=*/true);
   show->add_option("--color", s->color, "colour the grid: auto (when a terminal), always or never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
   show->footer("Examples:\n  rarl task show                       the built-in case study\n"
-               "  rarl task show tasks/workcell.yaml --set start.robot=3");
+               "  rarl task show tasks/workcell.yaml --set start.robot=3\n"
+               "  rarl task show tasks/gearbox_assembly.yaml --set human.mistakes=2");
   commands.push_back({show, [s] {
-                        std::cout << draw_task(s->task.load(), use_color(s->color));
+                        const AnyTask t = s->task.load_any();
+                        if (const Task* grid = std::get_if<Task>(&t)) std::cout << draw_task(*grid, use_color(s->color));
+                        else std::cout << draw_assembly(std::get<AssemblyTask>(t));
                         return 0;
                       }});
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "task/task.hpp"
+#include "task/task_file.hpp"
 #include "util/override.hpp"
 
 namespace rarl::cli {
@@ -16,7 +17,9 @@ struct TaskOptions {
   bool takes_train_settings = false;  // rarl train and reproduce also take --set train.KEY=VALUE
 
   void add_to(CLI::App& app, bool positional = false);
-  Task load() const;  // throws InputError, ignoring train.* settings
+  AnyTask load_any() const;  // a grid or an assembly task; throws InputError, ignoring train.* settings
+  Task load() const;         // a grid task: an assembly task is an InputError for this command
+  AssemblyTask load_assembly() const;  // an assembly task: a grid task (or none) is an InputError
   // The `--set train.KEY=VALUE` settings, for the training config.
   std::vector<Override> train_overrides() const;
   std::string source() const;

@@ -1,6 +1,5 @@
 #include "report/pictures.hpp"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <gif_lib.h>
 
@@ -14,69 +13,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "report/canvas.hpp"
+
 namespace rarl {
 namespace {
 
 namespace fs = std::filesystem;
-
-void set(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, alpha); }
-
-// A cairo surface of the kind the file extension asks for, written to a temporary name and
-// renamed into place when done.
-class Canvas {
- public:
-  Canvas(const fs::path& path, int width, int height) : path_(path), tmp_(path.string() + ".tmp") {
-    svg_ = path.extension() == ".svg";
-    surface_ = svg_ ? cairo_svg_surface_create(tmp_.c_str(), width, height)
-                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
-    cr_ = cairo_create(surface_);
-  }
-  ~Canvas() {
-    if (cr_) cairo_destroy(cr_);
-    if (surface_) cairo_surface_destroy(surface_);
-  }
-  cairo_t* cr() { return cr_; }
-
-  void finish() {
-    cairo_destroy(cr_);
-    cr_ = nullptr;
-    cairo_status_t status = CAIRO_STATUS_SUCCESS;
-    if (!svg_) status = cairo_surface_write_to_png(surface_, tmp_.c_str());
-    cairo_surface_finish(surface_);
-    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
-    cairo_surface_destroy(surface_);
-    surface_ = nullptr;
-    if (status != CAIRO_STATUS_SUCCESS)
-      throw std::runtime_error("cannot write " + path_.string() + ": " + cairo_status_to_string(status));
-    fs::rename(tmp_, path_);
-  }
-
- private:
-  fs::path path_;
-  std::string tmp_;
-  bool svg_ = false;
-  cairo_surface_t* surface_ = nullptr;
-  cairo_t* cr_ = nullptr;
-};
-
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool centre = false) {
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, centre ? x - e.width / 2 - e.x_bearing : x, centre ? y - e.height / 2 - e.y_bearing : y);
-  cairo_show_text(cr, s.c_str());
-}
-
-// Axis ticks at round numbers.
-std::vector<double> ticks(double lo, double hi, int target = 6) {
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10, std::floor(std::log10(raw)));
-  const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
-  std::vector<double> out;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9; t += step) out.push_back(t);
-  return out;
-}
 
 std::vector<double> running_mean(const std::vector<double>& v, size_t window) {
   std::vector<double> out(v.size());

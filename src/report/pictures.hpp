@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "report/colours.hpp"
 #include "task/task.hpp"
 
 namespace rarl {
@@ -38,15 +39,5 @@ void render_frame(const Task& task, const Frame& frame, const std::filesystem::p
 
 // An animated GIF, one frame per entry, `delay_cs` hundredths of a second each.
 void write_gif(const Task& task, const std::vector<Frame>& frames, const std::filesystem::path& path, int delay_cs = 50);
-
-// The colours, for tests and legends (0-255 RGB).
-struct Rgb {
-  unsigned char r, g, b;
-};
-inline constexpr Rgb kRobotColour{215, 30, 30};
-inline constexpr Rgb kHumanColour{30, 165, 50};
-inline constexpr Rgb kObstacleColour{0, 0, 0};
-inline constexpr Rgb kTerminalColour{173, 216, 240};
-inline constexpr Rgb kFreeColour{255, 255, 255};
 
 }  // namespace rarl

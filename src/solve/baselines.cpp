@@ -44,9 +44,11 @@ PriorityRule plan_rule(const AssemblyTask& task, const Schedule& plan) {
   return rank_by(key);
 }
 
-int cooperative_makespan(const AssemblyTask& task, const PriorityRule& rule) {
-  const AssemblyTask planned = planning_task(task);
-  const PlayedEpisode e = play(planned, rule_chooser(rule, Agent::robot), rule_chooser(rule, Agent::human));
+PriorityRule cooperative_human_rule(const AssemblyTask& task) { return critical_path_rule(task); }
+
+int cooperative_makespan(const AssemblyTask& task, const PriorityRule& robot) {
+  const PlayedEpisode e = play(planning_task(task), rule_chooser(robot, Agent::robot),
+                               rule_chooser(cooperative_human_rule(task), Agent::human));
   return e.end.t;
 }
 

@@ -363,11 +363,12 @@ class Core {
     (s.bad.minus(worked(s)) & robot_can_).each([&](int x) {
       f({Verb::rework, static_cast<OpIndex>(x)}, robot_applied(s, {Verb::rework, x}), to_pending);
     });
+    // Among equal values the first move tried is kept: work, then waiting, then holding.
+    f({}, robot_applied(s, {}), to_pending);
     // A hold changes something only if the human decides now (a conflict) or at the next
     // instant; otherwise it is a wait, and is not tried twice.
     if (hold_ && (to_pending || s.h.rem == 1))
       (tf & human_can_).each([&](int x) { f({Verb::hold, static_cast<OpIndex>(x)}, robot_applied(s, {Verb::hold, x}), to_pending); });
-    f({}, robot_applied(s, {}), to_pending);
   }
 
   template <class F>

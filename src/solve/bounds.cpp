@@ -1,0 +1,185 @@
+#include "solve/bounds.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <numeric>
+
+#include "solve/baselines.hpp"
+#include "util/random.hpp"
+
+namespace rarl {
+namespace {
+
+std::vector<int> min_durations(const AssemblyTask& t) {
+  std::vector<int> p(t.size());
+  for (int x = 0; x < t.size(); ++x) p[x] = t.op(x).min_duration();
+  return p;
+}
+
+// Earliest starts with every operation at its faster agent's duration.
+std::vector<int> heads(const AssemblyTask& t, const std::vector<int>& p) {
+  std::vector<int> r(t.size(), 0);
+  for (OpIndex x : t.topological_order())
+    for (OpIndex q : t.op(x).after) r[x] = std::max(r[x], r[q] + p[q]);
+  return r;
+}
+
+// Can both agents do all the work by T under the best fractional assignment? The robot takes
+// the operations it is relatively fastest at first (a fractional knapsack).
+bool load_fits(const AssemblyTask& t, long long T) {
+  long long robot = 0, human = 0;
+  struct Flexible {
+    int r, h;
+  };
+  std::vector<Flexible> flex;
+  for (const auto& op : t.operations) {
+    if (!op.can(Agent::human)) robot += op.duration.robot;
+    else if (!op.can(Agent::robot)) human += op.duration.human;
+    else flex.push_back({op.duration.robot, op.duration.human});
+  }
+  if (robot > T || human > T) return false;
+  std::sort(flex.begin(), flex.end(), [](const Flexible& a, const Flexible& b) {
+    return static_cast<long long>(a.r) * b.h < static_cast<long long>(b.r) * a.h;
+  });
+  double capacity = static_cast<double>(T - robot), left_for_human = static_cast<double>(human);
+  for (const auto& f : flex) {
+    const double share = std::clamp(capacity / f.r, 0.0, 1.0);
+    capacity -= share * f.r;
+    left_for_human += (1 - share) * f.h;
+  }
+  return left_for_human <= static_cast<double>(T) + 1e-9;
+}
+
+// Energetic reasoning at makespan T: in every window [a, b) between an earliest start and a
+// latest end, the parts of operations that cannot lie outside it must fit in the agents' time
+// (both agents for all work, one agent for the work only it can do).
+bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::vector<int>& r, const std::vector<int>& tail,
+                 int T) {
+  const int n = t.size();
+  std::vector<int> d(n);
+  for (int x = 0; x < n; ++x) {
+    d[x] = T - (tail[x] - p[x]);
+    if (r[x] + p[x] > d[x]) return false;
+  }
+  std::vector<int> starts(r), ends(d);
+  std::sort(starts.begin(), starts.end());
+  starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  std::vector<char> only(n, 0);
+  for (int x = 0; x < n; ++x) only[x] = !t.op(x).can(Agent::human) ? 'r' : !t.op(x).can(Agent::robot) ? 'h' : 0;
+  for (int a : starts)
+    for (int b : ends) {
+      if (b <= a) continue;
+      long long all = 0, robot = 0, human = 0;
+      const int width = b - a;
+      for (int x = 0; x < n; ++x) {
+        const int part = std::max(0, std::min({p[x], width, r[x] + p[x] - a, b - (d[x] - p[x])}));
+        all += part;
+        if (only[x] == 'r') robot += part;
+        if (only[x] == 'h') human += part;
+      }
+      if (all > 2LL * width || robot > width || human > width) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+TimedPlan serial_schedule(const AssemblyTask& t, const std::vector<double>& priority, const std::vector<Agent>* agents) {
+  const int n = t.size();
+  const auto succ = t.successors();
+  std::vector<int> missing(n), finish(n, 0);
+  std::vector<int> ready;
+  for (int x = 0; x < n; ++x)
+    if ((missing[x] = static_cast<int>(t.op(x).after.size())) == 0) ready.push_back(x);
+  std::vector<std::pair<int, int>> busy[kNumAgents];  // sorted intervals [start, end)
+  TimedPlan plan;
+  while (!ready.empty()) {
+    const auto pick = std::max_element(ready.begin(), ready.end(), [&](int a, int b) {
+      return priority[a] < priority[b] || (priority[a] == priority[b] && a > b);
+    });
+    const int x = *pick;
+    ready.erase(pick);
+    int earliest = 0;
+    for (OpIndex q : t.op(x).after) earliest = std::max(earliest, finish[q]);
+    int best_agent = -1, best_start = 0, best_end = INT_MAX;
+    for (Agent agent : kAgents) {
+      if (!t.op(x).can(agent) || (agents && (*agents)[x] != agent)) continue;
+      const int len = t.op(x).duration[agent];
+      int s = earliest;
+      for (const auto& [b0, b1] : busy[index_of(agent)]) {
+        if (s + len <= b0) break;
+        s = std::max(s, b1);
+      }
+      if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
+    }
+    auto& lane = busy[best_agent];
+    lane.insert(std::upper_bound(lane.begin(), lane.end(), std::pair{best_start, best_end}), {best_start, best_end});
+    finish[x] = best_end;
+    plan.schedule.work.push_back({kAgents[best_agent], Work::start, x, best_start, best_end});
+    plan.makespan = std::max(plan.makespan, best_end);
+    for (OpIndex s : succ[x])
+      if (--missing[s] == 0) ready.push_back(s);
+  }
+  std::sort(plan.schedule.work.begin(), plan.schedule.work.end(),
+            [](const ScheduledWork& a, const ScheduledWork& b) { return a.start < b.start || (a.start == b.start && a.agent < b.agent); });
+  plan.schedule.complete = true;
+  plan.schedule.end_time = plan.makespan;
+  return plan;
+}
+
+int critical_path_bound(const AssemblyTask& t) {
+  const std::vector<int> tail = tail_lengths(t);
+  return *std::max_element(tail.begin(), tail.end());
+}
+
+int load_bound(const AssemblyTask& t) {
+  long long lo = 0, hi = 0;
+  for (const auto& op : t.operations) hi += std::max(op.duration.robot, op.duration.human);
+  while (lo < hi) {  // the least whole T that fits
+    const long long mid = (lo + hi) / 2;
+    if (load_fits(t, mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return static_cast<int>(lo);
+}
+
+int energetic_bound(const AssemblyTask& t, int from, int up_to) {
+  const std::vector<int> p = min_durations(t), r = heads(t, p), tail = tail_lengths(t);
+  int lo = from, hi = std::max(from, up_to);
+  while (lo < hi) {  // feasibility only grows with T, so bisect
+    const int mid = lo + (hi - lo) / 2;
+    if (energy_fits(t, p, r, tail, mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed) {
+  const std::vector<int> tail = tail_lengths(t);
+  std::vector<double> priority(tail.begin(), tail.end());
+  TimedPlan best = serial_schedule(t, priority);
+  int longest = 1;
+  for (const auto& op : t.operations) longest = std::max(longest, op.min_duration());
+  SplitMix64 rng(seed);
+  for (int k = 1; k < orders; ++k) {
+    for (int x = 0; x < t.size(); ++x) priority[x] = tail[x] + (rng.unit() - 0.5) * 2 * longest;
+    TimedPlan plan = serial_schedule(t, priority);
+    if (plan.makespan < best.makespan) best = std::move(plan);
+  }
+  return best;
+}
+
+NominalBounds nominal_bounds(const AssemblyTask& t) {
+  NominalBounds b;
+  b.critical_path = critical_path_bound(t);
+  b.load = load_bound(t);
+  b.best = list_schedule(t);
+  const int simple = std::max(b.critical_path, b.load);
+  b.energetic = simple >= b.upper() ? simple : energetic_bound(t, simple, b.upper());
+  b.lower = std::max(simple, b.energetic);
+  return b;
+}
+
+}  // namespace rarl
