@@ -5,13 +5,14 @@ include(GoogleTest)
 # tests that run the `rarl` binary.
 add_executable(rarl_tests
   test_task_loader.cpp test_rules.cpp test_observation.cpp test_random_play.cpp test_vec_game.cpp
-  test_assembly_random_play.cpp test_assembly_solver.cpp)
+  test_assembly_loader.cpp test_assembly_rules.cpp test_assembly_random_play.cpp test_assembly_vec_game.cpp test_assembly_solver.cpp test_product_import.cpp
+  test_bounds.cpp)
 target_link_libraries(rarl_tests PRIVATE rarl_solve GTest::gtest_main)
 target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp)
-target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json)
+add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp test_assembly_cli.cpp)
+target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
                            RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(rarl_cli_tests rarl)

@@ -52,12 +52,15 @@ class AssemblyParser {
     return n;
   }
 
-  int positive(const YAML::Node& n, std::string_view path) const {
-    return static_cast<int>(r_.integer(n, path, 1, kMaxDuration, fmt::format("a whole number of time units from 1 to {}", kMaxDuration)));
+  int positive(const YAML::Node& n, std::string_view path, std::string_view hint) const {
+    return static_cast<int>(
+        r_.integer(n, path, 1, kMaxDuration, fmt::format("a whole number of time units from 1 to {}; {}", kMaxDuration, hint)));
   }
 
   void parse_operations(AssemblyTask& t) {
-    const YAML::Node list = required(root_, "", "operations");
+    const YAML::Node list = root_["operations"];
+    if (!list.IsDefined())
+      r_.fail(root_, "operations", "missing key 'operations'", "expected a list of operations, such as operations: [{id: a, robot: 2}]");
     r_.expect_list(list, "operations", "{id: NAME, after: [NAME, ...], robot: TIME, human: TIME}");
     if (list.size() == 0) r_.fail(list, "operations", "operations is empty", "expected at least one operation");
     if (list.size() > kMaxOperations)
@@ -79,11 +82,13 @@ class AssemblyParser {
                 "expected each id once");
       for (Agent a : kAgents)
         if (const YAML::Node n = item[std::string(name_of(a))]; n.IsDefined())
-          op.duration[a] = positive(n, path + "." + std::string(name_of(a)));
+          op.duration[a] = positive(n, path + "." + std::string(name_of(a)),
+                                    "leave the key out when the " + std::string(name_of(a)) + " cannot do the operation");
       if (!op.can(Agent::robot) && !op.can(Agent::human))
         r_.fail(item, path, "operation '" + op.id + "' has no agent",
                 "expected a duration for the robot, the human or both: {id: " + op.id + ", robot: 3, human: 4}");
-      if (const YAML::Node n = item["rework"]; n.IsDefined()) op.rework = positive(n, path + ".rework");
+      if (const YAML::Node n = item["rework"]; n.IsDefined())
+        op.rework = positive(n, path + ".rework", "leave it out to rework in the reworker's own duration");
       t.operations.push_back(std::move(op));
     }
     // Predecessors name operations anywhere in the list, so they are resolved once all are known.

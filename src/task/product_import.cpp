@@ -222,19 +222,18 @@ PrecedenceGraph read_alb(std::string_view bytes, const std::string& source) {
   };
   std::vector<PendingArc> arcs;
   std::string section;
-  size_t section_line = 0;
+  size_t times_line = 0;
   for (size_t i = 0; i < lines.text.size() && !ended; ++i) {
     const std::string_view line = trim(lines.line(i));
     if (line.empty()) continue;
     const Location at{source, static_cast<int>(i + 1), column_of(lines.line(i))};
     if (line.front() == '<') {
       section = std::string(line);
-      section_line = i;
       if (section == "<end>") ended = true;
       else if (section != "<number of tasks>" && section != "<cycle time>" && section != "<order strength>" &&
                section != "<task times>" && section != "<precedence relations>")
         g.warnings.push_back(fmt::format("section {} (line {}) ignored", printable(section), i + 1));
-      if (section == "<task times>") saw_times = true;
+      if (section == "<task times>") saw_times = true, times_line = i;
       continue;
     }
     if (section.empty())
@@ -280,7 +279,7 @@ PrecedenceGraph read_alb(std::string_view bytes, const std::string& source) {
   if (!saw_times) throw InputError({source, 0, 0}, "the file has no <task times>", "expected one 'TASK TIME' line per task");
   for (long long x = 0; x < *n; ++x)
     if (!have_time[x])
-      throw InputError({source, static_cast<int>(section_line + 1), 0}, fmt::format("task {} has no task time", x + 1),
+      throw InputError({source, static_cast<int>(times_line + 1), 1}, fmt::format("task {} has no task time", x + 1),
                        "expected one 'TASK TIME' line per task");
   if (!ended) g.warnings.push_back("no <end> section: read to the end of the file");
   for (size_t x = 0; x < times.size(); ++x) build.time(0, "", times[x]);

@@ -16,16 +16,16 @@ std::string_view name_of(OpStatus s);
 
 // The observation of one agent: kOpFeatures floats per operation, then kGlobalFeatures.
 enum OpFeature : int {
-  kTodo = 0, kActive, kDone, kDefective, kReworking,  // status, one-hot
-  kRobotOn, kHumanOn,  // who is on it (a hold counts: the robot is on the part it holds)
-  kTimeLeft,           // of the work on it, as a share of that work's length; 0 when nobody is on it
-  kOpenToMe,           // the observer may start it correctly or rework it now
+  kOpTodo = 0, kOpActive, kOpDone, kOpDefective, kOpReworking,  // status, one-hot
+  kOpRobotOn, kOpHumanOn,  // who is on it (a hold counts: the robot is on the part it holds)
+  kOpTimeLeft,           // of the work on it, as a share of that work's length; 0 when nobody is on it
+  kOpOpenToMe,           // the observer may start it correctly or rework it now
   kOpFeatures
 };
 enum GlobalFeature : int {
-  kTimeShare = 0,  // t / max_time
-  kMistakesLeft, kDelayLeft,
-  kSelfFree, kOtherFree,
+  kObsTimeShare = 0,  // t / max_time
+  kObsMistakesLeft, kObsDelayLeft,
+  kObsSelfFree, kObsOtherFree,
   kGlobalFeatures
 };
 

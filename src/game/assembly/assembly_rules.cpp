@@ -63,11 +63,11 @@ struct Step {
       float* f = b.observation[a];
       if (!f) continue;
       f += static_cast<size_t>(x) * kOpFeatures;
-      for (int k = 0; k < kRobotOn; ++k) f[k] = k == s ? 1.0f : 0.0f;
-      f[kRobotOn] = on_robot;
-      f[kHumanOn] = on_human;
-      f[kTimeLeft] = left;
-      f[kOpenToMe] = open_to(a, x) ? 1.0f : 0.0f;
+      for (int k = 0; k < kOpRobotOn; ++k) f[k] = k == s ? 1.0f : 0.0f;
+      f[kOpRobotOn] = on_robot;
+      f[kOpHumanOn] = on_human;
+      f[kOpTimeLeft] = left;
+      f[kOpOpenToMe] = open_to(a, x) ? 1.0f : 0.0f;
     }
   }
 
@@ -76,11 +76,11 @@ struct Step {
       float* g = b.observation[a];
       if (!g) continue;
       g += static_cast<size_t>(L.n) * kOpFeatures;
-      g[kTimeShare] = static_cast<float>(ep.t) / static_cast<float>(L.task.rules.max_time);
-      g[kMistakesLeft] = static_cast<float>(ep.mistakes_left);
-      g[kDelayLeft] = static_cast<float>(ep.delay_left);
-      g[kSelfFree] = ep.agent[a].work == Work::free ? 1.0f : 0.0f;
-      g[kOtherFree] = ep.agent[1 - a].work == Work::free ? 1.0f : 0.0f;
+      g[kObsTimeShare] = static_cast<float>(ep.t) / static_cast<float>(L.task.rules.max_time);
+      g[kObsMistakesLeft] = static_cast<float>(ep.mistakes_left);
+      g[kObsDelayLeft] = static_cast<float>(ep.delay_left);
+      g[kObsSelfFree] = ep.agent[a].work == Work::free ? 1.0f : 0.0f;
+      g[kObsOtherFree] = ep.agent[1 - a].work == Work::free ? 1.0f : 0.0f;
     }
   }
 

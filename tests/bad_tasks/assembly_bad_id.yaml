@@ -1,0 +1,4 @@
+kind: assembly
+name: x
+operations:
+  - {id: "left arm", robot: 2}

@@ -1,0 +1,5 @@
+kind: assembly
+name: x
+operations:
+  - {id: a, robot: 2}
+  - {id: a, human: 3}

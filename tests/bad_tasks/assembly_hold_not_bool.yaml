@@ -1,0 +1,5 @@
+kind: assembly
+name: x
+operations: [{id: a, robot: 2}]
+rules:
+  robot_hold: sometimes

@@ -1,0 +1,3 @@
+kind: asembly
+name: x
+operations: [{id: a, robot: 2}]

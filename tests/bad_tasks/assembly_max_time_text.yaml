@@ -1,0 +1,4 @@
+kind: assembly
+name: x
+operations: [{id: a, robot: 2}]
+rules: {max_time: "100"}

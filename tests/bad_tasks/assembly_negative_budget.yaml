@@ -1,0 +1,6 @@
+kind: assembly
+name: x
+operations:
+  - {id: a, robot: 2}
+human:
+  mistakes: -1

@@ -1,0 +1,3 @@
+kind: assembly
+name: x
+operations: []

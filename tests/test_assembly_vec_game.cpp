@@ -1,0 +1,137 @@
+// The batched assembly game equals N single games across auto-resets; its snapshot restores
+// every live episode exactly; and both kinds of task are stepped through the one BatchedGame
+// interface the learner uses, with masks that say what is legal.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <random>
+
+#include "assembly_tasks.hpp"
+#include "game/assembly/assembly_game.hpp"
+#include "game/assembly/assembly_vec_game.hpp"
+#include "game/vec_game.hpp"
+#include "test_tasks.hpp"
+
+namespace rarl {
+namespace {
+
+// A uniformly random legal action for every slot that decides, read from the batch's masks.
+void random_actions(const BatchedGame& g, std::mt19937_64& rng, std::vector<int32_t>& actions) {
+  const int slots = g.num_games() * g.num_agents(), A = g.num_actions();
+  for (int k = 0; k < slots; ++k) {
+    actions[k] = 0;
+    if (!g.deciding()[k]) continue;
+    std::vector<int32_t> legal;
+    for (int a = 0; a < A; ++a)
+      if (g.action_masks()[static_cast<size_t>(k) * A + a]) legal.push_back(a);
+    ASSERT_FALSE(legal.empty());
+    actions[k] = legal[rng() % legal.size()];
+  }
+}
+
+void expect_batch_equals_singles(const AssemblyTask& task) {
+  constexpr int kGames = 5, kSteps = 2000;
+  AssemblyVecGame batch(task, kGames);
+  std::vector<AssemblyGame> singles(kGames, AssemblyGame(task));
+  const int obs = batch.observation_size(), A = batch.num_actions();
+  std::vector<int32_t> actions(kGames * kNumAgents);
+  std::mt19937_64 rng(7);
+  int episodes = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    random_actions(batch, rng, actions);
+    if (::testing::Test::HasFatalFailure()) return;
+    batch.step(actions);
+    for (int i = 0; i < kGames; ++i) {
+      AssemblyGame& g = singles[i];
+      const AssemblyStepOutcome& out =
+          g.step(action_at(actions[i * kNumAgents], task.size()), action_at(actions[i * kNumAgents + 1], task.size()));
+      ASSERT_EQ(batch.terminated()[i], g.state().terminated);
+      ASSERT_EQ(batch.truncated()[i], g.state().truncated);
+      for (int a = 0; a < kNumAgents; ++a) {
+        const size_t k = static_cast<size_t>(i) * kNumAgents + a;
+        ASSERT_EQ(batch.rewards()[k], static_cast<float>(out.reward[a]));
+        ASSERT_EQ(batch.acted()[k], out.acted[a]);
+      }
+      if (g.over()) {
+        ++episodes;
+        ASSERT_EQ(batch.episode_lengths()[i], g.state().steps);
+        ASSERT_EQ(batch.episode_times()[i], g.state().t);
+        for (Agent a : kAgents) {
+          const size_t k = static_cast<size_t>(i) * kNumAgents + index_of(a);
+          ASSERT_EQ(batch.episode_returns()[k], static_cast<float>(g.state().returns[index_of(a)]));
+          const auto final_obs = batch.final_observations().subspan(k * obs, obs);
+          const auto expected = g.observation(a);
+          ASSERT_TRUE(std::equal(final_obs.begin(), final_obs.end(), expected.begin()));
+        }
+        g.reset();
+      }
+      for (Agent a : kAgents) {
+        const size_t k = static_cast<size_t>(i) * kNumAgents + index_of(a);
+        ASSERT_EQ(batch.deciding()[k], g.decides(a));
+        const auto o = batch.observations().subspan(k * obs, obs), expected = g.observation(a);
+        ASSERT_TRUE(std::equal(o.begin(), o.end(), expected.begin())) << "game " << i << " step " << step;
+        const auto m = batch.action_masks().subspan(k * A, A), mask = g.mask(a);
+        ASSERT_TRUE(std::equal(m.begin(), m.end(), mask.begin())) << "game " << i << " step " << step;
+      }
+    }
+  }
+  EXPECT_GT(episodes, 50);
+}
+
+TEST(AssemblyVecGame, EqualsSingleGames) {
+  expect_batch_equals_singles(testing::with_budget(testing::kGearboxAssembly, 1, 2));
+  expect_batch_equals_singles(testing::with_budget(testing::kTwoChains, 2, 1, "simultaneous"));
+}
+
+TEST(AssemblyVecGame, SnapshotRestoresEveryLiveEpisode) {
+  const AssemblyTask task = testing::with_budget(testing::kDiamond, 1, 1);
+  AssemblyVecGame a(task, 4), b(task, 4);
+  std::vector<int32_t> actions(8);
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 37; ++i) {
+    random_actions(a, rng, actions);
+    a.step(actions);
+  }
+  b.restore(a.snapshot());
+  for (int i = 0; i < 200; ++i) {
+    random_actions(a, rng, actions);
+    a.step(actions);
+    b.step(actions);
+    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()));
+    ASSERT_TRUE(std::equal(a.rewards().begin(), a.rewards().end(), b.rewards().begin()));
+  }
+  AssemblyVecGame other(testing::assembly_from(testing::kGearboxAssembly), 4);
+  EXPECT_THROW(other.restore(a.snapshot()), std::runtime_error);
+}
+
+// The learner sees only BatchedGame: both kinds step through it alike.
+TEST(BatchedGame, BothKindsBehindOneInterface) {
+  std::vector<std::unique_ptr<BatchedGame>> games;
+  games.push_back(std::make_unique<VecGame>(testing::workcell(), Mode::multi, 3));
+  games.push_back(std::make_unique<AssemblyVecGame>(testing::assembly_from(testing::kGearboxAssembly), 3));
+  std::mt19937_64 rng(1);
+  for (auto& g : games) {
+    ASSERT_EQ(g->num_agents(), 2);
+    EXPECT_EQ(g->agents()[0], Agent::robot);
+    std::vector<int32_t> actions(g->num_games() * g->num_agents());
+    int ended = 0;
+    for (int step = 0; step < 400; ++step) {
+      random_actions(*g, rng, actions);
+      g->step(actions);
+      for (int i = 0; i < g->num_games(); ++i) ended += g->terminated()[i] || g->truncated()[i];
+      ASSERT_EQ(g->observations().size(), static_cast<size_t>(g->num_games() * 2 * g->observation_size()));
+      ASSERT_EQ(g->action_masks().size(), static_cast<size_t>(g->num_games() * 2 * g->num_actions()));
+    }
+    EXPECT_GT(ended, 0);
+  }
+  // The grid: every action is legal for an agent on the grid; a done agent only waits.
+  const auto& grid = *games[0];
+  for (int k = 0; k < grid.num_games() * 2; ++k) {
+    const auto m = grid.action_masks().subspan(static_cast<size_t>(k) * kNumActions, kNumActions);
+    EXPECT_EQ(std::count(m.begin(), m.end(), 1), grid.deciding()[k] ? kNumActions : 1);
+  }
+}
+
+}  // namespace
+}  // namespace rarl

@@ -1,0 +1,121 @@
+// Bounds and conventional optimisers for T_nom: every lower bound is at most the exact value,
+// every list schedule is a valid schedule no shorter than it, and the MILP (CBC) proves the
+// exact value where the bounds leave a gap.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "assembly_tasks.hpp"
+#include "solve/bounds.hpp"
+#include "solve/exact_solver.hpp"
+#include "solve/milp.hpp"
+#include "task/product_import.hpp"
+
+namespace rarl {
+namespace {
+
+AssemblyTask random_task(int ops, double os, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  GeneratorSettings g{ops, os, 1, 9, seed};
+  AgentAssignment who;
+  who.robot_factor = 0.5 + (rng() % 4) * 0.5;
+  who.human_only = 0.1 * (rng() % 3);
+  who.robot_only = 0.1 * (rng() % 3);
+  who.seed = seed;
+  return to_assembly(generate_product(g), who);
+}
+
+int exact_nominal(const AssemblyTask& t) {
+  SolveRequest r;
+  r.objective = Objective::nominal;
+  const SolveResult res = ExactSolver(t, r).solve();
+  EXPECT_TRUE(res.exact) << res.why_not;
+  return res.value;
+}
+
+// A schedule of every operation once, by an agent that can do it, for its duration, after its
+// predecessors end and never two at once on one agent.
+void expect_valid(const AssemblyTask& t, const TimedPlan& p) {
+  std::vector<int> begin(t.size(), -1), end(t.size(), -1);
+  for (const auto& w : p.schedule.work) {
+    ASSERT_EQ(begin[w.op], -1) << "operation scheduled twice";
+    ASSERT_TRUE(t.op(w.op).can(w.agent));
+    ASSERT_EQ(w.end - w.start, t.op(w.op).duration[w.agent]);
+    begin[w.op] = w.start;
+    end[w.op] = w.end;
+    ASSERT_LE(w.end, p.makespan);
+  }
+  for (int x = 0; x < t.size(); ++x) {
+    ASSERT_GE(begin[x], 0) << "operation never scheduled";
+    for (OpIndex q : t.op(x).after) ASSERT_LE(end[q], begin[x]);
+  }
+  for (const auto& a : p.schedule.work)
+    for (const auto& b : p.schedule.work)
+      if (&a != &b && a.agent == b.agent) {
+        ASSERT_TRUE(a.end <= b.start || b.end <= a.start);
+      }
+}
+
+TEST(Bounds, BracketTheExactNominalMakespan) {
+  int closed = 0;
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
+    const AssemblyTask t = random_task(6 + static_cast<int>(seed % 5), 0.2 + 0.1 * (seed % 6), seed);
+    const int exact = exact_nominal(t);
+    const NominalBounds b = nominal_bounds(t);
+    EXPECT_LE(b.critical_path, exact) << seed;
+    EXPECT_LE(b.load, exact) << seed;
+    EXPECT_LE(b.energetic, exact) << seed;
+    EXPECT_LE(b.lower, exact) << seed;
+    EXPECT_GE(b.upper(), exact) << seed;
+    expect_valid(t, b.best);
+    closed += b.closed();
+  }
+  EXPECT_GT(closed, 0);  // on most small products the bounds meet
+}
+
+TEST(Bounds, HandComputedBounds) {
+  // The chain a(2|3) -> b(2|3) -> c(2|3): the critical path at the faster agent is 6.
+  const AssemblyTask chain = testing::assembly_from(
+      "kind: assembly\nname: c\noperations: [{id: a, robot: 2, human: 3}, {id: b, after: [a], robot: 2, human: 3}, {id: c, after: [b], robot: 2, human: 3}]\n");
+  EXPECT_EQ(critical_path_bound(chain), 6);
+  // Four independent operations of 3, both agents alike: half the work, 6.
+  const AssemblyTask four = testing::assembly_from(
+      "kind: assembly\nname: f\noperations: [{id: a, robot: 3, human: 3}, {id: b, robot: 3, human: 3}, {id: c, robot: 3, human: 3}, {id: d, robot: 3, human: 3}]\n");
+  EXPECT_EQ(load_bound(four), 6);
+  // One the robot must do alone (10) beside one either can do: the load is 10.
+  const AssemblyTask alone = testing::assembly_from("kind: assembly\nname: a\noperations: [{id: a, robot: 10}, {id: b, robot: 4, human: 4}]\n");
+  EXPECT_EQ(load_bound(alone), 10);
+  EXPECT_EQ(energetic_bound(four, 1, 100), 6);
+}
+
+// Energetic reasoning is stronger than the critical path and the load: on Jackson's graph it
+// reaches the exact 28 where they give 25 and 23.
+TEST(Bounds, EnergeticReasoningClosesJackson) {
+  const AssemblyTask t = to_assembly(read_precedence_file(RARL_TEST_SOURCE_DIR "/tests/products/JACKSON.IN2"), {});
+  const NominalBounds b = nominal_bounds(t);
+  EXPECT_EQ(b.critical_path, 25);
+  EXPECT_EQ(b.load, 23);
+  EXPECT_EQ(b.energetic, 28);
+  EXPECT_EQ(exact_nominal(t), 28);
+  EXPECT_TRUE(b.closed());
+}
+
+TEST(Bounds, TheMilpProvesTheOptimumWhereTheBoundsLeaveAGap) {
+  int proved = 0;
+  for (uint64_t seed = 1; seed <= 40 && proved < 3; ++seed) {
+    const AssemblyTask t = random_task(8, 0.3, seed);
+    const NominalBounds b = nominal_bounds(t);
+    if (b.closed()) continue;
+    const int exact = exact_nominal(t);
+    const MilpResult m = solve_nominal_milp(t, b.best, b.lower, 20);
+    ASSERT_TRUE(m.optimal) << m.status;
+    EXPECT_EQ(m.upper, exact) << seed;
+    EXPECT_EQ(m.lower, exact) << seed;
+    expect_valid(t, m.plan);
+    ++proved;
+  }
+  EXPECT_GT(proved, 0) << "no task with a gap was found to test the MILP on";
+}
+
+}  // namespace
+}  // namespace rarl
