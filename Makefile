@@ -25,6 +25,8 @@ demo: build
 # OPENBLAS_* are unset for benchmarks only (see README, "Benchmarks").
 bench: build
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_game --benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_assembly --benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_nominal 10
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_train
 
 clean:

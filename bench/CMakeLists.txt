@@ -3,3 +3,9 @@ target_link_libraries(bench_game PRIVATE rarl_game benchmark::benchmark)
 
 add_executable(bench_train bench_train.cpp)
 target_link_libraries(bench_train PRIVATE rarl_eval)
+
+add_executable(bench_assembly bench_assembly.cpp)
+target_link_libraries(bench_assembly PRIVATE rarl_solve benchmark::benchmark fmt::fmt)
+
+add_executable(bench_nominal bench_nominal.cpp)
+target_link_libraries(bench_nominal PRIVATE rarl_solve)

@@ -9,6 +9,7 @@
 
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
+#include "assembly_values.hpp"
 #include "solve/baselines.hpp"
 #include "solve/plan.hpp"
 #include "task/product_import.hpp"
@@ -19,31 +20,9 @@ namespace {
 using testing::assembly_from;
 using testing::with_budget;
 
-int nominal(const AssemblyTask& t) {
-  SolveRequest r;
-  r.objective = Objective::nominal;
-  const SolveResult res = ExactSolver(t, r).solve();
-  EXPECT_TRUE(res.exact) << res.why_not;
-  return res.value;
-}
-
-int robust(const AssemblyTask& t, int k, int d) {
-  SolveRequest r;
-  r.budget = {k, d};
-  const SolveResult res = ExactSolver(t, r).solve();
-  EXPECT_TRUE(res.exact) << res.why_not;
-  return res.value;
-}
-
-int worst(const AssemblyTask& t, const PriorityRule& rule, int k, int d) {
-  SolveRequest r;
-  r.objective = Objective::worst_case;
-  r.budget = {k, d};
-  r.robot = &rule;
-  const SolveResult res = ExactSolver(t, r).solve();
-  EXPECT_TRUE(res.exact) << res.why_not;
-  return res.value;
-}
+using testing::nominal;
+using testing::robust;
+using testing::worst;
 
 // A chain a -> b -> c; the robot takes 2 per operation, the human 3.
 const char* kChain = R"(
@@ -68,6 +47,12 @@ TEST(AssemblySolver, HoldLowersTheRobustMakespan) {
   // The chain without holds: the human takes every operation, 3 + 3 + 3.
   EXPECT_EQ(robust(assembly_from(kChain, {{"rules.robot_hold", "false"}}), 0, 0), 9);
   EXPECT_EQ(robust(assembly_from(kChain), 0, 0), 8);
+  // The critical-path robot never holds: its worst case is the human taking everything, 9. The
+  // cooperative human, deciding first at every instant both are free and never idle while work
+  // is open, takes each operation as it opens too: 9 as well.
+  const AssemblyTask chain = assembly_from(kChain);
+  EXPECT_EQ(worst(chain, critical_path_rule(chain), 0, 0), 9);
+  EXPECT_EQ(cooperative_makespan(chain, critical_path_rule(chain)), 9);
 }
 
 TEST(AssemblySolver, TwoIndependentOperations) {
@@ -96,11 +81,8 @@ TEST(AssemblySolver, AnOperationOnlyOneAgentCanDo) {
   EXPECT_EQ(robust(robot_only, 2, 5), 4);  // the human cannot touch it
 }
 
-TEST(AssemblySolver, IdlingOnPurposeIsOptimal) {
-  // At t = 0 the robot could start C, but it should wait one unit for B, the critical one:
-  // robot B 1..6, C 6..12; human A 0..1, D 6..11 -> 12. Starting C at once gives 16, which is
-  // what the never-idle critical-path rule does.
-  const AssemblyTask t = assembly_from(R"(
+// B is critical and opens only when the human has done A; C is the robot's, or very slow work.
+const char* kIdle = R"(
 kind: assembly
 name: idle
 operations:
@@ -108,7 +90,13 @@ operations:
   - {id: B, after: [A], robot: 5}
   - {id: C, robot: 6, human: 20}
   - {id: D, after: [B], human: 5}
-)");
+)";
+
+TEST(AssemblySolver, IdlingOnPurposeIsOptimal) {
+  // At t = 0 the robot could start C, but it should wait one unit for B, the critical one:
+  // robot B 1..6, C 6..12; human A 0..1, D 6..11 -> 12. Starting C at once gives 16, which is
+  // what the never-idle critical-path rule does.
+  const AssemblyTask t = assembly_from(kIdle);
   EXPECT_EQ(nominal(t), 12);
   EXPECT_EQ(cooperative_makespan(t, critical_path_rule(t)), 16);
 }
@@ -130,15 +118,7 @@ operations:
 
 TEST(AssemblySolver, TheFreeChoiceAmongCorrectWorkIsADisturbance) {
   // With d = 0 the human must work, but it picks what: C takes it 20 units.
-  const AssemblyTask t = assembly_from(R"(
-kind: assembly
-name: idle
-operations:
-  - {id: A, human: 1}
-  - {id: B, after: [A], robot: 5}
-  - {id: C, robot: 6, human: 20}
-  - {id: D, after: [B], human: 5}
-)");
+  const AssemblyTask t = assembly_from(kIdle);
   EXPECT_EQ(robust(t, 0, 0), 20 + 1 + 5 + 5);
 }
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "assembly_tasks.hpp"
+#include "assembly_values.hpp"
 #include "solve/bounds.hpp"
 #include "solve/exact_solver.hpp"
 #include "solve/milp.hpp"
@@ -25,13 +26,7 @@ AssemblyTask random_task(int ops, double os, uint64_t seed) {
   return to_assembly(generate_product(g), who);
 }
 
-int exact_nominal(const AssemblyTask& t) {
-  SolveRequest r;
-  r.objective = Objective::nominal;
-  const SolveResult res = ExactSolver(t, r).solve();
-  EXPECT_TRUE(res.exact) << res.why_not;
-  return res.value;
-}
+using testing::nominal;
 
 // A schedule of every operation once, by an agent that can do it, for its duration, after its
 // predecessors end and never two at once on one agent.
@@ -60,7 +55,7 @@ TEST(Bounds, BracketTheExactNominalMakespan) {
   int closed = 0;
   for (uint64_t seed = 1; seed <= 24; ++seed) {
     const AssemblyTask t = random_task(6 + static_cast<int>(seed % 5), 0.2 + 0.1 * (seed % 6), seed);
-    const int exact = exact_nominal(t);
+    const int exact = nominal(t);
     const NominalBounds b = nominal_bounds(t);
     EXPECT_LE(b.critical_path, exact) << seed;
     EXPECT_LE(b.load, exact) << seed;
@@ -96,7 +91,7 @@ TEST(Bounds, EnergeticReasoningClosesJackson) {
   EXPECT_EQ(b.critical_path, 25);
   EXPECT_EQ(b.load, 23);
   EXPECT_EQ(b.energetic, 28);
-  EXPECT_EQ(exact_nominal(t), 28);
+  EXPECT_EQ(nominal(t), 28);
   EXPECT_TRUE(b.closed());
 }
 
@@ -106,7 +101,7 @@ TEST(Bounds, TheMilpProvesTheOptimumWhereTheBoundsLeaveAGap) {
     const AssemblyTask t = random_task(8, 0.3, seed);
     const NominalBounds b = nominal_bounds(t);
     if (b.closed()) continue;
-    const int exact = exact_nominal(t);
+    const int exact = nominal(t);
     const MilpResult m = solve_nominal_milp(t, b.best, b.lower, 20);
     ASSERT_TRUE(m.optimal) << m.status;
     EXPECT_EQ(m.upper, exact) << seed;

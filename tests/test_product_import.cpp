@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "solve/exact_solver.hpp"
+#include "assembly_values.hpp"
 #include "task/assembly_loader.hpp"
 #include "task/product_import.hpp"
 #include "util/input_error.hpp"
@@ -144,17 +144,9 @@ TEST(ProductImport, GeneratorReachesTheOrderStrengthAndStaysAcyclic) {
 TEST(ProductImport, JacksonHasTheModelsReferenceFigures) {
   AgentAssignment who;
   const AssemblyTask t = to_assembly(read_precedence_file(kProducts + "JACKSON.IN2"), who);
-  auto solve = [&](Objective o, int k, int d) {
-    SolveRequest r;
-    r.objective = o;
-    r.budget = {k, d};
-    const SolveResult res = ExactSolver(t, r).solve();
-    EXPECT_TRUE(res.exact);
-    return res.value;
-  };
-  EXPECT_EQ(solve(Objective::nominal, 0, 0), 28);
-  EXPECT_EQ(solve(Objective::robust, 0, 0), 29);
-  EXPECT_EQ(solve(Objective::robust, 1, 2), 38);
+  EXPECT_EQ(testing::nominal(t), 28);
+  EXPECT_EQ(testing::robust(t, 0, 0), 29);
+  EXPECT_EQ(testing::robust(t, 1, 2), 38);
 }
 
 }  // namespace

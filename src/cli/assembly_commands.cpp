@@ -59,7 +59,7 @@ void write_task(const AssemblyTask& t, const std::string& out, const std::string
 
 std::string value_text(const ValueBounds& v) {
   if (v.value) return std::to_string(*v.value);
-  return fmt::format("between {} and {}", v.lower, v.upper ? std::to_string(*v.upper) : std::string("?"));
+  return v.upper ? fmt::format("{} to {}", v.lower, *v.upper) : fmt::format(">= {}", v.lower);
 }
 
 Json value_json(const std::optional<int>& v) { return v ? Json(*v) : Json(nullptr); }

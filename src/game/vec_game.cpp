@@ -1,9 +1,9 @@
 #include "game/vec_game.hpp"
 
 #include <algorithm>
-#include <cstring>
-#include <type_traits>
 #include <stdexcept>
+
+#include "game/snapshot_bytes.hpp"
 
 namespace rarl {
 
@@ -144,35 +144,14 @@ void VecGame::step(std::span<const Action> actions) {
   }
 }
 
-// The episode states are plain structs, so the snapshot is their bytes, then the visited bitsets
-// and the observations.
+// The episode states are plain structs, so the snapshot is their bytes, then the visited bitsets,
+// the observations and the exploring-start generator.
 std::string VecGame::snapshot() const {
-  static_assert(std::is_trivially_copyable_v<EpisodeState>);
-  std::string out;
-  auto put = [&out](const auto& v) {
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-  };
-  put(states_);
-  put(visited_);
-  put(observations_);
-  out.append(reinterpret_cast<const char*>(&rng_), sizeof rng_);
-  return out;
+  return save_parts({bytes_of(states_), bytes_of(visited_), bytes_of(observations_), value_bytes(rng_)});
 }
 
 void VecGame::restore(std::string_view bytes) {
-  const size_t expected = states_.size() * sizeof(EpisodeState) + visited_.size() * sizeof(uint64_t) +
-                          observations_.size() * sizeof(float) + sizeof rng_;
-  if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
-  size_t pos = 0;
-  auto get = [&](auto& v) {
-    const size_t n = v.size() * sizeof(v[0]);
-    std::memcpy(v.data(), bytes.data() + pos, n);
-    pos += n;
-  };
-  get(states_);
-  get(visited_);
-  get(observations_);
-  std::memcpy(&rng_, bytes.data() + pos, sizeof rng_);
+  load_parts(bytes, {bytes_of(states_), bytes_of(visited_), bytes_of(observations_), value_bytes(rng_)});
   for (int i = 0; i < num_games_; ++i) publish_deciding(i);
 }
 

@@ -53,6 +53,8 @@ bool load_fits(const AssemblyTask& t, long long T) {
 // Energetic reasoning at makespan T: in every window [a, b) between an earliest start and a
 // latest end, the parts of operations that cannot lie outside it must fit in the agents' time
 // (both agents for all work, one agent for the work only it can do).
+constexpr int kMoreOrders = 20000;  // about 0.7 s for 150 operations, spent only while a gap is open
+
 bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::vector<int>& r, const std::vector<int>& tail,
                  int T) {
   const int n = t.size();
@@ -156,17 +158,23 @@ int energetic_bound(const AssemblyTask& t, int from, int up_to) {
   return lo;
 }
 
-TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed) {
+TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int target) {
   const std::vector<int> tail = tail_lengths(t);
-  std::vector<double> priority(tail.begin(), tail.end());
+  std::vector<double> best_priority(tail.begin(), tail.end()), priority(best_priority);
   TimedPlan best = serial_schedule(t, priority);
   int longest = 1;
   for (const auto& op : t.operations) longest = std::max(longest, op.min_duration());
   SplitMix64 rng(seed);
-  for (int k = 1; k < orders; ++k) {
-    for (int x = 0; x < t.size(); ++x) priority[x] = tail[x] + (rng.unit() - 0.5) * 2 * longest;
+  for (int k = 1; k < orders && best.makespan > target; ++k) {
+    // Odd tries explore around the critical path, even ones refine the best order found.
+    const bool explore = k % 2 == 1;
+    const double noise = (explore ? 2.0 : 0.5) * longest * (0.25 + rng.unit());
+    for (int x = 0; x < t.size(); ++x) priority[x] = (explore ? tail[x] : best_priority[x]) + (rng.unit() - 0.5) * noise;
     TimedPlan plan = serial_schedule(t, priority);
-    if (plan.makespan < best.makespan) best = std::move(plan);
+    if (plan.makespan < best.makespan) {
+      best = std::move(plan);
+      best_priority = priority;
+    }
   }
   return best;
 }
@@ -179,6 +187,11 @@ NominalBounds nominal_bounds(const AssemblyTask& t) {
   const int simple = std::max(b.critical_path, b.load);
   b.energetic = simple >= b.upper() ? simple : energetic_bound(t, simple, b.upper());
   b.lower = std::max(simple, b.energetic);
+  // Most gaps left by the first orders close with more of them; stop as soon as one does.
+  if (!b.closed()) {
+    TimedPlan more = list_schedule(t, kMoreOrders, 2, b.lower);
+    if (more.makespan < b.upper()) b.best = std::move(more);
+  }
   return b;
 }
 

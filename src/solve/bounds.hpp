@@ -30,9 +30,10 @@ struct TimedPlan {
 TimedPlan serial_schedule(const AssemblyTask& task, const std::vector<double>& priority,
                           const std::vector<Agent>* agents = nullptr);
 
-// The best of `orders` serial list schedules: the critical-path order first, then orders
-// perturbed by a seeded random generator.
-TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1);
+// The best of up to `orders` serial list schedules: the critical-path order first, then orders
+// perturbed by a seeded random generator, around the critical path and around the best order so
+// far; it stops early once a schedule reaches `target` (a known lower bound).
+TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1, int target = 0);
 
 struct NominalBounds {
   int critical_path = 0, load = 0, energetic = 0;

@@ -17,7 +17,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-ValueBounds nominal_value(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
+}  // namespace
+
+ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
   const auto begin = Clock::now();
   ValueBounds v;
   const NominalBounds b = nominal_bounds(task);
@@ -60,6 +62,8 @@ ValueBounds nominal_value(const AssemblyTask& task, const ValueOptions& o, Sched
   return v;
 }
 
+namespace {
+
 BaselineValues baseline(const std::string& name, const AssemblyTask& task, const PriorityRule& rule, const ValueOptions& o) {
   const auto begin = Clock::now();
   BaselineValues b;
@@ -83,7 +87,7 @@ AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& o) {
   const auto begin = Clock::now();
   AssemblyValues out;
   out.budget = o.budget;
-  out.nominal = nominal_value(task, o, out.nominal_plan);
+  out.nominal = nominal_makespan(task, o, out.nominal_plan);
 
   out.baselines.push_back(baseline("critical-path", task, critical_path_rule(task), o));
   out.baselines.push_back(baseline("nominal-plan", task, plan_rule(task, out.nominal_plan), o));

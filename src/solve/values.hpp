@@ -49,4 +49,8 @@ struct AssemblyValues {
 
 AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& options);
 
+// T_nom alone: the bounds; if they do not meet, the exact programme; past its state limit, the
+// MILP. `plan` receives an optimal schedule (or the best known).
+ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& options, Schedule& plan);
+
 }  // namespace rarl

@@ -84,21 +84,38 @@ struct Step {
     }
   }
 
+  // The masks say what refusal_of says, written in one pass per agent because they are
+  // rewritten on every step (the random-play harness checks the two agree on every action).
   void write_masks() {
+    const int n = L.n;
+    const uint8_t todo = static_cast<uint8_t>(OpStatus::todo), defective = static_cast<uint8_t>(OpStatus::defective);
     for (int a = 0; a < kNumAgents; ++a) {
       uint8_t* m = b.mask[a];
       if (!m) continue;
-      const Agent agent = kAgents[a];
-      if (!ep.decides(agent)) {
+      if (!ep.decides(kAgents[a])) {
         std::fill_n(m, L.num_actions, uint8_t{0});
         m[0] = 1;  // an agent that does not decide "waits": its action is ignored
         continue;
       }
-      m[0] = refusal_of(L, ep, view(), agent, {}) == Refusal::none;
-      for (OpIndex x = 0; x < L.n; ++x) {
-        m[1 + x] = refusal_of(L, ep, view(), agent, {Verb::start, x}) == Refusal::none;
-        m[1 + L.n + x] = refusal_of(L, ep, view(), agent, {Verb::rework, x}) == Refusal::none;
-        m[1 + 2 * L.n + x] = refusal_of(L, ep, view(), agent, {Verb::hold, x}) == Refusal::none;
+      const int32_t* can = &L.duration[static_cast<size_t>(a) * n];
+      if (a == kRobot) {
+        m[0] = 1;
+        const uint8_t hold = L.task.rules.robot_hold;
+        for (OpIndex x = 0; x < n; ++x) {
+          const uint8_t s = b.status[x], able = can[x] > 0;
+          m[1 + x] = (s == todo) & able & (b.missing[x] == 0);
+          m[1 + n + x] = (s == defective) & able;
+          m[1 + 2 * n + x] = (s == todo) & hold;
+        }
+      } else {
+        m[0] = !(ep.human_open && ep.delay_left == 0);
+        const bool mistakes = ep.mistakes_left > 0;
+        for (OpIndex x = 0; x < n; ++x) {
+          const uint8_t s = b.status[x], able = can[x] > 0;
+          m[1 + x] = (s == todo) & able & (x != ep.held) & ((b.missing[x] == 0) | mistakes);
+          m[1 + n + x] = (s == defective) & able;
+          m[1 + 2 * n + x] = 0;
+        }
       }
     }
   }

@@ -1,9 +1,9 @@
 #include "game/assembly/assembly_vec_game.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <stdexcept>
-#include <type_traits>
+
+#include "game/snapshot_bytes.hpp"
 
 namespace rarl {
 
@@ -83,32 +83,11 @@ void AssemblyVecGame::step(std::span<const int32_t> actions) {
 
 // Episodes are plain structs, so the snapshot is their bytes, then the per-game buffers.
 std::string AssemblyVecGame::snapshot() const {
-  static_assert(std::is_trivially_copyable_v<AssemblyEpisode>);
-  std::string out;
-  auto put = [&out](const auto& v) { out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0])); };
-  put(episodes_);
-  put(status_);
-  put(missing_);
-  put(observations_);
-  put(masks_);
-  return out;
+  return save_parts({bytes_of(episodes_), bytes_of(status_), bytes_of(missing_), bytes_of(observations_), bytes_of(masks_)});
 }
 
 void AssemblyVecGame::restore(std::string_view bytes) {
-  const size_t expected = episodes_.size() * sizeof(AssemblyEpisode) + status_.size() + missing_.size() * sizeof(int16_t) +
-                          observations_.size() * sizeof(float) + masks_.size();
-  if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
-  size_t pos = 0;
-  auto get = [&](auto& v) {
-    const size_t len = v.size() * sizeof(v[0]);
-    std::memcpy(v.data(), bytes.data() + pos, len);
-    pos += len;
-  };
-  get(episodes_);
-  get(status_);
-  get(missing_);
-  get(observations_);
-  get(masks_);
+  load_parts(bytes, {bytes_of(episodes_), bytes_of(status_), bytes_of(missing_), bytes_of(observations_), bytes_of(masks_)});
   for (int i = 0; i < num_games_; ++i) publish_deciding(i);
 }
 

@@ -1,0 +1,51 @@
+// How T_nom of larger products is found: for generated products of 20 to 150 operations and
+// order strengths from 0.2 to 0.8 (the range of Scholl's graphs), the share closed by the bounds
+// alone, by the exact programme and by the MILP, the gap left, and the time. Two settings: the
+// model's reference one (every operation open to both agents, the robot's time the task time)
+// and a cell with unrelated agents (the robot 1.5 times slower, 10% of the operations only the
+// human's, 10% only the robot's).
+// Run: make bench (or build/release/bench/bench_nominal [MILP_SECONDS]).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "solve/values.hpp"
+#include "task/product_import.hpp"
+
+int main(int argc, char** argv) {
+  using namespace rarl;
+  const double milp_seconds = argc > 1 ? std::atof(argv[1]) : 10;
+  for (const bool unrelated : {false, true}) {
+  AgentAssignment who;
+  if (unrelated) who.robot_factor = 1.5, who.human_only = 0.1, who.robot_only = 0.1;
+  std::printf("\n%s\n", unrelated ? "unrelated agents: robot factor 1.5, 10% human-only, 10% robot-only"
+                                    : "reference setting: every operation open to both, robot time = task time");
+  std::printf("%5s %5s %5s  %-12s %8s %8s %7s %9s\n", "ops", "OS", "seed", "closed by", "lower", "upper", "gap", "seconds");
+  int total = 0, exact = 0;
+  double worst_seconds = 0;
+  // The unrelated cell is the harder case: fewer of them, so that the sweep stays in minutes.
+  const std::vector<int> sizes = unrelated ? std::vector<int>{20, 50, 150} : std::vector<int>{20, 50, 100, 150};
+  const std::vector<double> strengths = unrelated ? std::vector<double>{0.3, 0.7} : std::vector<double>{0.2, 0.4, 0.6, 0.8};
+  const uint64_t seeds = unrelated ? 2 : 3;
+  for (int ops : sizes)
+    for (double os : strengths)
+      for (uint64_t seed = 1; seed <= seeds; ++seed) {
+        const AssemblyTask t = to_assembly(generate_product({ops, os, 1, 20, seed}), who);
+        ValueOptions o;
+        o.max_states = 2'000'000;
+        o.milp_seconds = milp_seconds;
+        Schedule plan;
+        const auto begin = std::chrono::steady_clock::now();
+        const ValueBounds v = nominal_makespan(t, o, plan);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+        const char* how = !v.exact() ? "(gap)" : v.method.rfind("bounds meet", 0) == 0 ? "bounds" : v.method.rfind("dynamic", 0) == 0 ? "DP" : "MILP";
+        std::printf("%5d %5.1f %5llu  %-12s %8d %8d %6.1f%% %9.3f\n", ops, os, static_cast<unsigned long long>(seed), how, v.lower,
+                    *v.upper, 100.0 * (*v.upper - v.lower) / *v.upper, s);
+        ++total;
+        exact += v.exact();
+        worst_seconds = std::max(worst_seconds, s);
+      }
+  std::printf("exact: %d of %d products; slowest: %.2f s (MILP time limit %g s)\n", exact, total, worst_seconds, milp_seconds);
+  }
+}
