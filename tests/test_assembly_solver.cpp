@@ -261,6 +261,36 @@ TEST(AssemblySolver, PlansPlayedThroughTheGameEndAtTheirValues) {
   }
 }
 
+// The guarantee itself: against any human within the budgets (here: random ones, and the
+// cooperative one), the robust robot finishes by T_rob.
+TEST(AssemblySolver, TheRobustRobotFinishesByTRobAgainstAnyHuman) {
+  std::mt19937_64 rng(11);
+  for (const char* text : {testing::kGearboxAssembly, testing::kDiamond, testing::kTwoChains})
+    for (const char* turns : {"alternating", "simultaneous"})
+      for (auto [k, d] : {std::pair{0, 0}, std::pair{1, 2}}) {
+        const AssemblyTask t = with_budget(text, k, d, turns);
+        SolveRequest r;
+        r.budget = t.human;
+        ExactSolver solver(t, r);
+        const int t_rob = solver.solve().value;
+        const Chooser random_human = [&rng](const AssemblyGame& g, AssemblyAction) {
+          std::vector<int> legal;
+          const auto mask = g.mask(Agent::human);
+          for (int i = 0; i < g.layout().num_actions; ++i)
+            if (mask[i]) legal.push_back(i);
+          return action_at(legal[rng() % legal.size()], g.layout().n);
+        };
+        for (int episode = 0; episode < 30; ++episode) {
+          const PlayedEpisode e = play(t, solver_robot(solver), random_human);
+          ASSERT_TRUE(e.end.terminated);
+          EXPECT_LE(e.end.t, t_rob) << t.name << " " << turns << " K=" << k << " D=" << d;
+        }
+        const PlayedEpisode cooperative = play(t, solver_robot(solver), rule_chooser(cooperative_human_rule(t), Agent::human));
+        EXPECT_TRUE(cooperative.end.terminated);
+        EXPECT_LE(cooperative.end.t, t_rob);
+      }
+}
+
 TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {
   SolveRequest r;
   r.budget = {1, 2};

@@ -120,6 +120,7 @@ struct Solve {
       Json baselines = Json::object();
       for (const auto& b : v.baselines) baselines[b.name] = {{"nominal", b.nominal}, {"worst", value_json(b.worst)}};
       j["baselines"] = baselines;
+      j["robust_robot"] = {{"nominal", value_json(v.robust_cooperative)}, {"worst", value_json(v.robust.value)}};
       j["max_time"] = t.rules.max_time;
       if (plan) {
         j["plan"] = {{"nominal", schedule_json(t, v.nominal_plan)},
@@ -139,9 +140,11 @@ struct Solve {
     if (v.exact())
       std::cout << fmt::format("  the price of robustness: +{} time units (+{:.0f}%)\n", *v.robust.value - *v.nominal.value,
                                100.0 * (*v.robust.value - *v.nominal.value) / *v.nominal.value);
-    std::cout << fmt::format("\n{:<16} {:>8}  {:>12}\n", "baseline robot", "nominal", fmt::format("worst ({}, {})", K, D));
+    std::cout << fmt::format("\n{:<16} {:>8}  {:>12}\n", "robot", "nominal", fmt::format("worst ({}, {})", K, D));
     for (const auto& b : v.baselines)
       std::cout << fmt::format("  {:<14} {:>8}  {:>12}\n", b.name, b.nominal, b.worst ? std::to_string(*b.worst) : "? (too many states)");
+    if (v.robust_cooperative)
+      std::cout << fmt::format("  {:<14} {:>8}  {:>12}\n", "robust (exact)", *v.robust_cooperative, *v.robust.value);
     std::cout << "(nominal: with the cooperative human, who takes the open operation of longest remaining path and never\n"
                  " dawdles; worst: against the worst human within the budgets)\n";
     const int biggest = v.robust.upper.value_or(v.nominal.upper.value_or(0));

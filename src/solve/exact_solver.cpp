@@ -20,7 +20,12 @@ constexpr int64_t kInf = INT64_MAX / 4;
 
 enum Kind : uint8_t { kFree = 0, kStart, kMistake, kRework, kHold, kWait };
 
-struct StateLimit {};  // thrown when the table would pass max_states
+// Thrown when the search must stop: past max_states, or nested deeper than kMaxDepth decisions
+// (the call stack's limit: very long episodes, such as a delay budget of many thousands).
+struct StateLimit {
+  std::string why;
+};
+constexpr int kMaxDepth = 20'000;
 
 template <int W>
 struct Bits {
@@ -117,7 +122,7 @@ class Table {
     if (2 * static_cast<size_t>(used_ + 1) > slots_.size()) grow(slots_.size() * 2);
     Entry& e = find(k);
     if (e.mark == kEmpty) {
-      if (used_ >= max_states_) throw StateLimit{};
+      if (used_ >= max_states_) throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
       ++used_;
       e.key = k;
       e.mark = kReleased;
@@ -229,6 +234,8 @@ class Core {
   }
 
   int64_t value(const State<W>& s, int depth, int& low) {
+    if (depth > kMaxDepth)
+      throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
     const Key<W> key = pack(s);
     {
       auto& e = table_.insert(key);
@@ -535,8 +542,8 @@ SolveResult ExactSolver::solve() {
     const int64_t v = impl_->core->value_from_start();
     r.exact = true;
     r.value = v >= kInf ? kUnbounded : static_cast<int>(v);
-  } catch (const StateLimit&) {
-    r.why_not = fmt::format("more than {} states: the exact programme stopped", impl_->request.max_states);
+  } catch (const StateLimit& e) {
+    r.why_not = e.why;
   }
   r.states = impl_->core->states();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -552,8 +559,8 @@ int ExactSolver::value_of(const AssemblyGame& game) {
   try {
     const int64_t v = impl_->core->value_of(game);
     return v >= kInf ? kUnbounded : static_cast<int>(v);
-  } catch (const StateLimit&) {
-    throw std::runtime_error("the exact programme passed its state limit");
+  } catch (const StateLimit& e) {
+    throw std::runtime_error(e.why);
   }
 }
 
@@ -561,8 +568,8 @@ AssemblyAction ExactSolver::best_robot(const AssemblyGame& game) {
   require(impl_->core, impl_->too_large);
   try {
     return impl_->core->best_robot(game);
-  } catch (const StateLimit&) {
-    throw std::runtime_error("the exact programme passed its state limit");
+  } catch (const StateLimit& e) {
+    throw std::runtime_error(e.why);
   }
 }
 
@@ -570,8 +577,8 @@ AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction 
   require(impl_->core, impl_->too_large);
   try {
     return impl_->core->best_human(game, robot_now);
-  } catch (const StateLimit&) {
-    throw std::runtime_error("the exact programme passed its state limit");
+  } catch (const StateLimit& e) {
+    throw std::runtime_error(e.why);
   }
 }
 

@@ -45,6 +45,15 @@ Chooser rule_chooser(const PriorityRule& rule, Agent agent) {
         }
       }
     }
+    if (best.verb == Verb::wait && g.refusal(agent, best) != Refusal::none) {
+      // With no delay left the human may not wait while work is open, yet the robot is taking
+      // the work this instant: reaching for the same part is the wait it is allowed (it loses).
+      const AssemblyAction same{robot_now.verb == Verb::rework ? Verb::rework : Verb::start, robot_now.op};
+      if (robot_now.verb != Verb::wait && g.refusal(agent, same) == Refusal::none) return same;
+      const auto mask = g.mask(agent);
+      for (int i = 0; i < g.layout().num_actions; ++i)
+        if (mask[i]) return action_at(i, g.layout().n);
+    }
     return best;
   };
 }

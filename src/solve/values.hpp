@@ -43,6 +43,7 @@ struct AssemblyValues {
   std::vector<BaselineValues> baselines;
   Schedule nominal_plan;                // an optimal nominal schedule (or the best known)
   std::optional<Schedule> robust_line;  // the robust robot against its worst human, when exact
+  std::optional<int> robust_cooperative;  // the robust robot's makespan with the cooperative human
   double seconds = 0;
   bool exact() const { return nominal.exact() && robust.exact(); }
 };
