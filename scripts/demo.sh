@@ -20,9 +20,17 @@ say "Both agents: the human heads for the wrong product 10 and runs into the rob
 say "Both agents: the paper's converged outcome, the human reaches 20 ahead of the robot"
 "$rarl" rollout --human DRRDDD --robot DDRRDDD --format text
 
+say "A shared-state assembly (tasks/gearbox_assembly.yaml): its exact nominal and robust makespans"
+"$rarl" task show tasks/gearbox_assembly.yaml
+"$rarl" assembly solve tasks/gearbox_assembly.yaml --plan
+mkdir -p reports/demo
+"$rarl" assembly gantt tasks/gearbox_assembly.yaml --out reports/demo/gearbox-robust
+"$rarl" assembly graph tasks/gearbox_assembly.yaml --out reports/demo/gearbox-graph
+
 say "The reproduction: 3 seeds x (robot alone, robot with a learning human), every human model (about a minute)"
 "$rarl" reproduce --seeds 3 --out reports/demo
 sed -n '3p' reports/demo/results.md
 
 printf '\nThe report: %s/reports/demo/index.html (figures, the GIF, the tables; also results.md and results.json)\n' "$PWD"
+printf 'The assembly pictures: reports/demo/gearbox-robust.png (Gantt chart), reports/demo/gearbox-graph.png\n'
 printf 'Its run folders: reports/demo/runs/ (try: %s eval reports/demo/runs/adversarial-seed1 --greedy)\n' "$rarl"

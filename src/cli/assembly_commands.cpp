@@ -164,6 +164,9 @@ struct Solve {
 void add_assembly_commands(CLI::App& app, std::vector<Command>& commands) {
   CLI::App* assembly = app.add_subcommand("assembly", "shared-state assembly tasks: import, generate, solve, draw");
   assembly->require_subcommand(1);
+  assembly->footer(
+      "These take an assembly task file (kind: assembly; see tasks/gearbox_assembly.yaml and\n"
+      "docs/assembly-model.md). Run `rarl assembly COMMAND --help` for options and examples.");
 
   struct Import {
     std::string file, out;

@@ -187,8 +187,15 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
   canvas.finish();
 }
 
+// One Graphviz context for the whole process: its text layout plugin keeps a pointer to the last
+// font name it measured, which a context freed between drawings would leave dangling.
+GVC_t* graphviz() {
+  static GVC_t* const gvc = gvContext();
+  return gvc;
+}
+
 void draw_precedence_graph(const AssemblyTask& task, const fs::path& path) {
-  std::unique_ptr<GVC_t, int (*)(GVC_t*)> gvc(gvContext(), gvFreeContext);
+  GVC_t* gvc = graphviz();
   // cgraph takes mutable C strings; these buffers outlive every call that gets one.
   auto c = [](std::string& s) { return s.data(); };
   std::string graph_name = "precedence";
@@ -216,11 +223,11 @@ void draw_precedence_graph(const AssemblyTask& task, const fs::path& path) {
   }
   for (int x = 0; x < task.size(); ++x)
     for (OpIndex p : task.op(x).after) agedge(g, nodes[p], nodes[x], nullptr, 1);
-  if (gvLayout(gvc.get(), g, "dot") != 0) throw std::runtime_error("Graphviz could not lay out the precedence graph");
+  if (gvLayout(gvc, g, "dot") != 0) throw std::runtime_error("Graphviz could not lay out the precedence graph");
   const std::string format = path.extension() == ".svg" ? "svg" : "png";
   const std::string tmp = path.string() + ".tmp";
-  const int rendered = gvRenderFilename(gvc.get(), g, format.c_str(), tmp.c_str());
-  gvFreeLayout(gvc.get(), g);
+  const int rendered = gvRenderFilename(gvc, g, format.c_str(), tmp.c_str());
+  gvFreeLayout(gvc, g);
   if (rendered != 0) throw std::runtime_error("Graphviz could not render " + path.string() + " as " + format);
   fs::rename(tmp, path);
 }
