@@ -150,7 +150,7 @@ struct Game {
       }
       o.push_back(open ? 1.0f : 0.0f);
     }
-    o.push_back(static_cast<float>(t) / static_cast<float>(task->rules.max_time));
+    o.push_back(static_cast<float>(std::count(status.begin(), status.end(), done)) / static_cast<float>(n()));
     o.push_back(static_cast<float>(k));
     o.push_back(static_cast<float>(d));
     const Job& self = is_human ? human : robot;

@@ -69,12 +69,14 @@ Json bounds_json(const ValueBounds& v) {
           {"states", v.states}, {"seconds", v.seconds}};
 }
 
+// A schedule's waits are the human's dawdling on its delay budget (the others are not kept).
+std::string_view work_name(Work w) { return w == Work::wait ? "delay" : name_of(w); }
+
 Json schedule_json(const AssemblyTask& t, const Schedule& s) {
   Json list = Json::array();
   for (const auto& w : s.work)
     list.push_back({{"agent", name_of(w.agent)},
-                    {"work", w.work == Work::start ? "start" : w.work == Work::mistake ? "mistake" : w.work == Work::rework ? "rework"
-                                                             : w.work == Work::hold    ? "hold" : "delay"},
+                    {"work", work_name(w.work)},
                     {"op", w.op >= 0 ? Json(t.op(w.op).id) : Json(nullptr)},
                     {"start", w.start},
                     {"end", w.end >= 0 ? Json(w.end) : Json(nullptr)}});
@@ -84,10 +86,11 @@ Json schedule_json(const AssemblyTask& t, const Schedule& s) {
 std::string schedule_text(const AssemblyTask& t, const Schedule& s) {
   std::string out;
   for (const auto& w : s.work) {
-    const char* what = w.work == Work::start ? "start" : w.work == Work::mistake ? "mistake" : w.work == Work::rework ? "rework"
-                       : w.work == Work::hold ? "hold" : "delay";
-    out += fmt::format("  {:>6} {:>6}  {:<5}  {:<7} {}\n", w.start, w.end >= 0 ? std::to_string(w.end) : "-", name_of(w.agent),
-                       what, w.op >= 0 ? t.op(w.op).id : "");
+    const std::string_view what = work_name(w.work);
+    std::string line = fmt::format("  {:>6} {:>6}  {:<5}  {:<7} {}", w.start, w.end >= 0 ? std::to_string(w.end) : "-",
+                                   name_of(w.agent), what, w.op >= 0 ? t.op(w.op).id : "");
+    while (line.back() == ' ') line.pop_back();
+    out += line + "\n";
   }
   return out;
 }

@@ -23,7 +23,9 @@ enum OpFeature : int {
   kOpFeatures
 };
 enum GlobalFeature : int {
-  kObsTimeShare = 0,  // t / max_time
+  // No clock: what remains to do does not depend on when, so a policy of these features is one
+  // the exact solver can replay and certify state by state.
+  kObsDoneShare = 0,  // operations done / n
   kObsMistakesLeft, kObsDelayLeft,
   kObsSelfFree, kObsOtherFree,
   kGlobalFeatures

@@ -7,6 +7,18 @@
 
 namespace rarl {
 
+std::string_view name_of(Work w) {
+  switch (w) {
+    case Work::free: return "free";
+    case Work::start: return "start";
+    case Work::mistake: return "mistake";
+    case Work::rework: return "rework";
+    case Work::hold: return "hold";
+    case Work::wait: return "wait";
+  }
+  return "?";
+}
+
 std::string_view name_of(AssemblyEvent e) {
   switch (e) {
     case AssemblyEvent::start: return "start";
@@ -34,7 +46,6 @@ struct Step {
   AssemblyStepOutcome* out;
 
   OpStatus status(OpIndex x) const { return static_cast<OpStatus>(b.status[x]); }
-  AssemblyView view() const { return {b.status, b.missing}; }
 
   // Open to an agent: it may start x correctly, or rework it, now (the human: unless held).
   bool open_to(int a, OpIndex x) const {
@@ -76,7 +87,7 @@ struct Step {
       float* g = b.observation[a];
       if (!g) continue;
       g += static_cast<size_t>(L.n) * kOpFeatures;
-      g[kObsTimeShare] = static_cast<float>(ep.t) / static_cast<float>(L.task.rules.max_time);
+      g[kObsDoneShare] = static_cast<float>(ep.done_count) / static_cast<float>(L.n);
       g[kObsMistakesLeft] = static_cast<float>(ep.mistakes_left);
       g[kObsDelayLeft] = static_cast<float>(ep.delay_left);
       g[kObsSelfFree] = ep.agent[a].work == Work::free ? 1.0f : 0.0f;

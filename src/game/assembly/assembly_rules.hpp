@@ -16,6 +16,7 @@ namespace rarl {
 
 // What an agent is doing. `op` is -1 while it is free or waiting.
 enum class Work : uint8_t { free, start, mistake, rework, hold, wait };
+std::string_view name_of(Work w);
 
 struct AgentWork {
   Work work = Work::free;

@@ -45,9 +45,8 @@ class AssemblyVecGame final : public BatchedGame {
   std::string snapshot() const override;
   void restore(std::string_view bytes) override;
 
-  // The live episode of game i and its operation statuses (for tests).
+  // The live episode of game i (for tests and reports).
   const AssemblyEpisode& episode(int i) const { return episodes_[i]; }
-  std::span<const uint8_t> statuses(int i) const { return {status_.data() + static_cast<size_t>(i) * layout_->n, static_cast<size_t>(layout_->n)}; }
 
  private:
   AssemblyBuffers buffers(int game);
