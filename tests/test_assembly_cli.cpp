@@ -171,9 +171,14 @@ TEST(AssemblyCli, SolvePrintsTheValuesAndJson) {
     EXPECT_GE(j["baselines"][name]["worst"].get<int>(), 18);
   }
   ASSERT_TRUE(j["plan"]["nominal"].is_array());
-  int end = 0;
-  for (const auto& w : j["plan"]["nominal"]) end = std::max(end, w["end"].get<int>());
-  EXPECT_EQ(end, 16);
+  auto end_of = [](const json& plan) {
+    int end = 0;
+    for (const auto& w : plan) end = std::max(end, w["end"].get<int>());
+    return end;
+  };
+  EXPECT_EQ(end_of(j["plan"]["nominal"]), 16);
+  EXPECT_EQ(end_of(j["plan"]["robust"]), 18);  // played with the budgets asked for, not the file's
+  for (const auto& w : j["plan"]["robust"]) EXPECT_NE(w["work"], "mistake");
 }
 
 TEST(AssemblyCli, PastTheStateLimitItPrintsBoundsAndSaysSo) {

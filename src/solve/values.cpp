@@ -83,8 +83,11 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
 
 }  // namespace
 
-AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& o) {
+AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOptions& o) {
   const auto begin = Clock::now();
+  // Plans are played through the game, whose human must have the budgets being solved for.
+  AssemblyTask task = task_as_given;
+  task.human = o.budget;
   AssemblyValues out;
   out.budget = o.budget;
   out.nominal = nominal_makespan(task, o, out.nominal_plan);

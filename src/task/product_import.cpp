@@ -303,7 +303,6 @@ AssemblyTask to_assembly(const PrecedenceGraph& g, const AgentAssignment& who) {
   const int n = static_cast<int>(g.times.size());
   AssemblyTask t;
   t.name = g.name.empty() ? "product" : g.name;
-  if (!check_operation_id(t.name).empty()) t.name = "product";
   // Which operations only one agent can do: a seeded shuffle, the first shares of it.
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
