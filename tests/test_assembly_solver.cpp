@@ -295,9 +295,17 @@ TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {
   SolveRequest r;
   r.budget = {1, 2};
   r.max_states = 10;
-  const SolveResult res = ExactSolver(assembly_from(testing::kGearboxAssembly), r).solve();
+  const AssemblyTask t = assembly_from(testing::kGearboxAssembly);
+  ExactSolver solver(t, r);
+  const SolveResult res = solver.solve();
   EXPECT_FALSE(res.exact);
   EXPECT_NE(res.why_not.find("more than 10 states"), std::string::npos) << res.why_not;
+  // A stopped search leaves no usable table: asked again, the solver says the same, and it
+  // refuses to advise a game rather than answer from half-computed states.
+  const SolveResult again = solver.solve();
+  EXPECT_FALSE(again.exact);
+  EXPECT_EQ(again.why_not, res.why_not);
+  EXPECT_THROW(solver.best_robot(AssemblyGame(t)), std::runtime_error);
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 #include "cli/task_options.hpp"
 #include "report/assembly_pictures.hpp"
 #include "solve/baselines.hpp"
-#include "solve/bounds.hpp"
 #include "solve/plan.hpp"
+#include "solve/values.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl::cli {
@@ -29,13 +29,13 @@ std::pair<fs::path, fs::path> picture_paths(const std::string& out, const std::s
   return {fs::path(base.string() + ".png"), fs::path(base.string() + ".svg")};
 }
 
-std::optional<int> exact_value(const AssemblyTask& t, Objective objective, int64_t max_states) {
-  SolveRequest r;
-  r.objective = objective;
-  r.budget = t.human;
-  r.max_states = max_states;
-  const SolveResult res = ExactSolver(t, r).solve();
-  return res.exact ? std::optional<int>(res.value) : std::nullopt;
+// The plan of a baseline robot or of the robust one against its worst-case human.
+Schedule worst_case_line(const AssemblyTask& t, ExactSolver& solver, const std::optional<PriorityRule>& rule,
+                         const std::string& plan) {
+  if (!solver.solve().exact)
+    throw InputError({"--plan " + plan, 0, 0}, "the worst case of this robot is beyond the exact programme's state limit",
+                     "expected --plan nominal, a smaller task, or a larger --max-states");
+  return play(t, rule ? rule_chooser(*rule, Agent::robot) : solver_robot(solver), solver_human(solver)).schedule;
 }
 
 struct Gantt {
@@ -46,61 +46,42 @@ struct Gantt {
   int64_t max_states = 4'000'000;
 
   int run() const {
-    AssemblyTask t = task.load_assembly();
+    const AssemblyTask t = task.load_assembly();
+    // T_nom and a nominal plan as `rarl assembly solve` finds them; T_rob when it is exact.
+    ValueOptions o;
+    o.budget = t.human;
+    o.max_states = max_states;
+    Schedule nominal_plan;
+    const ValueBounds nominal = nominal_makespan(t, o, nominal_plan);
+    SolveRequest r;
+    r.budget = t.human;
+    r.max_states = max_states;
+    ExactSolver robust(t, r);
+    const SolveResult t_rob = robust.solve();
     GanttMarks marks;
-    marks.nominal = exact_value(t, Objective::nominal, max_states);
-    marks.robust = exact_value(t, Objective::robust, max_states);
+    marks.nominal = nominal.value;
+    if (t_rob.exact) marks.robust = t_rob.value;
+    const std::string budget = fmt::format("(K = {}, D = {})", t.human.mistakes, t.human.delay);
     Schedule schedule;
-    std::string what;
+    std::string what = plan;
     if (robot || human) {
       schedule = play_script(t, robot, human).schedule;
       what = "rollout";
       marks.title = fmt::format("{}: scripted rollout", t.name);
     } else if (plan == "nominal") {
-      SolveRequest r;
-      r.objective = Objective::nominal;
-      r.max_states = max_states;
-      ExactSolver solver(t, r);
-      if (solver.solve().exact) {
-        schedule = play(planning_task(t), solver_robot(solver), solver_human(solver)).schedule;
-        marks.title = fmt::format("{}: an optimal nominal plan (T_nom = {})", t.name, schedule.end_time);
-      } else {
-        schedule = list_schedule(t).schedule;
-        marks.title = fmt::format("{}: the best list schedule (the exact programme stopped)", t.name);
-      }
-      what = "nominal";
+      schedule = nominal_plan;
+      marks.title = nominal.exact() ? fmt::format("{}: an optimal nominal plan (T_nom = {})", t.name, *nominal.value)
+                                    : fmt::format("{}: the best nominal plan known ({})", t.name, nominal.method);
+    } else if (plan == "robust") {
+      schedule = worst_case_line(t, robust, std::nullopt, plan);
+      marks.title = fmt::format("{}: the robust robot against its worst-case human {}", t.name, budget);
     } else {
-      if (!marks.robust)
-        throw InputError({"--plan " + plan, 0, 0}, "the worst case of this task is beyond the exact programme's state limit",
-                         "expected --plan nominal, a smaller task, or a larger --max-states");
-      SolveRequest r;
-      r.budget = t.human;
-      r.max_states = max_states;
-      std::optional<PriorityRule> rule;
-      if (plan == "critical-path") rule = critical_path_rule(t);
-      if (plan == "nominal-plan") {
-        SolveRequest n;
-        n.objective = Objective::nominal;
-        n.max_states = max_states;
-        ExactSolver nominal(t, n);
-        const Schedule p = nominal.solve().exact ? play(planning_task(t), solver_robot(nominal), solver_human(nominal)).schedule
-                                                 : list_schedule(t).schedule;
-        rule = plan_rule(t, p);
-      }
-      if (rule) {
-        r.objective = Objective::worst_case;
-        r.robot = &*rule;
-      }
-      ExactSolver solver(t, r);
-      if (!solver.solve().exact)
-        throw InputError({"--plan " + plan, 0, 0}, "the worst case of this robot is beyond the exact programme's state limit",
-                         "expected a smaller task or a larger --max-states");
-      schedule = play(t, rule ? rule_chooser(*rule, Agent::robot) : solver_robot(solver), solver_human(solver)).schedule;
-      marks.title = rule ? fmt::format("{}: the {} robot against its worst-case human (K = {}, D = {})", t.name, plan,
-                                       t.human.mistakes, t.human.delay)
-                         : fmt::format("{}: the robust robot against its worst-case human (K = {}, D = {})", t.name,
-                                       t.human.mistakes, t.human.delay);
-      what = plan;
+      const PriorityRule rule = plan == "critical-path" ? critical_path_rule(t) : plan_rule(t, nominal_plan);
+      r.objective = Objective::worst_case;
+      r.robot = &rule;
+      ExactSolver worst(t, r);
+      schedule = worst_case_line(t, worst, rule, plan);
+      marks.title = fmt::format("{}: the {} robot against its worst-case human {}", t.name, plan, budget);
     }
     const auto [png, svg] = picture_paths(out, t.name + "-" + what + "-gantt");
     draw_gantt(t, schedule, marks, png);

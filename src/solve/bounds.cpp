@@ -53,7 +53,7 @@ bool load_fits(const AssemblyTask& t, long long T) {
 // Energetic reasoning at makespan T: in every window [a, b) between an earliest start and a
 // latest end, the parts of operations that cannot lie outside it must fit in the agents' time
 // (both agents for all work, one agent for the work only it can do).
-constexpr int kMoreOrders = 20000;  // about 0.7 s for 150 operations, spent only while a gap is open
+constexpr int kMoreOrders = 20000;  // tried only while a gap between the bounds is open
 
 bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::vector<int>& r, const std::vector<int>& tail,
                  int T) {
@@ -86,48 +86,68 @@ bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::ve
   return true;
 }
 
+// Serial list schedules, many of them for one task: the successors and the scratch buffers are
+// made once, and each schedule is written into a plan whose buffers are reused.
+class SerialScheduler {
+ public:
+  explicit SerialScheduler(const AssemblyTask& t) : t_(t), succ_(t.successors()) {}
+
+  void run(const std::vector<double>& priority, const std::vector<Agent>* agents, TimedPlan& plan) {
+    const int n = t_.size();
+    missing_.resize(n);
+    finish_.assign(n, 0);
+    ready_.clear();
+    for (auto& lane : busy_) lane.clear();
+    plan.schedule.work.clear();
+    plan.makespan = 0;
+    for (int x = 0; x < n; ++x)
+      if ((missing_[x] = static_cast<int>(t_.op(x).after.size())) == 0) ready_.push_back(x);
+    while (!ready_.empty()) {
+      const auto pick = std::max_element(ready_.begin(), ready_.end(), [&](int a, int b) {
+        return priority[a] < priority[b] || (priority[a] == priority[b] && a > b);
+      });
+      const int x = *pick;
+      ready_.erase(pick);
+      int earliest = 0;
+      for (OpIndex q : t_.op(x).after) earliest = std::max(earliest, finish_[q]);
+      int best_agent = -1, best_start = 0, best_end = INT_MAX;
+      for (Agent agent : kAgents) {
+        if (!t_.op(x).can(agent) || (agents && (*agents)[x] != agent)) continue;
+        const int len = t_.op(x).duration[agent];
+        int s = earliest;
+        for (const auto& [b0, b1] : busy_[index_of(agent)]) {
+          if (s + len <= b0) break;
+          s = std::max(s, b1);
+        }
+        if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
+      }
+      auto& lane = busy_[best_agent];
+      lane.insert(std::upper_bound(lane.begin(), lane.end(), std::pair{best_start, best_end}), {best_start, best_end});
+      finish_[x] = best_end;
+      plan.schedule.work.push_back({kAgents[best_agent], Work::start, x, best_start, best_end});
+      plan.makespan = std::max(plan.makespan, best_end);
+      for (OpIndex s : succ_[x])
+        if (--missing_[s] == 0) ready_.push_back(s);
+    }
+    std::sort(plan.schedule.work.begin(), plan.schedule.work.end(), [](const ScheduledWork& a, const ScheduledWork& b) {
+      return a.start < b.start || (a.start == b.start && a.agent < b.agent);
+    });
+    plan.schedule.complete = true;
+    plan.schedule.end_time = plan.makespan;
+  }
+
+ private:
+  const AssemblyTask& t_;
+  std::vector<std::vector<OpIndex>> succ_;
+  std::vector<int> missing_, finish_, ready_;
+  std::vector<std::pair<int, int>> busy_[kNumAgents];  // sorted intervals [start, end)
+};
+
 }  // namespace
 
 TimedPlan serial_schedule(const AssemblyTask& t, const std::vector<double>& priority, const std::vector<Agent>* agents) {
-  const int n = t.size();
-  const auto succ = t.successors();
-  std::vector<int> missing(n), finish(n, 0);
-  std::vector<int> ready;
-  for (int x = 0; x < n; ++x)
-    if ((missing[x] = static_cast<int>(t.op(x).after.size())) == 0) ready.push_back(x);
-  std::vector<std::pair<int, int>> busy[kNumAgents];  // sorted intervals [start, end)
   TimedPlan plan;
-  while (!ready.empty()) {
-    const auto pick = std::max_element(ready.begin(), ready.end(), [&](int a, int b) {
-      return priority[a] < priority[b] || (priority[a] == priority[b] && a > b);
-    });
-    const int x = *pick;
-    ready.erase(pick);
-    int earliest = 0;
-    for (OpIndex q : t.op(x).after) earliest = std::max(earliest, finish[q]);
-    int best_agent = -1, best_start = 0, best_end = INT_MAX;
-    for (Agent agent : kAgents) {
-      if (!t.op(x).can(agent) || (agents && (*agents)[x] != agent)) continue;
-      const int len = t.op(x).duration[agent];
-      int s = earliest;
-      for (const auto& [b0, b1] : busy[index_of(agent)]) {
-        if (s + len <= b0) break;
-        s = std::max(s, b1);
-      }
-      if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
-    }
-    auto& lane = busy[best_agent];
-    lane.insert(std::upper_bound(lane.begin(), lane.end(), std::pair{best_start, best_end}), {best_start, best_end});
-    finish[x] = best_end;
-    plan.schedule.work.push_back({kAgents[best_agent], Work::start, x, best_start, best_end});
-    plan.makespan = std::max(plan.makespan, best_end);
-    for (OpIndex s : succ[x])
-      if (--missing[s] == 0) ready.push_back(s);
-  }
-  std::sort(plan.schedule.work.begin(), plan.schedule.work.end(),
-            [](const ScheduledWork& a, const ScheduledWork& b) { return a.start < b.start || (a.start == b.start && a.agent < b.agent); });
-  plan.schedule.complete = true;
-  plan.schedule.end_time = plan.makespan;
+  SerialScheduler(t).run(priority, agents, plan);
   return plan;
 }
 
@@ -161,7 +181,9 @@ int energetic_bound(const AssemblyTask& t, int from, int up_to) {
 TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int target) {
   const std::vector<int> tail = tail_lengths(t);
   std::vector<double> best_priority(tail.begin(), tail.end()), priority(best_priority);
-  TimedPlan best = serial_schedule(t, priority);
+  SerialScheduler scheduler(t);
+  TimedPlan best, trial;
+  scheduler.run(priority, nullptr, best);
   int longest = 1;
   for (const auto& op : t.operations) longest = std::max(longest, op.min_duration());
   SplitMix64 rng(seed);
@@ -170,9 +192,9 @@ TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int ta
     const bool explore = k % 2 == 1;
     const double noise = (explore ? 2.0 : 0.5) * longest * (0.25 + rng.unit());
     for (int x = 0; x < t.size(); ++x) priority[x] = (explore ? tail[x] : best_priority[x]) + (rng.unit() - 0.5) * noise;
-    TimedPlan plan = serial_schedule(t, priority);
-    if (plan.makespan < best.makespan) {
-      best = std::move(plan);
+    scheduler.run(priority, nullptr, trial);
+    if (trial.makespan < best.makespan) {
+      std::swap(best, trial);
       best_priority = priority;
     }
   }

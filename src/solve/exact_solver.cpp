@@ -4,6 +4,7 @@
 #include <bit>
 #include <chrono>
 #include <climits>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -168,7 +169,7 @@ template <int W>
 class Core {
  public:
   Core(const AssemblyTask& t, const SolveRequest& req)
-      : task_(t), n_(t.size()), objective_(req.objective), budget_(req.budget), table_(req.max_states) {
+      : n_(t.size()), objective_(req.objective), budget_(req.budget), table_(req.max_states) {
     // The nominal problem is one controller for both agents: the order of their choices within
     // an instant changes nothing, so it uses the alternating structure whatever the turns.
     alternating_ = objective_ == Objective::nominal || t.rules.turns == Turns::alternating;
@@ -274,7 +275,7 @@ class Core {
   }
 
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
-    if (!alternating_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now);
+    if (!alternating_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now, instant(s));
     const bool maximise = objective_ != Objective::nominal;
     AssemblyAction best;
     int64_t best_v = maximise ? -1 : kInf + 1;
@@ -330,7 +331,18 @@ class Core {
     return best;
   }
 
-  State<W> robot_applied(const State<W>& s, const AssemblyAction& a) const {
+  // What the human sees at the start of an instant, computed once per robot decision: which
+  // operations are ready, and whether correct work is open to the human.
+  struct Instant {
+    Bits<W> ready;
+    bool human_open;
+  };
+  Instant instant(const State<W>& s) const {
+    const Bits<W> rdy = ready(s);
+    return {rdy, human_open(s, rdy)};
+  }
+
+  State<W> robot_applied(const State<W>& s, const AssemblyAction& a, const Instant& now) const {
     State<W> c = s;
     const int x = a.op;
     switch (a.verb) {
@@ -341,12 +353,11 @@ class Core {
     }
     if (!alternating_ && s.h.kind == kFree) {
       // Simultaneous turns: the human now chooses on the state at the start of the instant.
-      const Bits<W> rdy = ready(s);
       c.pending = true;
-      c.open0 = human_open(s, rdy);
+      c.open0 = now.human_open;
       bool human_could = false;  // the human's action on x was legal at the start: a conflict
       if (a.verb == Verb::start || a.verb == Verb::hold)
-        human_could = human_can_.test(x) && x != s.held && (rdy.test(x) || s.k > 0);
+        human_could = human_can_.test(x) && x != s.held && (now.ready.test(x) || s.k > 0);
       else if (a.verb == Verb::rework)
         human_could = human_can_.test(x);
       c.free_wait = human_could;
@@ -358,24 +369,21 @@ class Core {
   // Every robot action at a robot decision; f(action, child, child_is_pending_node).
   template <class F>
   void for_robot_moves(const State<W>& s, F f) const {
-    const Bits<W> rdy = ready(s);
+    const Instant now = instant(s);
     const bool to_pending = !alternating_ && s.h.kind == kFree;
+    auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
     if (objective_ == Objective::worst_case) {
-      const AssemblyAction a = rule_choice(s, rdy);
-      f(a, robot_applied(s, a), to_pending);
+      move(rule_choice(s, now.ready));
       return;
     }
     const Bits<W> tf = todo_free(s);
-    (tf & rdy & robot_can_).each([&](int x) { f({Verb::start, static_cast<OpIndex>(x)}, robot_applied(s, {Verb::start, x}), to_pending); });
-    (s.bad.minus(worked(s)) & robot_can_).each([&](int x) {
-      f({Verb::rework, static_cast<OpIndex>(x)}, robot_applied(s, {Verb::rework, x}), to_pending);
-    });
+    (tf & now.ready & robot_can_).each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
+    (s.bad.minus(worked(s)) & robot_can_).each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
     // Among equal values the first move tried is kept: work, then waiting, then holding.
-    f({}, robot_applied(s, {}), to_pending);
+    move({});
     // A hold changes something only if the human decides now (a conflict) or at the next
     // instant; otherwise it is a wait, and is not tried twice.
-    if (hold_ && (to_pending || s.h.rem == 1))
-      (tf & human_can_).each([&](int x) { f({Verb::hold, static_cast<OpIndex>(x)}, robot_applied(s, {Verb::hold, x}), to_pending); });
+    if (hold_ && (to_pending || s.h.rem == 1)) (tf & human_can_).each([&](int x) { move({Verb::hold, static_cast<OpIndex>(x)}); });
   }
 
   template <class F>
@@ -457,7 +465,6 @@ class Core {
     return best;
   }
 
-  const AssemblyTask& task_;
   int n_;
   Objective objective_;
   HumanBudget budget_;
@@ -517,6 +524,22 @@ struct ExactSolver::Impl {
   SolveRequest request;
   std::string too_large;
   std::unique_ptr<AnyCore> core;
+  std::optional<SolveResult> solved;  // solve() searches once
+  // Why a search stopped part-way: the table then holds states still marked as in progress, so
+  // the solver answers nothing more.
+  std::string stopped;
+
+  template <class F>
+  auto guarded(F f) {
+    if (!core) throw std::runtime_error(too_large);
+    if (!stopped.empty()) throw std::runtime_error(stopped);
+    try {
+      return f();
+    } catch (const StateLimit& e) {
+      stopped = e.why;
+      throw std::runtime_error(e.why);
+    }
+  }
 };
 
 ExactSolver::ExactSolver(const AssemblyTask& task, const SolveRequest& request) : impl_(std::make_unique<Impl>()) {
@@ -532,54 +555,33 @@ ExactSolver::ExactSolver(const AssemblyTask& task, const SolveRequest& request) 
 ExactSolver::~ExactSolver() = default;
 
 SolveResult ExactSolver::solve() {
+  if (impl_->solved) return *impl_->solved;
   SolveResult r;
-  if (!impl_->core) {
-    r.why_not = impl_->too_large;
-    return r;
-  }
   const auto begin = std::chrono::steady_clock::now();
   try {
-    const int64_t v = impl_->core->value_from_start();
+    const int64_t v = impl_->guarded([&] { return impl_->core->value_from_start(); });
     r.exact = true;
     r.value = v >= kInf ? kUnbounded : static_cast<int>(v);
-  } catch (const StateLimit& e) {
-    r.why_not = e.why;
+  } catch (const std::runtime_error& e) {
+    r.why_not = e.what();
   }
-  r.states = impl_->core->states();
+  r.states = states();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  impl_->solved = r;
   return r;
 }
 
-static void require(const std::unique_ptr<AnyCore>& core, const std::string& why) {
-  if (!core) throw std::runtime_error(why);
-}
-
 int ExactSolver::value_of(const AssemblyGame& game) {
-  require(impl_->core, impl_->too_large);
-  try {
-    const int64_t v = impl_->core->value_of(game);
-    return v >= kInf ? kUnbounded : static_cast<int>(v);
-  } catch (const StateLimit& e) {
-    throw std::runtime_error(e.why);
-  }
+  const int64_t v = impl_->guarded([&] { return impl_->core->value_of(game); });
+  return v >= kInf ? kUnbounded : static_cast<int>(v);
 }
 
 AssemblyAction ExactSolver::best_robot(const AssemblyGame& game) {
-  require(impl_->core, impl_->too_large);
-  try {
-    return impl_->core->best_robot(game);
-  } catch (const StateLimit& e) {
-    throw std::runtime_error(e.why);
-  }
+  return impl_->guarded([&] { return impl_->core->best_robot(game); });
 }
 
 AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {
-  require(impl_->core, impl_->too_large);
-  try {
-    return impl_->core->best_human(game, robot_now);
-  } catch (const StateLimit& e) {
-    throw std::runtime_error(e.why);
-  }
+  return impl_->guarded([&] { return impl_->core->best_human(game, robot_now); });
 }
 
 int64_t ExactSolver::states() const { return impl_->core ? impl_->core->states() : 0; }

@@ -55,13 +55,14 @@ class ExactSolver {
   ExactSolver(const ExactSolver&) = delete;
   ExactSolver& operator=(const ExactSolver&) = delete;
 
-  // The value from the start of an episode. Throws nothing; a failure is reported in the result.
+  // The value from the start of an episode, searched once (later calls return the same result).
+  // Throws nothing; a failure is reported in the result.
   SolveResult solve();
 
   // At a decision of a live game of the same task and budgets: the time still to go under the
   // objective, and the action the optimal side would take. best_human under simultaneous
   // turns answers the robot's action of the same instant (the human knows it). Each throws
-  // std::runtime_error when the state limit is reached.
+  // std::runtime_error when the task is too large or a search has reached the state limit.
   int value_of(const AssemblyGame& game);
   AssemblyAction best_robot(const AssemblyGame& game);
   AssemblyAction best_human(const AssemblyGame& game, AssemblyAction robot_now = {});

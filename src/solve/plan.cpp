@@ -1,7 +1,6 @@
 #include "solve/plan.hpp"
 
 #include <climits>
-#include <stdexcept>
 
 namespace rarl {
 

@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 
-#include "task/assembly_loader.hpp"
 #include "util/input_error.hpp"
 #include "util/random.hpp"
 #include "util/text_file.hpp"
@@ -282,7 +281,7 @@ PrecedenceGraph read_alb(std::string_view bytes, const std::string& source) {
       throw InputError({source, static_cast<int>(times_line + 1), 1}, fmt::format("task {} has no task time", x + 1),
                        "expected one 'TASK TIME' line per task");
   if (!ended) g.warnings.push_back("no <end> section: read to the end of the file");
-  for (size_t x = 0; x < times.size(); ++x) build.time(0, "", times[x]);
+  g.times = times;  // each checked where it was read
   for (const auto& a : arcs) build.arc(a.line, lines.line(a.line), a.i, a.j);
   build.finish();
   return g;
@@ -388,14 +387,17 @@ PrecedenceGraph generate_product(const GeneratorSettings& s) {
   g.order_strength = ordered / pairs;
   // Keep only direct arcs, as the benchmark files list them: u->v is redundant when some other
   // successor w of u already precedes v.
+  std::sort(g.arcs.begin(), g.arcs.end());  // each operation's arcs now lie together
   std::vector<std::pair<int, int>> direct;
-  for (const auto& [u, v] : g.arcs) {
-    bool redundant = false;
-    for (const auto& [a, w] : g.arcs)
-      if (a == u && w != v && bit(desc, w, v, words)) redundant = true;
-    if (!redundant) direct.push_back({u, v});
+  for (size_t first = 0, last = 0; first < g.arcs.size(); first = last) {
+    while (last < g.arcs.size() && g.arcs[last].first == g.arcs[first].first) ++last;
+    for (size_t i = first; i < last; ++i) {
+      bool redundant = false;
+      for (size_t j = first; j < last && !redundant; ++j)
+        redundant = j != i && bit(desc, g.arcs[j].second, g.arcs[i].second, words);
+      if (!redundant) direct.push_back(g.arcs[i]);
+    }
   }
-  std::sort(direct.begin(), direct.end());
   g.arcs = direct;
   g.arc_lines.assign(direct.size(), 0);
   g.source = fmt::format("rarl assembly generate --ops {} --order-strength {:g} --seed {}", n, s.order_strength, s.seed);
