@@ -17,7 +17,7 @@ target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE fmt::fmt)
 add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp
                              game/assembly/assembly_action.cpp game/assembly/assembly_layout.cpp
                              game/assembly/assembly_rules.cpp game/assembly/assembly_game.cpp
-                             game/assembly/assembly_vec_game.cpp game/assembly/schedule.cpp)
+                             game/assembly/assembly_vec_game.cpp game/assembly/assembly_humans.cpp game/assembly/schedule.cpp)
 target_link_libraries(rarl_game PUBLIC rarl_task PRIVATE fmt::fmt)
 
 # Exact values, bounds and baselines of assembly tasks; the game knows nothing of it.
@@ -32,7 +32,7 @@ target_link_libraries(rarl_rl PUBLIC rarl_game PRIVATE fmt::fmt nlohmann_json::n
 target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp)
-target_link_libraries(rarl_eval PUBLIC rarl_rl)
+target_link_libraries(rarl_eval PUBLIC rarl_rl rarl_solve)
 
 # Pictures: cairo (PNG, SVG) and giflib (GIF); Graphviz lays out precedence graphs.
 add_library(rarl_canvas STATIC report/canvas.cpp)

@@ -8,7 +8,7 @@ namespace {
 
 TEST(Gae, OneGameAcrossATerminationAndATruncation) {
   // Steps: 0, 1 (terminated), 2 (truncated, V(final) = 4), 3; then V(next) = 10.
-  RolloutBuffer b(4, 1, 1);
+  RolloutBuffer b(4, 1, 1, 1);
   b.rewards = {1, 2, 3, 4};
   b.values = {0.5, 1.0, 1.5, 2.0};
   b.terminated = {0, 1, 0, 0};
@@ -30,7 +30,7 @@ TEST(Gae, OneGameAcrossATerminationAndATruncation) {
 }
 
 TEST(Gae, GamesAreIndependentAndLambdaOneIsMonteCarlo) {
-  RolloutBuffer b(3, 2, 1);  // [step][game]
+  RolloutBuffer b(3, 2, 1, 1);  // [step][game]
   b.rewards = {1, 5, 1, 5, 1, 5};
   b.values = {0, 0, 0, 0, 0, 0};
   b.terminated = {0, 0, 0, 0, 1, 0};

@@ -64,10 +64,10 @@ TEST(LearnerUpdate, NonFiniteLossIsReportedAndNotApplied) {
   c.rollout_steps = 4;
   c.minibatches = 1;
   Learner learner(c, {kNumChannels, 2, 3});
-  RolloutBuffer b(4, 2, kNumChannels * 6);
+  RolloutBuffer b(4, 2, kNumChannels * 6, kNumActions);
   std::fill(b.observations.begin(), b.observations.end(), 0.5f);
-  std::vector<Action> actions(2);
-  learner.act(std::span(b.observations).first(2 * b.obs_size), 2, false, actions,
+  std::vector<int32_t> actions(2);
+  learner.act(std::span(b.observations).first(2 * b.obs_size), {}, 2, false, actions,
               std::span(b.log_probs).first(2), std::span(b.values).first(2));
   std::fill(b.advantages.begin(), b.advantages.end(), std::numeric_limits<float>::quiet_NaN());
   const std::string before = learner.save_policy();

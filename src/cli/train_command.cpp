@@ -53,13 +53,15 @@ struct Train {
       std::cerr << "resuming " << dir.string() << "\n";
     } else {
       const TrainConfig config = load_train_config(config_file, train_overrides());
-      const Task t = task.load();
-      dir = out.empty() ? default_out(t.name, config.seed) : fs::path(out);
+      const AnyTask t = task.load_any();
+      const bool assembly = kind_of(t) == TaskKind::assembly;
+      dir = out.empty() ? default_out(name_of(t), config.seed) : fs::path(out);
       trainer = std::make_unique<Trainer>(config, t, dir);
-      std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n",
-                               config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
-                                                            : std::string("the robot alone"),
-                               t.name, config.total_steps, config.num_games, config.rollout_steps, dir.string());
+      const std::string who = config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
+                              : assembly ? "the robot with the " + config.human + " human"
+                                         : std::string("the robot alone");
+      std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n", who,
+                               name_of(t), config.total_steps, config.num_games, config.rollout_steps, dir.string());
     }
     const bool tty = isatty(STDERR_FILENO);
     const bool adversarial = trainer->config().mode == "adversarial";
@@ -96,7 +98,8 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("--config", t->config_file, "training config (YAML with a train: mapping); default: built-in")
       ->type_name("FILE");
   cmd->add_option("--mode", t->mode,
-                  "single: the robot alone on the grid; adversarial: the robot against a learning human")
+                  "single: the robot alone on the grid, or with a scripted human (train.human) on an assembly; "
+                  "adversarial: the robot against a learning human")
       ->check(CLI::IsMember({"single", "adversarial"}));
   cmd->add_option("--seed", t->seed, "random seed (train.seed)");
   cmd->add_option("--out", t->out, "run folder; default runs/TASK-MODE-seedN")->type_name("DIR");
@@ -108,6 +111,7 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
       "  rarl train                                 the robot alone on the built-in case study\n"
       "  rarl train --mode adversarial --set train.schedule=alternating\n"
       "  rarl train --seed 3 --set train.total_steps=500000 --out runs/long\n"
+      "  rarl train --task tasks/gearbox_assembly.yaml --mode adversarial --out runs/gearbox\n"
       "  rarl train --resume runs/long");
   commands.push_back({cmd, [t] { return t->run(); }});
 }

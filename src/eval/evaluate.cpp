@@ -54,10 +54,10 @@ Evaluation evaluate_run(TrainedRun& run, const std::string& human_spec, int epis
 
 RobotPolicy learner_policy(Learner& learner, bool greedy, Agent who) {
   return [&learner, greedy, who](const Game& g) {
-    Action action[1];
+    int32_t action[1];
     float log_prob[1], value[1];
-    learner.act(g.observation(who), 1, greedy, action, log_prob, value);
-    return action[0];
+    learner.act(g.observation(who), {}, 1, greedy, action, log_prob, value);
+    return static_cast<Action>(action[0]);
   };
 }
 

@@ -38,6 +38,7 @@ class BatchedGame {
   virtual std::span<const float> rewards() const = 0;         // [game][slot], raw
   virtual std::span<const float> shaped_rewards() const = 0;  // [game][slot], to learn from
   virtual std::span<const uint8_t> acted() const = 0;         // [game][slot]
+  virtual std::span<const uint8_t> agent_done() const = 0;    // [game][slot]: its own part ended
   virtual std::span<const uint8_t> terminated() const = 0;    // [game]
   virtual std::span<const uint8_t> truncated() const = 0;     // [game]
 

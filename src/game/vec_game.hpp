@@ -46,7 +46,7 @@ class VecGame final : public BatchedGame {
   std::span<const float> rewards() const override { return rewards_; }            // [game][slot], raw
   std::span<const float> shaped_rewards() const override { return shaped_; }      // [game][slot], to learn from
   std::span<const uint8_t> acted() const override { return acted_; }              // [game][slot]
-  std::span<const uint8_t> agent_done() const { return agent_done_; }             // [game][slot], became done
+  std::span<const uint8_t> agent_done() const override { return agent_done_; }    // [game][slot], became done
   std::span<const uint8_t> terminated() const override { return terminated_; }    // [game]
   std::span<const uint8_t> truncated() const override { return truncated_; }      // [game]
 

@@ -13,13 +13,16 @@ namespace rarl {
 PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
                  const torch::Tensor& advantages, const torch::Tensor& new_values,
                  const torch::Tensor& old_values, const torch::Tensor& returns,
-                 const torch::Tensor& entropy, const TrainConfig& c) {
+                 const torch::Tensor& entropy, const TrainConfig& c, const torch::Tensor& decided) {
+  const auto average = [&](const torch::Tensor& x) {
+    return decided.defined() ? (x * decided).sum() / decided.sum().clamp_min(1) : x.mean();
+  };
   PpoLoss l;
   const torch::Tensor log_ratio = new_log_probs - old_log_probs;
   const torch::Tensor ratio = log_ratio.exp();
   const torch::Tensor surrogate = -advantages * ratio;
   const torch::Tensor clipped = -advantages * torch::clamp(ratio, 1 - c.clip_coef, 1 + c.clip_coef);
-  l.policy = torch::max(surrogate, clipped).mean();
+  l.policy = average(torch::max(surrogate, clipped));
   const torch::Tensor error = (new_values - returns).pow(2);
   if (c.clip_vloss) {
     const torch::Tensor v_clipped = old_values + torch::clamp(new_values - old_values, -c.clip_coef, c.clip_coef);
@@ -27,12 +30,12 @@ PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_lo
   } else {
     l.value = 0.5 * error.mean();
   }
-  l.entropy = entropy.mean();
+  l.entropy = average(entropy);
   l.total = l.policy - c.ent_coef * l.entropy + c.vf_coef * l.value;
   {
     torch::NoGradGuard no_grad;
-    l.approx_kl = ((ratio - 1) - log_ratio).mean();
-    l.clip_fraction = ((ratio - 1).abs() > c.clip_coef).to(torch::kFloat).mean();
+    l.approx_kl = average((ratio - 1) - log_ratio);
+    l.clip_fraction = average(((ratio - 1).abs() > c.clip_coef).to(torch::kFloat));
   }
   return l;
 }
@@ -66,7 +69,8 @@ torch::nn::Sequential cnn_body(ObservationShape s, int hidden) {
 // Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
 // convolutional body, as CleanRL's Atari agent.
 struct ActorCriticImpl : torch::nn::Module {
-  ActorCriticImpl(const TrainConfig& c, ObservationShape s) : shape(s), cnn(c.network == "cnn"), norm_obs(c.norm_obs) {
+  ActorCriticImpl(const TrainConfig& c, ObservationShape s, int num_actions)
+      : shape(s), cnn(c.network == "cnn"), norm_obs(c.norm_obs) {
     obs_mean = register_buffer("obs_mean", torch::zeros({s.size()}));
     obs_var = register_buffer("obs_var", torch::ones({s.size()}));
     obs_count = register_buffer("obs_count", torch::zeros({1}, torch::kDouble));
@@ -77,7 +81,7 @@ struct ActorCriticImpl : torch::nn::Module {
       actor_body = register_module("actor_body", mlp_body(s.size(), c.hidden));
       critic_body = register_module("critic_body", mlp_body(s.size(), c.hidden));
     }
-    actor_head = register_module("actor_head", init(torch::nn::Linear(c.hidden, kNumActions), 0.01));
+    actor_head = register_module("actor_head", init(torch::nn::Linear(c.hidden, num_actions), 0.01));
     critic_head = register_module("critic_head", init(torch::nn::Linear(c.hidden, 1), 1.0));
   }
 
@@ -131,28 +135,42 @@ torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shap
   return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat).clone();
 }
 
+// Masked logits: an illegal action's logit becomes so low that its probability is exactly 0
+// (a finite value, so 0 * log 0 in the entropy stays 0, not NaN). Where every action is legal
+// the logits pass unchanged, bit for bit.
+constexpr double kIllegalLogit = -1e8;
+torch::Tensor masked(const torch::Tensor& logits, const torch::Tensor& legal) {
+  return legal.defined() ? logits.masked_fill(legal.logical_not(), kIllegalLogit) : logits;
+}
+torch::Tensor legal_of(std::span<const uint8_t> masks, int64_t n, int64_t actions) {
+  if (masks.empty()) return {};
+  return torch::from_blob(const_cast<uint8_t*>(masks.data()), {n, actions}, torch::kUInt8).to(torch::kBool);
+}
+
 }  // namespace
 
 // torch's weight initialisation draws from its global generator: seeding it and building the
 // network must not interleave with another learner being built on another thread.
 static std::mutex global_generator_mutex;
 
-static ActorCritic seeded_network(const TrainConfig& c, ObservationShape s) {
+static ActorCritic seeded_network(const TrainConfig& c, ObservationShape s, int num_actions) {
   std::lock_guard lock(global_generator_mutex);
   torch::manual_seed(c.seed);
-  return ActorCritic(c, s);
+  return ActorCritic(c, s, num_actions);
 }
 
 struct Learner::Impl {
-  Impl(const TrainConfig& c, ObservationShape s)
+  Impl(const TrainConfig& c, ObservationShape s, int actions)
       : config(c),
         shape(s),
+        num_actions(actions),
         generator(at::detail::createCPUGenerator(c.seed)),
-        net(seeded_network(c, s)),
+        net(seeded_network(c, s, actions)),
         optimizer(net->parameters(), torch::optim::AdamOptions(c.learning_rate).eps(1e-5)) {}
 
   TrainConfig config;
   ObservationShape shape;
+  int num_actions;
   at::Generator generator;
   ActorCritic net;
   torch::optim::Adam optimizer;
@@ -171,16 +189,18 @@ static int use_threads(int threads) {
   return threads;
 }
 
-Learner::Learner(const TrainConfig& config, ObservationShape shape)
-    : impl_((use_threads(config.threads), std::make_unique<Impl>(config, shape))) {}
+Learner::Learner(const TrainConfig& config, ObservationShape shape, int num_actions)
+    : impl_((use_threads(config.threads), std::make_unique<Impl>(config, shape, num_actions))) {}
+
+int Learner::num_actions() const { return impl_->num_actions; }
 
 Learner::~Learner() = default;
 
-void Learner::act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
-                  std::span<float> log_probs, std::span<float> values) {
+void Learner::act(std::span<const float> observations, std::span<const uint8_t> masks, int n, bool greedy,
+                  std::span<int32_t> actions, std::span<float> log_probs, std::span<float> values) {
   torch::NoGradGuard no_grad;
   const auto [logits, v] = impl_->net->forward(copy_floats(observations, {n, impl_->shape.size()}));
-  const torch::Tensor logp = torch::log_softmax(logits, -1);
+  const torch::Tensor logp = torch::log_softmax(masked(logits, legal_of(masks, n, impl_->num_actions)), -1);
   const torch::Tensor chosen =
       greedy ? logp.argmax(-1) : torch::multinomial(logp.exp(), 1, true, impl_->generator).squeeze(-1);
   const torch::Tensor chosen_logp = logp.gather(-1, chosen.unsqueeze(-1)).squeeze(-1).contiguous();
@@ -189,7 +209,7 @@ void Learner::act(std::span<const float> observations, int n, bool greedy, std::
   const torch::Tensor vc = v.contiguous();
   const auto* vv = vc.data_ptr<float>();
   for (int i = 0; i < n; ++i) {
-    actions[i] = static_cast<Action>(a[i]);
+    actions[i] = static_cast<int32_t>(a[i]);
     if (!log_probs.empty()) log_probs[i] = lp[i];
     if (!values.empty()) values[i] = vv[i];
   }
@@ -205,13 +225,11 @@ void Learner::value(std::span<const float> observations, int n, std::span<float>
   std::copy_n(v.data_ptr<float>(), n, values.begin());
 }
 
-std::array<float, kNumActions> Learner::probabilities(std::span<const float> observation) {
+std::vector<float> Learner::probabilities(std::span<const float> observation, std::span<const uint8_t> mask) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor p =
-      torch::softmax(impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()})), -1).contiguous();
-  std::array<float, kNumActions> out{};
-  std::copy_n(p.data_ptr<float>(), kNumActions, out.begin());
-  return out;
+  const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()}));
+  const torch::Tensor p = torch::softmax(masked(logits, legal_of(mask, 1, impl_->num_actions)), -1).contiguous();
+  return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
 }
 
 UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
@@ -227,11 +245,16 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
   const torch::Tensor old_values = copy_floats(b.values, {n});
   const torch::Tensor advantages = copy_floats(b.advantages, {n});
   const torch::Tensor returns = copy_floats(b.returns, {n});
-  // Only the steps at which the agent acted are samples.
+  const torch::Tensor legal = legal_of(b.masks, n, impl_->num_actions);
+  // Only the steps of a live episode are samples; where the agent did not choose its action at
+  // some of them (the other agent's turn), those teach the critic but not the policy.
   std::vector<int64_t> valid;
   valid.reserve(n);
+  bool forced = false;
   for (int64_t k = 0; k < n; ++k)
-    if (b.valid[k]) valid.push_back(k);
+    if (b.valid[k]) valid.push_back(k), forced |= !b.decided[k];
+  const torch::Tensor decided_all =
+      forced ? torch::from_blob(const_cast<uint8_t*>(b.decided.data()), {n}, torch::kUInt8).to(torch::kFloat) : torch::Tensor();
   UpdateStats stats;
   const int64_t n_valid = static_cast<int64_t>(valid.size());
   if (n_valid < 2) return stats;
@@ -244,13 +267,23 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
     for (int64_t start = 0; start + mb <= n_valid; start += mb) {
       const torch::Tensor idx = order.slice(0, start, start + mb);
       const auto [logits, values] = net->forward(obs.index_select(0, idx));
-      const torch::Tensor logp_all = torch::log_softmax(logits, -1);
+      const torch::Tensor logp_all = torch::log_softmax(masked(logits, legal.index_select(0, idx)), -1);
       const torch::Tensor logp = logp_all.gather(-1, actions.index_select(0, idx).unsqueeze(-1)).squeeze(-1);
       const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1);
       torch::Tensor adv = advantages.index_select(0, idx);
-      if (c.norm_adv && mb > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
-      const PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values,
-                                    old_values.index_select(0, idx), returns.index_select(0, idx), entropy, c);
+      const torch::Tensor decided = forced ? decided_all.index_select(0, idx) : torch::Tensor();
+      if (c.norm_adv && mb > 1) {
+        if (!forced) {
+          adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+        } else {  // over the decisions only
+          const torch::Tensor count = decided.sum().clamp_min(2);
+          const torch::Tensor mean = (adv * decided).sum() / count;
+          const torch::Tensor var = ((adv - mean).pow(2) * decided).sum() / (count - 1);
+          adv = (adv - mean) / (var.sqrt() + 1e-8);
+        }
+      }
+      const PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values, old_values.index_select(0, idx),
+                                    returns.index_select(0, idx), entropy, c, decided);
       if (!std::isfinite(loss.total.item<double>())) {
         stats.finite = false;
         return stats;

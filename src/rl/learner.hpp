@@ -1,11 +1,11 @@
 #pragma once
 // A PPO actor-critic learner for one agent (paper section 3.3). The public interface is free of
 // torch types so that only learner.cpp compiles the (slow) libtorch headers.
-#include <array>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "game/action.hpp"
 #include "rl/rollout_buffer.hpp"
@@ -24,24 +24,30 @@ struct UpdateStats {
   bool finite = true;  // false when a loss was NaN or infinite: the update was not applied
 };
 
+// Action masks: wherever a mask is given ([n][num_actions], 1 = legal), the policy is the
+// softmax over the legal actions only: an illegal action is never sampled nor chosen greedily,
+// and log-probabilities and entropy are those of the masked distribution. An empty mask
+// means every action is legal.
 class Learner {
  public:
-  Learner(const TrainConfig& config, ObservationShape shape);
+  Learner(const TrainConfig& config, ObservationShape shape, int num_actions = kNumActions);
   ~Learner();
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
   // For n observations ([n][obs] floats): an action each (sampled, or the most probable when
   // greedy), its log-probability and the critic's value.
-  void act(std::span<const float> observations, int n, bool greedy, std::span<Action> actions,
-           std::span<float> log_probs, std::span<float> values);
+  void act(std::span<const float> observations, std::span<const uint8_t> masks, int n, bool greedy,
+           std::span<int32_t> actions, std::span<float> log_probs, std::span<float> values);
   void value(std::span<const float> observations, int n, std::span<float> values);
   // Adds n observations to the running statistics that normalise the network's input.
   void observe(std::span<const float> observations, int n);
-  // The policy's action probabilities for one observation.
-  std::array<float, kNumActions> probabilities(std::span<const float> observation);
+  // The policy's action probabilities for one observation (masked when a mask is given).
+  std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask = {});
+  int num_actions() const;
 
-  // K epochs of shuffled minibatches over the buffer (advantages already computed).
+  // K epochs of shuffled minibatches over the buffer (advantages already computed): the value
+  // loss over its valid steps, the policy loss over the steps at which the agent decided.
   UpdateStats update(const RolloutBuffer& buffer, double learning_rate);
 
   // Parameters, optimiser state and the sampling generator, as bytes; load() throws

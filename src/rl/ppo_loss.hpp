@@ -1,7 +1,9 @@
 #pragma once
 // The PPO loss of the paper (Schulman et al. 2017): L = L_clip - c1 L_vf + c2 S, minimised as
 // policy_loss + vf_coef * value_loss - ent_coef * entropy. Separate from the learner so tests
-// can check each term against hand-computed values.
+// can check each term against hand-computed values. Where `decided` (1/0 per sample) is given,
+// the policy terms average over the samples at which the agent chose its action only; the value
+// loss averages over all.
 #include <torch/torch.h>
 
 #include "rl/train_config.hpp"
@@ -20,6 +22,6 @@ struct PpoLoss {
 PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
                  const torch::Tensor& advantages, const torch::Tensor& new_values,
                  const torch::Tensor& old_values, const torch::Tensor& returns,
-                 const torch::Tensor& entropy, const TrainConfig& config);
+                 const torch::Tensor& entropy, const TrainConfig& config, const torch::Tensor& decided = {});
 
 }  // namespace rarl

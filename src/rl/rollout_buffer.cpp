@@ -2,10 +2,11 @@
 
 namespace rarl {
 
-RolloutBuffer::RolloutBuffer(int steps_, int games_, int obs_size_)
-    : steps(steps_), games(games_), obs_size(obs_size_) {
+RolloutBuffer::RolloutBuffer(int steps_, int games_, int obs_size_, int num_actions_)
+    : steps(steps_), games(games_), obs_size(obs_size_), num_actions(num_actions_) {
   const size_t n = static_cast<size_t>(steps) * games;
   observations.resize(n * obs_size);
+  masks.assign(n * num_actions, 1);
   actions.resize(n);
   log_probs.resize(n);
   values.resize(n);
@@ -13,6 +14,7 @@ RolloutBuffer::RolloutBuffer(int steps_, int games_, int obs_size_)
   terminated.resize(n);
   truncated.resize(n);
   valid.assign(n, 1);
+  decided.assign(n, 1);
   final_values.resize(n);
   last_values.resize(games);
   advantages.resize(n);

@@ -9,14 +9,16 @@
 namespace rarl {
 
 struct RolloutBuffer {
-  RolloutBuffer(int steps, int games, int obs_size);
+  RolloutBuffer(int steps, int games, int obs_size, int num_actions);
 
-  int steps, games, obs_size;
+  int steps, games, obs_size, num_actions;
   std::vector<float> observations;  // [step][game][obs]
+  std::vector<uint8_t> masks;       // [step][game][action]: 1 = legal when the action was chosen
   std::vector<int64_t> actions;     // [step][game]
   std::vector<float> log_probs, values, rewards;
   std::vector<uint8_t> terminated, truncated;  // for this agent: its episode ended here
-  std::vector<uint8_t> valid;  // the agent acted at this step (a done agent waits: no sample)
+  std::vector<uint8_t> valid;    // the agent's episode was live at this step (a done agent waits: no sample)
+  std::vector<uint8_t> decided;  // it chose its action here (else the action was ignored: no policy sample)
   std::vector<float> final_values;  // V(final observation) where truncated, else unused
   std::vector<float> last_values;   // [game]: V(observation after the last step)
   std::vector<float> advantages, returns;

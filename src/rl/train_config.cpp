@@ -25,6 +25,7 @@ struct Field {
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
       {"mode", &TrainConfig::mode, 0, 0, {"single", "adversarial"}},
+      {"human", &TrainConfig::human},
       {"schedule", &TrainConfig::schedule, 0, 0, {"simultaneous", "alternating"}},
       {"robot_iterations", &TrainConfig::robot_iterations, 1, 100000},
       {"human_iterations", &TrainConfig::human_iterations, 1, 100000},

@@ -12,7 +12,8 @@
 namespace rarl {
 
 struct TrainConfig {
-  std::string mode = "single";   // single: the robot alone; adversarial: robot and human learners
+  std::string mode = "single";   // single: the robot alone (grid) or with `human` (assembly); adversarial: robot and human learners
+  std::string human = "cooperative";  // assembly, single mode: the scripted human the robot learns with
   std::string schedule = "simultaneous";  // adversarial: simultaneous | alternating (Pinto et al. 2017)
   int robot_iterations = 1;      // alternating: robot-only iterations per phase (human frozen)
   int human_iterations = 1;      // alternating: human-only iterations per phase (robot frozen)
@@ -27,7 +28,7 @@ struct TrainConfig {
   int hidden = 64;               // width of the hidden layers
   double learning_rate = 1e-3;
   bool anneal_lr = true;         // linear decay to 0 over the run
-  double gamma = 0.99;
+  double gamma = 0.99;            // per step; on assemblies a step is a decision instant
   double gae_lambda = 0.95;
   int epochs = 4;                // K: passes over each rollout
   int minibatches = 4;

@@ -8,11 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "game/assembly/assembly_vec_game.hpp"
 #include "game/vec_game.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/learner.hpp"
 #include "rl/rollout_buffer.hpp"
 #include "task/task_loader.hpp"
+#include "task/task_file.hpp"
 #include "util/atomic_file.hpp"
 #include "util/input_error.hpp"
 
@@ -26,12 +28,55 @@ constexpr size_t kReturnWindow = 50;
 
 Mode game_mode(const TrainConfig& c) { return c.mode == "adversarial" ? Mode::multi : Mode::single; }
 
+// The batch of games a run trains on, the one interface the loop below sees, and the task's
+// own words for how an episode ended (the terminal reached; the makespan).
+struct Games {
+  std::unique_ptr<BatchedGame> batch;
+  ObservationShape shape;
+  std::function<void(int game, int slot, Json&)> describe;
+};
+
+Games make_games(const AnyTask& any, const TrainConfig& c) {
+  Games g;
+  if (const Task* task = std::get_if<Task>(&any)) {
+    auto grid = std::make_unique<VecGame>(*task, game_mode(c), c.num_games);
+    grid->set_exploring_starts(c.exploring_starts, c.seed);
+    grid->reset();
+    g.describe = [p = grid.get()](int game, int slot, Json& j) {
+      j["terminal"] = p->episode_terminals()[static_cast<size_t>(game) * p->num_agents() + slot];
+    };
+    g.shape = {kNumChannels, task->rows, task->cols};
+    g.batch = std::move(grid);
+    return g;
+  }
+  const AssemblyTask& task = std::get<AssemblyTask>(any);
+  if (c.network == "cnn")
+    throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
+                     "train.network: mlp for assembly tasks");
+  std::shared_ptr<const ScriptedHuman> human;
+  if (c.mode == "single") {
+    try {
+      human = make_scripted_human(c.human, task);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"train.human", 0, 0}, e.what(), std::string("one of ") + kScriptedHumanNames);
+    }
+  }
+  auto games = std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(task), c.num_games,
+                                                 std::move(human), c.seed ^ 0x5eedull);
+  g.describe = [p = games.get()](int game, int, Json& j) {
+    if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
+  };
+  g.shape = {games->observation_size(), 1, 1};
+  g.batch = std::move(games);
+  return g;
+}
+
 // One learning agent: its learner, its share of the rollout and its recent returns.
 struct AgentLearner {
-  AgentLearner(Agent a, const TrainConfig& c, ObservationShape shape, int obs_size)
+  AgentLearner(Agent a, const TrainConfig& c, ObservationShape shape, int obs_size, int num_actions)
       : agent(a),
-        learner(seeded(c, a), shape),
-        buffer(c.rollout_steps, c.num_games, obs_size),
+        learner(seeded(c, a), shape, num_actions),
+        buffer(c.rollout_steps, c.num_games, obs_size, num_actions),
         actions(c.num_games) {}
 
   // Each agent samples from its own random stream.
@@ -43,26 +88,25 @@ struct AgentLearner {
   Agent agent;
   Learner learner;
   RolloutBuffer buffer;
-  std::vector<Action> actions;
+  std::vector<int32_t> actions;
   std::deque<double> recent_returns;
   std::string name() const { return std::string(name_of(agent)); }
 };
 
 struct Trainer::State {
-  State(const TrainConfig& c, const Task& t, fs::path dir)
+  State(const TrainConfig& c, const AnyTask& t, fs::path dir)
       : config(c),
         task(t),
         run_dir(std::move(dir)),
-        games(task, game_mode(c), c.num_games),
-        joint(static_cast<size_t>(c.num_games) * games.num_agents()),
-        final_obs(static_cast<size_t>(c.num_games) * games.observation_size()),
+        games(make_games(task, c)),
+        batch(*games.batch),
+        joint(static_cast<size_t>(c.num_games) * batch.num_agents()),
+        live(joint.size(), 1),
+        final_obs(static_cast<size_t>(c.num_games) * batch.observation_size()),
         final_values(c.num_games) {
-    for (Agent a : games.agents())
-      agents.push_back(std::make_unique<AgentLearner>(a, c, ObservationShape{kNumChannels, task.rows, task.cols},
-                                                      games.observation_size()));
+    for (Agent a : batch.agents())
+      agents.push_back(std::make_unique<AgentLearner>(a, c, games.shape, batch.observation_size(), batch.num_actions()));
     for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
-    games.set_exploring_starts(c.exploring_starts, c.seed);
-    games.reset();
   }
 
   // Starts an agent from the final policy of an earlier run (train.robot_init / human_init).
@@ -79,11 +123,13 @@ struct Trainer::State {
   }
 
   TrainConfig config;
-  Task task;
+  AnyTask task;
   fs::path run_dir;
-  VecGame games;
-  std::vector<std::unique_ptr<AgentLearner>> agents;  // in VecGame slot order
-  std::vector<Action> joint;                          // [game][slot]
+  Games games;
+  BatchedGame& batch;
+  std::vector<std::unique_ptr<AgentLearner>> agents;  // in slot order
+  std::vector<int32_t> joint;                         // [game][slot]
+  std::vector<uint8_t> live;                          // [game][slot]: the agent's episode goes on
   std::vector<float> final_obs, final_values;
   std::vector<int> truncated_games;
 
@@ -107,11 +153,11 @@ struct Trainer::State {
 
   void log_episode(int game) {
     ++episodes;
-    const int n = games.num_agents();
+    const int n = batch.num_agents();
     for (int slot = 0; slot < n; ++slot) {
       AgentLearner& a = *agents[slot];
       const size_t k = static_cast<size_t>(game) * n + slot;
-      const double ret = games.episode_returns()[k];
+      const double ret = batch.episode_returns()[k];
       a.recent_returns.push_back(ret);
       if (a.recent_returns.size() > kReturnWindow) a.recent_returns.pop_front();
       Json j;
@@ -119,34 +165,42 @@ struct Trainer::State {
       j["step"] = global_step;
       j["agent"] = a.name();
       j["return"] = ret;
-      if (n > 1) j["shaped_return"] = games.episode_shaped_returns()[k];
-      j["length"] = games.episode_lengths()[game];
-      j["terminal"] = games.episode_terminals()[k];
+      if (n > 1) j["shaped_return"] = batch.episode_shaped_returns()[k];
+      j["length"] = batch.episode_lengths()[game];
+      games.describe(game, slot, j);
       metrics << j.dump() << '\n';
     }
   }
 
-  // One rollout of rollout_steps time steps in every game, for every agent.
+  // One rollout of rollout_steps steps in every game, for every agent. Every step of a live
+  // episode is a sample of each agent's value; the steps at which it decides are samples of its
+  // policy (on an assembly, an agent that is busy or waits for its turn does not decide).
   void collect() {
-    const int n = config.num_games, slots = games.num_agents();
-    const size_t obs = games.observation_size();
+    const int n = config.num_games, slots = batch.num_agents();
+    const size_t obs = batch.observation_size(), acts = batch.num_actions();
     const float scale = static_cast<float>(config.reward_scale);
     for (int t = 0; t < config.rollout_steps; ++t) {
       const size_t first = agents[0]->buffer.at(t, 0);
       for (int slot = 0; slot < slots; ++slot) {
         AgentLearner& a = *agents[slot];
-        float* dst = a.buffer.observations.data() + first * obs;
-        for (int i = 0; i < n; ++i)
-          std::memcpy(dst + i * obs, games.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
-                      obs * sizeof(float));
+        RolloutBuffer& b = a.buffer;
+        float* dst = b.observations.data() + first * obs;
+        uint8_t* mask = b.masks.data() + first * acts;
+        for (int i = 0; i < n; ++i) {
+          const size_t k = static_cast<size_t>(i) * slots + slot;
+          std::memcpy(dst + i * obs, batch.observations().data() + k * obs, obs * sizeof(float));
+          std::memcpy(mask + i * acts, batch.action_masks().data() + k * acts, acts);
+          b.decided[first + i] = batch.deciding()[k];
+          b.valid[first + i] = live[k];
+        }
         const std::span<const float> mine(dst, n * obs);
         // A frozen learner is frozen whole: its input normalisation does not move either.
         if (updates(a, iteration)) a.learner.observe(mine, n);
-        a.learner.act(mine, n, false, a.actions, std::span(a.buffer.log_probs).subspan(first, n),
-                      std::span(a.buffer.values).subspan(first, n));
+        a.learner.act(mine, std::span<const uint8_t>(mask, n * acts), n, false, a.actions,
+                      std::span(b.log_probs).subspan(first, n), std::span(b.values).subspan(first, n));
         for (int i = 0; i < n; ++i) joint[static_cast<size_t>(i) * slots + slot] = a.actions[i];
       }
-      games.step(joint);
+      batch.step(joint);
       global_step += n;
       for (int slot = 0; slot < slots; ++slot) {
         AgentLearner& a = *agents[slot];
@@ -154,34 +208,34 @@ struct Trainer::State {
         truncated_games.clear();
         for (int i = 0; i < n; ++i) {
           const size_t k = static_cast<size_t>(i) * slots + slot;
-          const bool done = games.agent_done()[k];
-          b.actions[first + i] = static_cast<int64_t>(a.actions[i]);
-          b.valid[first + i] = games.acted()[k];
-          b.rewards[first + i] = games.shaped_rewards()[k] * scale;
+          const bool done = batch.agent_done()[k];
+          b.actions[first + i] = a.actions[i];
+          b.rewards[first + i] = batch.shaped_rewards()[k] * scale;
           // For this agent the episode ends when it is done or the game ends; a time limit is
           // a truncation unless the agent finished in that very step.
-          b.terminated[first + i] = done || games.terminated()[i];
-          b.truncated[first + i] = !b.terminated[first + i] && games.truncated()[i];
+          b.terminated[first + i] = done || batch.terminated()[i];
+          b.truncated[first + i] = !b.terminated[first + i] && batch.truncated()[i];
           if (b.truncated[first + i] && b.valid[first + i]) truncated_games.push_back(i);
+          live[k] = batch.terminated()[i] || batch.truncated()[i] || (live[k] && !done);
         }
         // Truncation bootstraps from the value of the observation the time limit cut off.
         if (!truncated_games.empty()) {
           const int m = static_cast<int>(truncated_games.size());
           for (int j = 0; j < m; ++j)
             std::memcpy(final_obs.data() + j * obs,
-                        games.final_observations().data() + (static_cast<size_t>(truncated_games[j]) * slots + slot) * obs,
+                        batch.final_observations().data() + (static_cast<size_t>(truncated_games[j]) * slots + slot) * obs,
                         obs * sizeof(float));
           a.learner.value(std::span(final_obs).first(m * obs), m, final_values);
           for (int j = 0; j < m; ++j) b.final_values[first + truncated_games[j]] = final_values[j];
         }
       }
       for (int i = 0; i < n; ++i)
-        if (games.terminated()[i] || games.truncated()[i]) log_episode(i);
+        if (batch.terminated()[i] || batch.truncated()[i]) log_episode(i);
     }
     for (int slot = 0; slot < slots; ++slot) {
       AgentLearner& a = *agents[slot];
       for (int i = 0; i < n; ++i)
-        std::memcpy(final_obs.data() + i * obs, games.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
+        std::memcpy(final_obs.data() + i * obs, batch.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
                     obs * sizeof(float));
       a.learner.value(final_obs, n, a.buffer.last_values);
     }
@@ -197,7 +251,8 @@ struct Trainer::State {
     counters["episodes"] = episodes;
     for (const auto& a : agents) counters["recent_returns_" + a->name()] = a->recent_returns;
     counters["metrics_bytes"] = fs::file_size(run_dir / run_files::kMetrics);
-    Sections sections = {{"trainer", counters.dump()}, {"games", games.snapshot()}};
+    counters["live"] = live;
+    Sections sections = {{"trainer", counters.dump()}, {"games", batch.snapshot()}};
     for (const auto& a : agents) {
       sections.emplace_back(learner_section(*a), a->learner.save());
       sections.emplace_back("policy_" + a->name(), a->learner.save_policy());
@@ -217,7 +272,9 @@ struct Trainer::State {
         for (double r : counters.at("recent_returns_" + a->name())) a->recent_returns.push_back(r);
         a->learner.load(section(sections, learner_section(*a), path));
       }
-      games.restore(section(sections, "games", path));
+      live = counters.at("live").get<std::vector<uint8_t>>();
+      if (live.size() != joint.size()) throw std::runtime_error("its games do not match this run's");
+      batch.restore(section(sections, "games", path));
       open_metrics(counters.at("metrics_bytes").get<uint64_t>(), false);
     } catch (const InputError&) {
       throw;
@@ -238,15 +295,16 @@ Trainer::Trainer(std::unique_ptr<State> state) : s_(std::move(state)) {}
 Trainer::~Trainer() = default;
 const TrainConfig& Trainer::config() const { return s_->config; }
 
-Trainer::Trainer(const TrainConfig& config, const Task& task, const fs::path& run_dir) {
+Trainer::Trainer(const TrainConfig& config, const AnyTask& task, const fs::path& run_dir) {
   if (fs::exists(run_dir / run_files::kConfig))
     throw InputError({run_dir.string(), 0, 0}, "already holds a training run",
                      "expected a new folder (--out), or --resume to continue that run");
-  fs::create_directories(run_dir / "checkpoints");
   s_ = std::make_unique<State>(config, task, run_dir);  // first: a bad warm start writes nothing
-  write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
+  // config.yaml last: it marks the folder as a run, and resume() needs everything before it.
+  fs::create_directories(run_dir / "checkpoints");
   write_file_atomic(run_dir / run_files::kTask, to_yaml(task));
   s_->open_metrics(0, true);
+  write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
 }
 
 void run_files::require_run(const fs::path& run_dir) {
@@ -258,9 +316,12 @@ void run_files::require_run(const fs::path& run_dir) {
 std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {
   run_files::require_run(run_dir);
   const TrainConfig config = load_train_config((run_dir / run_files::kConfig).string(), {});
-  const Task task = load_task_file((run_dir / run_files::kTask).string());
+  const AnyTask task = load_any_task_file((run_dir / run_files::kTask).string());
   auto state = std::make_unique<State>(config, task, run_dir);
-  state->load_checkpoint();
+  // Killed before its first checkpoint: the run starts again from the beginning, which is
+  // where a checkpoint would have left it (a run is a function of its config and task).
+  if (fs::exists(run_dir / run_files::kCheckpoint)) state->load_checkpoint();
+  else state->open_metrics(0, true);
   return std::unique_ptr<Trainer>(new Trainer(std::move(state)));
 }
 

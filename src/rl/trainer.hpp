@@ -1,6 +1,7 @@
 #pragma once
 // The training loop, top to bottom as CleanRL's ppo.py: collect a rollout from N batched
-// games, compute GAE, run the PPO update, log, checkpoint. A run lives in one folder:
+// games (grid or assembly, through the one BatchedGame interface), compute GAE, run the PPO
+// update, log, checkpoint. A run lives in one folder:
 //   config.yaml   the resolved training config      task.yaml     the resolved task
 //   metrics.jsonl one line per episode and update   checkpoints/  latest.ckpt (resumable)
 //   policy.ckpt   the final policy
@@ -10,7 +11,7 @@
 #include <string>
 
 #include "rl/train_config.hpp"
-#include "task/task.hpp"
+#include "task/task_file.hpp"
 
 namespace rarl {
 
@@ -33,7 +34,7 @@ struct TrainOutcome {
 class Trainer {
  public:
   // A new run in `run_dir`, which must not hold a run yet.
-  Trainer(const TrainConfig& config, const Task& task, const std::filesystem::path& run_dir);
+  Trainer(const TrainConfig& config, const AnyTask& task, const std::filesystem::path& run_dir);
   // The run in `run_dir`, continued from its last checkpoint with the config it was started with.
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir);
   ~Trainer();

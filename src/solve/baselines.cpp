@@ -7,18 +7,6 @@
 
 namespace rarl {
 
-std::vector<int> tail_lengths(const AssemblyTask& task) {
-  const auto succ = task.successors();
-  const auto order = task.topological_order();
-  std::vector<int> tail(task.size(), 0);
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    int longest = 0;
-    for (OpIndex s : succ[*it]) longest = std::max(longest, tail[s]);
-    tail[*it] = task.op(*it).min_duration() + longest;
-  }
-  return tail;
-}
-
 // Ranks 0..n-1 from a sort key (smaller first), ties in list order.
 static PriorityRule rank_by(const std::vector<long long>& key) {
   std::vector<int> order(key.size());
@@ -30,12 +18,7 @@ static PriorityRule rank_by(const std::vector<long long>& key) {
   return rule;
 }
 
-PriorityRule critical_path_rule(const AssemblyTask& task) {
-  const std::vector<int> tail = tail_lengths(task);
-  std::vector<long long> key(tail.begin(), tail.end());
-  for (auto& k : key) k = -k;  // longest first
-  return rank_by(key);
-}
+PriorityRule critical_path_rule(const AssemblyTask& task) { return {critical_path_ranks(task)}; }
 
 PriorityRule plan_rule(const AssemblyTask& task, const Schedule& plan) {
   std::vector<long long> key(task.size(), INT64_MAX);

@@ -17,9 +17,6 @@
 
 namespace rarl {
 
-// Each operation's longest path to the end, itself included, at its faster agent's duration.
-std::vector<int> tail_lengths(const AssemblyTask& task);
-
 PriorityRule critical_path_rule(const AssemblyTask& task);
 // Ranks by start time in `plan` (operations it never starts go last, in list order).
 PriorityRule plan_rule(const AssemblyTask& task, const Schedule& plan);

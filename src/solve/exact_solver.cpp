@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "game/assembly/assembly_layout.hpp"
+
 namespace rarl {
 namespace {
 
@@ -38,6 +40,11 @@ struct Bits {
     for (int i = 0; i < W; ++i)
       if (w[i]) return true;
     return false;
+  }
+  int count() const {
+    int c = 0;
+    for (int i = 0; i < W; ++i) c += std::popcount(w[i]);
+    return c;
   }
   Bits operator&(const Bits& o) const {
     Bits r;
@@ -176,9 +183,14 @@ class Core {
     hold_ = t.rules.robot_hold && objective_ == Objective::robust;
     if (objective_ == Objective::nominal) budget_ = {0, 0};
     if (objective_ == Objective::worst_case) {
-      if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_)
-        throw std::invalid_argument("worst_case needs a robot rule with a rank per operation");
-      rank_ = req.robot->rank;
+      if (req.policy) {
+        policy_ = *req.policy;
+        observer_.emplace(t);
+      } else if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_) {
+        throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
+      } else {
+        rank_ = req.robot->rank;
+      }
     }
     pred_.resize(n_);
     for (int x = 0; x < n_; ++x) {
@@ -331,6 +343,38 @@ class Core {
     return best;
   }
 
+  // The policy's choice at a robot decision: the state set into a game's buffers, observed as
+  // the game would show it, and the policy asked.
+  AssemblyAction policy_choice(const State<W>& s) {
+    Observer& o = *observer_;
+    const AssemblyLayout& L = o.layout;
+    AssemblyEpisode ep;
+    ep.mistakes_left = s.k;
+    ep.delay_left = s.d;
+    ep.held = static_cast<OpIndex>(s.held);
+    AgentWork& h = ep.agent[index_of(Agent::human)];
+    static constexpr Work kWorkOf[] = {Work::free, Work::start, Work::mistake, Work::rework, Work::hold, Work::wait};
+    h.work = kWorkOf[s.h.kind];
+    if (s.h.kind != kFree) {
+      h.op = s.h.op;
+      h.remaining = s.h.rem;
+      h.length = s.h.kind == kStart || s.h.kind == kMistake ? dur_[1][s.h.op] : s.h.kind == kRework ? rework_[1][s.h.op] : 1;
+    }
+    for (int x = 0; x < n_; ++x) {
+      OpStatus st = OpStatus::todo;
+      if (s.done.test(x)) st = OpStatus::done, ++ep.done_count;
+      else if (s.bad.test(x)) st = s.h.kind == kRework && s.h.op == x ? OpStatus::reworking : OpStatus::defective;
+      else if ((s.h.kind == kStart || s.h.kind == kMistake) && s.h.op == x) st = OpStatus::active;
+      o.status[x] = static_cast<uint8_t>(st);
+      o.missing[x] = static_cast<int16_t>(pred_[x].minus(s.done).count());
+    }
+    const AssemblyBuffers b{o.status.data(), o.missing.data(), {o.observation.data(), nullptr}, {o.mask.data(), nullptr}};
+    observe_assembly(L, ep, b);
+    const int32_t i = policy_(o.observation, o.mask);
+    if (i < 0 || i >= L.num_actions || !o.mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
+    return action_at(i, n_);
+  }
+
   // What the human sees at the start of an instant, computed once per robot decision: which
   // operations are ready, and whether correct work is open to the human.
   struct Instant {
@@ -368,12 +412,12 @@ class Core {
 
   // Every robot action at a robot decision; f(action, child, child_is_pending_node).
   template <class F>
-  void for_robot_moves(const State<W>& s, F f) const {
+  void for_robot_moves(const State<W>& s, F f) {
     const Instant now = instant(s);
     const bool to_pending = !alternating_ && s.h.kind == kFree;
     auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
     if (objective_ == Objective::worst_case) {
-      move(rule_choice(s, now.ready));
+      move(policy_ ? policy_choice(s) : rule_choice(s, now.ready));
       return;
     }
     const Bits<W> tf = todo_free(s);
@@ -473,6 +517,18 @@ class Core {
   Bits<W> all_, robot_can_, human_can_;
   std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
   std::vector<int> rank_;
+  // The policy of worst_case, and the buffers it observes states through.
+  struct Observer {
+    explicit Observer(const AssemblyTask& t)
+        : layout(t), status(layout.n), missing(layout.n), observation(layout.obs_size), mask(layout.num_actions) {}
+    AssemblyLayout layout;
+    std::vector<uint8_t> status;
+    std::vector<int16_t> missing;
+    std::vector<float> observation;
+    std::vector<uint8_t> mask;
+  };
+  ObservedPolicy policy_;
+  std::optional<Observer> observer_;
   Table<W> table_;
   int64_t memoised_ = 0;
 };

@@ -10,8 +10,10 @@
 // same rules as the game and can answer, at any decision of a live game, what the optimal
 // robot or the worst human would do, so plans are played through the game itself.
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "game/assembly/assembly_game.hpp"
@@ -28,10 +30,15 @@ struct PriorityRule {
   std::vector<int> rank;  // [op]; lower goes first
 };
 
+// A robot policy of what the robot observes (a learned robot, played greedily): the action
+// index it takes given its observation and action mask. It must be deterministic and legal.
+using ObservedPolicy = std::function<int32_t(std::span<const float> observation, std::span<const uint8_t> mask)>;
+
 struct SolveRequest {
   Objective objective = Objective::robust;
   HumanBudget budget;                  // K and D (nominal ignores them)
-  const PriorityRule* robot = nullptr;  // worst_case: the robot's rule
+  const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
+  const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
 };
 

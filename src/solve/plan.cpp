@@ -1,5 +1,7 @@
 #include "solve/plan.hpp"
 
+#include "game/assembly/assembly_humans.hpp"
+
 #include <climits>
 
 namespace rarl {
@@ -31,29 +33,7 @@ Chooser solver_human(ExactSolver& solver) {
 
 Chooser rule_chooser(const PriorityRule& rule, Agent agent) {
   return [rule, agent](const AssemblyGame& g, AssemblyAction robot_now) {
-    AssemblyAction best;
-    int best_rank = INT_MAX;
-    for (OpIndex x = 0; x < g.layout().n; ++x) {
-      if (rule.rank[x] >= best_rank || (robot_now.verb != Verb::wait && robot_now.op == x)) continue;
-      for (Verb v : {Verb::start, Verb::rework}) {
-        const AssemblyAction a{v, x};
-        // Open: allowed, and for a start, not a mistake.
-        if (g.refusal(agent, a) == Refusal::none && (v == Verb::rework || g.missing(x) == 0)) {
-          best = a;
-          best_rank = rule.rank[x];
-        }
-      }
-    }
-    if (best.verb == Verb::wait && g.refusal(agent, best) != Refusal::none) {
-      // With no delay left the human may not wait while work is open, yet the robot is taking
-      // the work this instant: reaching for the same part is the wait it is allowed (it loses).
-      const AssemblyAction same{robot_now.verb == Verb::rework ? Verb::rework : Verb::start, robot_now.op};
-      if (robot_now.verb != Verb::wait && g.refusal(agent, same) == Refusal::none) return same;
-      const auto mask = g.mask(agent);
-      for (int i = 0; i < g.layout().num_actions; ++i)
-        if (mask[i]) return action_at(i, g.layout().n);
-    }
-    return best;
+    return priority_action({g.layout(), g.state(), g.view(), g.mask(agent), robot_now}, rule.rank);
   };
 }
 

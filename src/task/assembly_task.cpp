@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <numeric>
 
 namespace rarl {
 
@@ -70,6 +71,28 @@ double order_strength(const AssemblyTask& task) {
   int64_t ordered = 0;
   for (uint64_t w : below) ordered += __builtin_popcountll(w);
   return static_cast<double>(ordered) / (static_cast<double>(n) * (n - 1) / 2);
+}
+
+std::vector<int> tail_lengths(const AssemblyTask& task) {
+  const auto succ = task.successors();
+  const auto order = task.topological_order();
+  std::vector<int> tail(task.size(), 0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    int longest = 0;
+    for (OpIndex s : succ[*it]) longest = std::max(longest, tail[s]);
+    tail[*it] = task.op(*it).min_duration() + longest;
+  }
+  return tail;
+}
+
+std::vector<int> critical_path_ranks(const AssemblyTask& task) {
+  const std::vector<int> tail = tail_lengths(task);
+  std::vector<int> order(tail.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return tail[a] > tail[b]; });
+  std::vector<int> rank(tail.size());
+  for (size_t r = 0; r < order.size(); ++r) rank[order[r]] = static_cast<int>(r);
+  return rank;
 }
 
 }  // namespace rarl

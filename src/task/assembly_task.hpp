@@ -71,4 +71,10 @@ struct AssemblyTask {
 // the order strength OS of the line-balancing literature (0 for no arcs, 1 for a chain).
 double order_strength(const AssemblyTask& task);
 
+// Each operation's longest path to the end, itself included, at its faster agent's duration:
+// the critical-path priority of list scheduling and of the cooperative human.
+std::vector<int> tail_lengths(const AssemblyTask& task);
+// Each operation's rank by its tail length, longest first, ties in list order (0 goes first).
+std::vector<int> critical_path_ranks(const AssemblyTask& task);
+
 }  // namespace rarl

@@ -33,10 +33,10 @@ class AssemblyGame {
 
   std::span<const float> observation(Agent a) const;
   std::span<const uint8_t> mask(Agent a) const;
+  AssemblyView view() const { return {status_.data(), missing_.data()}; }
 
  private:
   AssemblyBuffers buffers();
-  AssemblyView view() const { return {status_.data(), missing_.data()}; }
 
   std::shared_ptr<const AssemblyLayout> layout_;
   AssemblyEpisode ep_;

@@ -262,6 +262,10 @@ void reset_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const Assembly
   ep.delay_left = L.task.human.delay;
   std::fill_n(b.status, L.n, static_cast<uint8_t>(OpStatus::todo));
   std::copy(L.pred_count.begin(), L.pred_count.end(), b.missing);
+  observe_assembly(L, ep, b);
+}
+
+void observe_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const AssemblyBuffers& b) {
   Step s{L, ep, b, nullptr};
   s.choose_deciders();
   for (OpIndex x = 0; x < L.n; ++x) s.write_op(x);

@@ -96,6 +96,10 @@ struct AssemblyBuffers {
 
 void reset_assembly(const AssemblyLayout& layout, AssemblyEpisode& ep, const AssemblyBuffers& buffers);
 
+// Who decides, the observations and the masks of a state set from outside the game (the exact
+// solver asking a learned policy what it would do there), all written from scratch.
+void observe_assembly(const AssemblyLayout& layout, AssemblyEpisode& ep, const AssemblyBuffers& buffers);
+
 // The operation statuses and missing-predecessor counts of one game, read-only.
 struct AssemblyView {
   const uint8_t* status;

@@ -2,24 +2,31 @@
 // N assembly games stepped together behind the BatchedGame interface: the shared state of each
 // game (operation statuses, missing-predecessor counts), observations and action masks live in
 // flat buffers owned by the batch; a game that ends resets itself in the same step.
-// step() never allocates.
+// With a scripted human the batch plays the human itself and shows the robot alone (one slot):
+// each step then runs from one robot decision to the next, the human's decisions in between
+// played by the script, their rewards summed. step() never allocates.
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "game/assembly/assembly_humans.hpp"
 #include "game/assembly/assembly_rules.hpp"
 #include "game/batched_game.hpp"
+#include "util/random.hpp"
 
 namespace rarl {
 
 class AssemblyVecGame final : public BatchedGame {
  public:
   AssemblyVecGame(const AssemblyTask& task, int num_games);
-  AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games);
+  // `human`: the script that plays the human (null: the human is a slot of its own); `seed`
+  // feeds its random choices.
+  AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games,
+                  std::shared_ptr<const ScriptedHuman> human = nullptr, uint64_t seed = 0);
 
   int num_games() const override { return num_games_; }
-  std::span<const Agent> agents() const override { return kAgents; }
+  std::span<const Agent> agents() const override { return std::span(kAgents).first(slots_); }
   int observation_size() const override { return layout_->obs_size; }
   int num_actions() const override { return layout_->num_actions; }
   const AssemblyLayout& layout() const { return *layout_; }
@@ -33,6 +40,8 @@ class AssemblyVecGame final : public BatchedGame {
   std::span<const float> rewards() const override { return rewards_; }
   std::span<const float> shaped_rewards() const override { return rewards_; }  // no shaping here
   std::span<const uint8_t> acted() const override { return acted_; }
+  // Both agents' parts end with the assembly.
+  std::span<const uint8_t> agent_done() const override { return agent_done_; }
   std::span<const uint8_t> terminated() const override { return terminated_; }
   std::span<const uint8_t> truncated() const override { return truncated_; }
   std::span<const float> final_observations() const override { return final_observations_; }
@@ -51,15 +60,22 @@ class AssemblyVecGame final : public BatchedGame {
  private:
   AssemblyBuffers buffers(int game);
   void publish_deciding(int game);
+  AssemblyAction scripted_choice(int game, AssemblyAction robot_now);
+  // Plays the scripted human's decisions until the robot decides or the episode ends.
+  void settle(int game, const AssemblyBuffers& b, double reward[kNumAgents]);
 
   std::shared_ptr<const AssemblyLayout> layout_;
   int num_games_;
+  std::shared_ptr<const ScriptedHuman> human_;
+  int slots_;  // agents shown: 2, or 1 with a scripted human
+  SplitMix64 rng_;
   std::vector<AssemblyEpisode> episodes_;
   std::vector<uint8_t> status_;    // [game][n]
   std::vector<int16_t> missing_;   // [game][n]
   std::vector<float> observations_, final_observations_;  // [game][slot][obs]
   std::vector<uint8_t> masks_;                             // [game][slot][action]
-  std::vector<uint8_t> deciding_, acted_, terminated_, truncated_;
+  std::vector<uint8_t> human_masks_;                       // [game][action], scripted human only
+  std::vector<uint8_t> deciding_, acted_, agent_done_, terminated_, truncated_;
   std::vector<float> rewards_, episode_returns_;
   std::vector<int32_t> episode_lengths_, episode_times_;
   AssemblyStepOutcome outcome_;
