@@ -31,7 +31,7 @@ add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.
 target_link_libraries(rarl_rl PUBLIC rarl_game PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
-add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp)
+add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp eval/assembly_eval.cpp)
 target_link_libraries(rarl_eval PUBLIC rarl_rl rarl_solve)
 
 # Pictures: cairo (PNG, SVG) and giflib (GIF); Graphviz lays out precedence graphs.
@@ -46,6 +46,7 @@ target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_canvas PkgConfig
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
                     cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp
                     cli/reproduce_command.cpp cli/assembly_text.cpp cli/assembly_script.cpp cli/assembly_rollout.cpp
-                    cli/assembly_commands.cpp cli/assembly_picture_commands.cpp)
+                    cli/assembly_commands.cpp cli/assembly_picture_commands.cpp
+                    cli/assembly_values_text.cpp cli/assembly_eval_command.cpp)
 target_link_libraries(rarl PRIVATE rarl_report rarl_assembly_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

@@ -11,7 +11,8 @@ target_link_libraries(rarl_tests PRIVATE rarl_solve GTest::gtest_main)
 target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp test_assembly_cli.cpp)
+add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp test_assembly_cli.cpp
+                              test_assembly_train_cli.cpp)
 target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
                            RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,7 +21,8 @@ gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
 
 # The learning tests: libtorch compiles slowly, so its tests share one executable.
 add_executable(rarl_rl_tests test_gae.cpp test_ppo_loss.cpp test_train_config.cpp test_training.cpp
-                             test_human_models.cpp test_adversarial.cpp test_pictures.cpp test_reproduce.cpp)
+                             test_human_models.cpp test_adversarial.cpp test_pictures.cpp test_reproduce.cpp
+                             test_assembly_learning.cpp)
 target_link_libraries(rarl_rl_tests PRIVATE rarl_report GTest::gtest_main nlohmann_json::nlohmann_json
                       PkgConfig::CAIRO GIF::GIF ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -48,6 +48,21 @@ operations:
 rules: {max_time: 60}
 )";
 
+// Four operations where the robot must wait on purpose: with the cooperative human, starting
+// `d` the moment it opens (what list scheduling does) ends at 9; waiting one unit for the human,
+// who is faster at it, ends at 8 = T_nom.
+inline const char* kWaitOnPurpose = R"(
+kind: assembly
+name: wait-on-purpose
+operations:
+  - {id: a, robot: 6, human: 6}
+  - {id: b, robot: 6, human: 6}
+  - {id: c, human: 1}
+  - {id: d, after: [a, b], robot: 3, human: 1}
+human: {mistakes: 0, delay: 0}
+rules: {turns: alternating, robot_hold: false}
+)";
+
 inline AssemblyTask assembly_from(const char* text, std::initializer_list<Override> overrides = {}) {
   return load_assembly_text(text, "<test task>", std::vector<Override>(overrides));
 }

@@ -174,6 +174,30 @@ int horizon_of(const AssemblyTask& t) {
   return h;
 }
 
+// A priority rule that reads only what a learned robot sees: the open-to-me features of the
+// observation (which must agree with the mask) and the mask itself.
+int worst_of_observed(const AssemblyTask& t, const PriorityRule& rule, int k, int d) {
+  const int n = t.size();
+  const ObservedPolicy policy = [&](std::span<const float> obs, std::span<const uint8_t> mask) {
+    int32_t best = 0, best_rank = INT_MAX;
+    for (int x = 0; x < n; ++x) {
+      const bool open = obs[static_cast<size_t>(x) * kOpFeatures + kOpOpenToMe] > 0.5f;
+      const bool legal = mask[1 + x] || mask[1 + n + x];
+      EXPECT_EQ(open, legal) << "operation " << x;
+      if (open && rule.rank[x] < best_rank) best_rank = rule.rank[x], best = mask[1 + x] ? 1 + x : 1 + n + x;
+    }
+    return best;
+  };
+  SolveRequest r;
+  r.objective = Objective::worst_case;
+  r.budget = {k, d};
+  r.policy = &policy;
+  ExactSolver solver(t, r);
+  const SolveResult result = solver.solve();
+  EXPECT_TRUE(result.exact);
+  return result.value;
+}
+
 class AssemblyBruteForce : public ::testing::TestWithParam<BruteCase> {};
 
 TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
@@ -199,6 +223,10 @@ TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
 
   EXPECT_LE(t_nom, t_rob);
   EXPECT_LE(t_rob, t_worst);
+
+  // The same rule seen through the robot's observation and mask, as a learned policy is asked:
+  // the solver builds the observation from its own state, and the value must not move.
+  EXPECT_EQ(worst_of_observed(c.task, rule, c.k, c.d), t_worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(SmallTasks, AssemblyBruteForce, ::testing::ValuesIn(brute_cases()),

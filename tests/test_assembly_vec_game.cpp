@@ -9,6 +9,7 @@
 
 #include "assembly_tasks.hpp"
 #include "game/assembly/assembly_game.hpp"
+#include "game/assembly/assembly_humans.hpp"
 #include "game/assembly/assembly_vec_game.hpp"
 #include "game/vec_game.hpp"
 #include "test_tasks.hpp"
@@ -131,6 +132,116 @@ TEST(BatchedGame, BothKindsBehindOneInterface) {
     const auto m = grid.action_masks().subspan(static_cast<size_t>(k) * kNumActions, kNumActions);
     EXPECT_EQ(std::count(m.begin(), m.end(), 1), grid.deciding()[k] ? kNumActions : 1);
   }
+}
+
+// With a scripted human the batch shows the robot alone, and each of its steps runs to the
+// robot's next decision: N single games played with the same script, decision for decision.
+TEST(AssemblyVecGame, AScriptedHumanPlaysInsideTheBatch) {
+  for (const char* turns : {"alternating", "simultaneous"}) {
+    const AssemblyTask task = testing::with_budget(testing::kGearboxAssembly, 1, 2, turns);
+    auto layout = std::make_shared<const AssemblyLayout>(task);
+    std::shared_ptr<const ScriptedHuman> human = make_scripted_human("sloppy:0.5", task);
+    const int n = 4;
+    AssemblyVecGame batch(layout, n, human, 77);
+    ASSERT_EQ(batch.num_agents(), 1);
+    std::vector<AssemblyGame> singles(n, AssemblyGame(layout));
+    SplitMix64 script_rng(77), robot_rng(5);
+    std::vector<int32_t> actions(n);
+    int episodes = 0;
+    // Plays the single game's human until the robot decides, as the batch does.
+    auto settle = [&](AssemblyGame& g, double& reward) {
+      while (!g.over() && !g.decides(Agent::robot)) {
+        const AssemblyAction h = human->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), {}}, script_rng);
+        reward += g.step({}, h).reward[index_of(Agent::robot)];
+      }
+    };
+    for (auto& g : singles) {
+      double ignored = 0;
+      settle(g, ignored);
+    }
+    for (int step = 0; step < 300; ++step) {
+      for (int i = 0; i < n; ++i) {
+        ASSERT_TRUE(batch.deciding()[i]);
+        const auto mask = batch.action_masks().subspan(static_cast<size_t>(i) * layout->num_actions, layout->num_actions);
+        ASSERT_TRUE(std::equal(mask.begin(), mask.end(), singles[i].mask(Agent::robot).begin()));
+        const auto obs = batch.observations().subspan(static_cast<size_t>(i) * layout->obs_size, layout->obs_size);
+        ASSERT_TRUE(std::equal(obs.begin(), obs.end(), singles[i].observation(Agent::robot).begin()));
+        std::vector<int32_t> legal;
+        for (int a = 0; a < layout->num_actions; ++a)
+          if (mask[a]) legal.push_back(a);
+        actions[i] = legal[robot_rng.below(legal.size())];
+      }
+      batch.step(actions);
+      for (int i = 0; i < n; ++i) {
+        AssemblyGame& g = singles[i];
+        const AssemblyAction r = action_at(actions[i], layout->n);
+        AssemblyAction h;
+        if (g.decides(Agent::human)) h = human->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), r}, script_rng);
+        double reward = g.step(r, h).reward[index_of(Agent::robot)];
+        settle(g, reward);
+        EXPECT_FLOAT_EQ(batch.rewards()[i], static_cast<float>(reward));
+        ASSERT_EQ(batch.terminated()[i], g.state().terminated);
+        if (g.over()) {
+          EXPECT_EQ(batch.episode_times()[i], g.state().t);
+          EXPECT_FLOAT_EQ(batch.episode_returns()[i], static_cast<float>(-g.state().t));
+          ++episodes;
+          g.reset();
+          double ignored = 0;
+          settle(g, ignored);
+        }
+      }
+    }
+    EXPECT_GT(episodes, 20) << turns;
+    // The snapshot carries the script's random state too.
+    const std::string saved = batch.snapshot();
+    AssemblyVecGame copy(layout, n, human, 1);
+    copy.restore(saved);
+    batch.step(actions);
+    copy.step(actions);
+    EXPECT_TRUE(std::equal(batch.observations().begin(), batch.observations().end(), copy.observations().begin()));
+    EXPECT_EQ(batch.snapshot(), copy.snapshot());
+  }
+}
+
+TEST(ScriptedHumans, StayWithinTheirBudgetsAndDoWhatTheySay) {
+  const AssemblyTask task = testing::with_budget(testing::kTwoChains, 2, 3);
+  for (const char* spec : {"cooperative", "random", "sloppy", "sloppy:1", "slow", "slow:0.5"}) {
+    const auto human = make_scripted_human(spec, task);
+    SplitMix64 rng(3);
+    int mistakes = 0, delays = 0;
+    for (int e = 0; e < 200; ++e) {
+      AssemblyGame g(task);
+      while (!g.over()) {
+        AssemblyAction h;
+        if (g.decides(Agent::human)) {
+          h = human->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), {}}, rng);
+          ASSERT_EQ(g.refusal(Agent::human, h), Refusal::none) << spec;
+        }
+        AssemblyAction r;  // the robot waits unless it can start something
+        if (g.decides(Agent::robot)) {
+          const auto m = g.mask(Agent::robot);
+          for (int a = 1; a <= g.layout().n; ++a)
+            if (m[a]) r = action_at(a, g.layout().n);
+        }
+        const AssemblyStepOutcome& o = g.step(r, h);
+        for (int k = 0; k < o.count; ++k) {
+          mistakes += o.records[k].event == AssemblyEvent::mistake;
+          delays += o.records[k].event == AssemblyEvent::delay;
+        }
+      }
+      EXPECT_TRUE(g.state().terminated) << spec;
+    }
+    const std::string s = spec;
+    if (s == "cooperative") EXPECT_EQ(mistakes + delays, 0);
+    if (s.rfind("sloppy", 0) == 0) EXPECT_GT(mistakes, 0) << spec;
+    if (s == "sloppy:1") EXPECT_EQ(mistakes, 200 * 2);  // its whole budget, every episode
+    if (s.rfind("slow", 0) == 0) EXPECT_EQ(mistakes, 0) << spec;
+    if (s == "slow") EXPECT_EQ(delays, 200 * 3);        // its whole delay budget, every episode
+    if (s == "random") EXPECT_GT(mistakes + delays, 0);
+  }
+  EXPECT_THROW(make_scripted_human("lazy", task), std::invalid_argument);
+  EXPECT_THROW(make_scripted_human("sloppy:1.5", task), std::invalid_argument);
+  EXPECT_THROW(make_scripted_human("cooperative:1", task), std::invalid_argument);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/assembly_values_text.hpp"
 #include "cli/commands.hpp"
 #include "cli/task_options.hpp"
 #include "solve/values.hpp"
@@ -16,8 +17,6 @@
 
 namespace rarl::cli {
 namespace {
-
-using Json = nlohmann::ordered_json;
 
 // Who can do what, as import and generate take it.
 struct AssignmentOptions {
@@ -57,44 +56,6 @@ void write_task(const AssemblyTask& t, const std::string& out, const std::string
   std::cerr << what << " -> " << out << "\n";
 }
 
-std::string value_text(const ValueBounds& v) {
-  if (v.value) return std::to_string(*v.value);
-  return v.upper ? fmt::format("{} to {}", v.lower, *v.upper) : fmt::format(">= {}", v.lower);
-}
-
-Json value_json(const std::optional<int>& v) { return v ? Json(*v) : Json(nullptr); }
-
-Json bounds_json(const ValueBounds& v) {
-  return {{"lower", v.lower}, {"upper", value_json(v.upper)}, {"exact", v.exact()}, {"method", v.method},
-          {"states", v.states}, {"seconds", v.seconds}};
-}
-
-// A schedule's waits are the human's dawdling on its delay budget (the others are not kept).
-std::string_view work_name(Work w) { return w == Work::wait ? "delay" : name_of(w); }
-
-Json schedule_json(const AssemblyTask& t, const Schedule& s) {
-  Json list = Json::array();
-  for (const auto& w : s.work)
-    list.push_back({{"agent", name_of(w.agent)},
-                    {"work", work_name(w.work)},
-                    {"op", w.op >= 0 ? Json(t.op(w.op).id) : Json(nullptr)},
-                    {"start", w.start},
-                    {"end", w.end >= 0 ? Json(w.end) : Json(nullptr)}});
-  return list;
-}
-
-std::string schedule_text(const AssemblyTask& t, const Schedule& s) {
-  std::string out;
-  for (const auto& w : s.work) {
-    const std::string_view what = work_name(w.work);
-    std::string line = fmt::format("  {:>6} {:>6}  {:<5}  {:<7} {}", w.start, w.end >= 0 ? std::to_string(w.end) : "-",
-                                   name_of(w.agent), what, w.op >= 0 ? t.op(w.op).id : "");
-    while (line.back() == ' ') line.pop_back();
-    out += line + "\n";
-  }
-  return out;
-}
-
 struct Solve {
   TaskOptions task;
   std::optional<int> mistakes, delay;
@@ -109,22 +70,8 @@ struct Solve {
     o.max_states = max_states;
     o.milp_seconds = milp_seconds;
     const AssemblyValues v = compute_values(t, o);
-    const int K = o.budget.mistakes, D = o.budget.delay;
     if (json) {
-      Json j;
-      j["task"] = t.name;
-      j["budget"] = {{"mistakes", K}, {"delay", D}};
-      j["nominal"] = value_json(v.nominal.value);
-      j["robust"] = value_json(v.robust.value);
-      j["exact"] = v.exact();
-      j["states"] = v.nominal.states + v.robust.states;
-      j["seconds"] = v.seconds;
-      j["bounds"] = {{"nominal", bounds_json(v.nominal)}, {"robust", bounds_json(v.robust)}};
-      Json baselines = Json::object();
-      for (const auto& b : v.baselines) baselines[b.name] = {{"nominal", b.nominal}, {"worst", value_json(b.worst)}};
-      j["baselines"] = baselines;
-      j["robust_robot"] = {{"nominal", value_json(v.robust_cooperative)}, {"worst", value_json(v.robust.value)}};
-      j["max_time"] = t.rules.max_time;
+      Json j = values_json(t, v);
       if (plan) {
         j["plan"] = {{"nominal", schedule_json(t, v.nominal_plan)},
                      {"robust", v.robust_line ? schedule_json(t, *v.robust_line) : Json(nullptr)}};
@@ -132,27 +79,7 @@ struct Solve {
       std::cout << j.dump(2) << "\n";
       return 0;
     }
-    std::cout << fmt::format("{}: {} operations, {} turns, {}; human budget K = {}, D = {}\n\n", t.name, t.size(),
-                             name_of(t.rules.turns), t.rules.robot_hold ? "the robot may hold" : "no holds", K, D);
-    auto line = [](const char* what, const std::string& symbol, const ValueBounds& b) {
-      return fmt::format("{:<17} {:<12} = {:<16} {}{} ({}, {:.3f} s)\n", what, symbol, value_text(b), b.exact() ? "exact" : "BOUNDS",
-                         b.states ? fmt::format(", {} states", b.states) : "", b.method, b.seconds);
-    };
-    std::cout << line("nominal makespan", "T_nom", v.nominal);
-    std::cout << line("robust makespan", fmt::format("T_rob({}, {})", K, D), v.robust);
-    if (v.exact())
-      std::cout << fmt::format("  the price of robustness: +{} time units (+{:.0f}%)\n", *v.robust.value - *v.nominal.value,
-                               100.0 * (*v.robust.value - *v.nominal.value) / *v.nominal.value);
-    std::cout << fmt::format("\n{:<16} {:>8}  {:>12}\n", "robot", "nominal", fmt::format("worst ({}, {})", K, D));
-    for (const auto& b : v.baselines)
-      std::cout << fmt::format("  {:<14} {:>8}  {:>12}\n", b.name, b.nominal, b.worst ? std::to_string(*b.worst) : "? (too many states)");
-    if (v.robust_cooperative)
-      std::cout << fmt::format("  {:<14} {:>8}  {:>12}\n", "robust (exact)", *v.robust_cooperative, *v.robust.value);
-    std::cout << "(nominal: with the cooperative human, who takes the open operation of longest remaining path and never\n"
-                 " dawdles; worst: against the worst human within the budgets)\n";
-    const int biggest = v.robust.upper.value_or(v.nominal.upper.value_or(0));
-    if (biggest > t.rules.max_time)
-      std::cout << fmt::format("note: values above rules.max_time = {} would be cut off in an episode\n", t.rules.max_time);
+    std::cout << values_text(t, v);
     if (plan) {
       std::cout << "\nnominal plan (start, end, agent, work, operation):\n" << schedule_text(t, v.nominal_plan);
       if (v.robust_line)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/assembly_eval_command.hpp"
 #include "cli/commands.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/human_model.hpp"
@@ -73,16 +74,23 @@ int robustness_matrix(const std::vector<std::string>& runs, int episodes, uint64
 
 struct Eval {
   std::vector<std::string> runs;
-  std::string human;
+  std::string human, gantt;
   int episodes = 100;
   uint64_t seed = 1;
-  bool greedy = false, json = false, matrix = false;
+  bool greedy = false, json = false, matrix = false, certify = false;
+  int64_t max_states = 4'000'000;
+  double milp_seconds = 10;
 
   int run_it() const {
     if (matrix) return robustness_matrix(runs, episodes, seed, greedy, json);
     if (runs.size() != 1)
       throw InputError({"eval", 0, 0}, std::to_string(runs.size()) + " runs given", "expected one run, or --matrix for several");
     const std::string& run = runs.front();
+    if (is_assembly_run(run))
+      return eval_assembly_run({run, human, gantt, episodes, seed, greedy, json, certify, max_states, milp_seconds});
+    if (certify || !gantt.empty())
+      throw InputError({certify ? "--certify" : "--gantt", 0, 0}, "applies to runs trained on an assembly task",
+                       "expected a run of `rarl train --task ASSEMBLY.yaml`");
     TrainedRun r = load_run(run);
     const Evaluation ev = evaluate_run(r, human, episodes, greedy, seed);
     if (json) {
@@ -137,9 +145,20 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
                 "robustness: every human model (the trained adversary of the first adversarial run among those "
                 "given, random, wrong-terminal, noisy-expert, stubborn) against each run's robot");
   cmd->add_option("--human", e->human,
-                  "play against a human model: trained (adversarial runs' default), random, wrong-terminal[:ID], "
-                  "noisy-expert[:EPS], stubborn or scripted:ACTIONS")
+                  "play against a human model. Grid: trained (adversarial runs' default), random, wrong-terminal[:ID], "
+                  "noisy-expert[:EPS], stubborn or scripted:ACTIONS. Assembly: trained (adversarial runs' default), "
+                  "cooperative (otherwise the default), random, sloppy[:P], slow[:P] or worst-case (the exact best "
+                  "response to the greedy robot: prints its T_worst)")
       ->type_name("MODEL");
+  cmd->add_flag("--certify", e->certify,
+                "assembly runs: T_nom, T_rob(K, D), the learned robot's makespan with the cooperative human and its "
+                "T_worst, and the baselines', side by side");
+  cmd->add_option("--gantt", e->gantt, "assembly runs: draw the first episode as a Gantt chart (PNG and SVG)")
+      ->type_name("FILE");
+  cmd->add_option("--max-states", e->max_states, "assembly runs: the exact programme's state limit; default 4000000")
+      ->check(CLI::Range(int64_t{1}, int64_t{1'000'000'000}));
+  cmd->add_option("--milp-seconds", e->milp_seconds, "assembly runs, --certify: the MILP's time limit; default 10")
+      ->check(CLI::Range(0.1, 86400.0));
   cmd->add_option("--episodes", e->episodes, "episodes to play")->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", e->seed, "seed of the random human models");
   cmd->add_flag("--greedy", e->greedy, "take the most probable action instead of sampling");
@@ -147,6 +166,8 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->footer("Examples:\n  rarl eval runs/workcell-single-seed1 --greedy\n"
               "  rarl eval runs/workcell-adversarial-seed1 --greedy --human wrong-terminal\n"
               "  rarl eval runs/workcell-single-seed1 runs/workcell-adversarial-seed1 --matrix --greedy\n"
+              "  rarl eval runs/gearbox --certify            an assembly run: its certification table\n"
+              "  rarl eval runs/gearbox --human worst-case --gantt worst.png\n"
               "The labels in parentheses say which agent Figure 2 assigns each transition to.");
   commands.push_back({cmd, [e] { return e->run_it(); }});
 }

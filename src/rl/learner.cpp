@@ -10,6 +10,16 @@
 
 namespace rarl {
 
+// An illegal action's logit becomes so low that its probability is exactly 0: a finite value,
+// so that 0 * log p in the entropy stays 0 rather than NaN.
+constexpr double kIllegalLogit = -1e8;
+
+torch::Tensor masked_log_softmax(const torch::Tensor& logits, const torch::Tensor& legal) {
+  return torch::log_softmax(legal.defined() ? logits.masked_fill(legal.logical_not(), kIllegalLogit) : logits, -1);
+}
+
+torch::Tensor entropy_of(const torch::Tensor& log_probs) { return -(log_probs.exp() * log_probs).sum(-1); }
+
 PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
                  const torch::Tensor& advantages, const torch::Tensor& new_values,
                  const torch::Tensor& old_values, const torch::Tensor& returns,
@@ -135,13 +145,6 @@ torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shap
   return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat).clone();
 }
 
-// Masked logits: an illegal action's logit becomes so low that its probability is exactly 0
-// (a finite value, so 0 * log 0 in the entropy stays 0, not NaN). Where every action is legal
-// the logits pass unchanged, bit for bit.
-constexpr double kIllegalLogit = -1e8;
-torch::Tensor masked(const torch::Tensor& logits, const torch::Tensor& legal) {
-  return legal.defined() ? logits.masked_fill(legal.logical_not(), kIllegalLogit) : logits;
-}
 torch::Tensor legal_of(std::span<const uint8_t> masks, int64_t n, int64_t actions) {
   if (masks.empty()) return {};
   return torch::from_blob(const_cast<uint8_t*>(masks.data()), {n, actions}, torch::kUInt8).to(torch::kBool);
@@ -200,7 +203,7 @@ void Learner::act(std::span<const float> observations, std::span<const uint8_t> 
                   std::span<int32_t> actions, std::span<float> log_probs, std::span<float> values) {
   torch::NoGradGuard no_grad;
   const auto [logits, v] = impl_->net->forward(copy_floats(observations, {n, impl_->shape.size()}));
-  const torch::Tensor logp = torch::log_softmax(masked(logits, legal_of(masks, n, impl_->num_actions)), -1);
+  const torch::Tensor logp = masked_log_softmax(logits, legal_of(masks, n, impl_->num_actions));
   const torch::Tensor chosen =
       greedy ? logp.argmax(-1) : torch::multinomial(logp.exp(), 1, true, impl_->generator).squeeze(-1);
   const torch::Tensor chosen_logp = logp.gather(-1, chosen.unsqueeze(-1)).squeeze(-1).contiguous();
@@ -228,7 +231,7 @@ void Learner::value(std::span<const float> observations, int n, std::span<float>
 std::vector<float> Learner::probabilities(std::span<const float> observation, std::span<const uint8_t> mask) {
   torch::NoGradGuard no_grad;
   const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()}));
-  const torch::Tensor p = torch::softmax(masked(logits, legal_of(mask, 1, impl_->num_actions)), -1).contiguous();
+  const torch::Tensor p = masked_log_softmax(logits, legal_of(mask, 1, impl_->num_actions)).exp().contiguous();
   return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
 }
 
@@ -267,9 +270,9 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
     for (int64_t start = 0; start + mb <= n_valid; start += mb) {
       const torch::Tensor idx = order.slice(0, start, start + mb);
       const auto [logits, values] = net->forward(obs.index_select(0, idx));
-      const torch::Tensor logp_all = torch::log_softmax(masked(logits, legal.index_select(0, idx)), -1);
+      const torch::Tensor logp_all = masked_log_softmax(logits, legal.index_select(0, idx));
       const torch::Tensor logp = logp_all.gather(-1, actions.index_select(0, idx).unsqueeze(-1)).squeeze(-1);
-      const torch::Tensor entropy = -(logp_all.exp() * logp_all).sum(-1);
+      const torch::Tensor entropy = entropy_of(logp_all);
       torch::Tensor adv = advantages.index_select(0, idx);
       const torch::Tensor decided = forced ? decided_all.index_select(0, idx) : torch::Tensor();
       if (c.norm_adv && mb > 1) {

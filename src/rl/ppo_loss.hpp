@@ -19,6 +19,12 @@ struct PpoLoss {
   torch::Tensor clip_fraction;
 };
 
+// The policy over the legal actions only: log-probabilities of the masked softmax (an illegal
+// action gets probability exactly 0) and its entropy. `legal` is bool [n][actions]; undefined
+// means every action is legal, and then the logits pass unchanged, bit for bit.
+torch::Tensor masked_log_softmax(const torch::Tensor& logits, const torch::Tensor& legal);
+torch::Tensor entropy_of(const torch::Tensor& log_probs);  // [n]: -sum p log p, illegal actions adding 0
+
 PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
                  const torch::Tensor& advantages, const torch::Tensor& new_values,
                  const torch::Tensor& old_values, const torch::Tensor& returns,

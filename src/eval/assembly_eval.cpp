@@ -1,0 +1,189 @@
+#include "eval/assembly_eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "game/assembly/assembly_humans.hpp"
+#include "rl/checkpoint.hpp"
+#include "rl/trainer.hpp"
+#include "solve/exact_solver.hpp"
+#include "task/task_file.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl {
+
+namespace fs = std::filesystem;
+
+AssemblyRun load_assembly_run(const fs::path& run_dir) {
+  run_files::require_run(run_dir);
+  const fs::path task_file = run_dir / run_files::kTask;
+  AnyTask task = load_any_task_file(task_file.string());
+  if (kind_of(task) != TaskKind::assembly)
+    throw InputError({task_file.string(), 0, 0}, "is a grid task", "expected a run trained on an assembly task");
+  AssemblyRun run{load_train_config((run_dir / run_files::kConfig).string(), {}), std::get<AssemblyTask>(std::move(task)),
+                  nullptr, nullptr};
+  const fs::path policy = run_dir / run_files::kPolicy;
+  if (!fs::exists(policy))
+    throw InputError({run_dir.string(), 0, 0}, "has no final policy yet (training did not finish)",
+                     "expected policy.ckpt; `rarl train --resume " + run_dir.string() + "` finishes the run");
+  const AssemblyLayout layout(run.task);
+  const ObservationShape shape{layout.obs_size, 1, 1};
+  const Sections sections = read_checkpoint(policy);
+  try {
+    run.robot = std::make_unique<Learner>(run.config, shape, layout.num_actions);
+    run.robot->load_policy(section(sections, run_files::policy_section(Agent::robot), policy));
+    if (run.config.mode == "adversarial") {
+      run.human = std::make_unique<Learner>(run.config, shape, layout.num_actions);
+      run.human->load_policy(section(sections, run_files::policy_section(Agent::human), policy));
+    }
+  } catch (const std::runtime_error& e) {
+    throw InputError({policy.string(), 0, 0}, e.what(), "expected the policy of the run's own network");
+  }
+  return run;
+}
+
+static int32_t decide(Learner& learner, std::span<const float> observation, std::span<const uint8_t> mask, bool greedy) {
+  int32_t action = 0;
+  float log_prob = 0, value = 0;
+  learner.act(observation, mask, 1, greedy, {&action, 1}, {&log_prob, 1}, {&value, 1});
+  return action;
+}
+
+Chooser learned_chooser(Learner& learner, Agent agent, bool greedy) {
+  return [&learner, agent, greedy](const AssemblyGame& g, AssemblyAction) {
+    return action_at(decide(learner, g.observation(agent), g.mask(agent), greedy), g.layout().n);
+  };
+}
+
+ObservedPolicy learned_policy(Learner& learner) {
+  return [&learner](std::span<const float> observation, std::span<const uint8_t> mask) {
+    return decide(learner, observation, mask, true);
+  };
+}
+
+static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
+  task.human = budget;
+  return task;
+}
+
+WorstCase learned_worst_case(AssemblyRun& run, const HumanBudget& budget, int64_t max_states) {
+  WorstCase w;
+  const ObservedPolicy policy = learned_policy(*run.robot);
+  SolveRequest request;
+  request.objective = Objective::worst_case;
+  request.budget = budget;
+  request.policy = &policy;
+  request.max_states = max_states;
+  const AssemblyTask task = with_budget(run.task, budget);
+  ExactSolver solver(task, request);
+  const SolveResult r = solver.solve();
+  w.states = r.states;
+  w.seconds = r.seconds;
+  if (!r.exact) {
+    w.why_not = r.why_not;
+    return w;
+  }
+  if (r.value == kUnbounded) {
+    w.unbounded = true;
+    w.why_not = "a human within the budgets can keep this robot from ever finishing";
+    return w;
+  }
+  w.value = r.value;
+  w.episode = play(task, learned_chooser(*run.robot, Agent::robot, true), solver_human(solver));
+  return w;
+}
+
+namespace {
+
+// A human model by name, as a chooser; `rng` feeds the scripted ones.
+Chooser human_chooser(AssemblyRun& run, const std::string& spec, std::shared_ptr<SplitMix64> rng, bool greedy,
+                      const std::string& source) {
+  if (spec == "trained") {
+    if (!run.human)
+      throw InputError({source, 0, 0}, "this run has no trained human", "expected an adversarial run, or another model");
+    return learned_chooser(*run.human, Agent::human, greedy);
+  }
+  std::shared_ptr<const ScriptedHuman> h;
+  try {
+    h = make_scripted_human(spec, run.task);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({source, 0, 0}, e.what(), std::string("one of trained, worst-case, ") + kScriptedHumanNames);
+  }
+  return [h, rng](const AssemblyGame& g, AssemblyAction robot_now) {
+    return h->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), robot_now}, *rng);
+  };
+}
+
+// What a played episode used of the human's budgets.
+void count_budget(const PlayedEpisode& e, int& mistakes, int& delay) {
+  mistakes = delay = 0;
+  for (const AssemblyRecord& r : e.records) {
+    if (r.agent != Agent::human) continue;
+    mistakes += r.event == AssemblyEvent::mistake;
+    delay += r.event == AssemblyEvent::delay;
+  }
+}
+
+}  // namespace
+
+AssemblyEvaluation evaluate_assembly(AssemblyRun& run, const std::string& spec_given, int episodes, bool greedy, uint64_t seed,
+                                     int64_t max_states, const std::string& source) {
+  const std::string spec = !spec_given.empty() ? spec_given : run.human ? "trained" : "cooperative";
+  AssemblyEvaluation ev;
+  ev.human = spec;
+  if (spec == "worst-case") {
+    // One episode: the robot is played greedily and the human's best response is exact.
+    ev.worst_case = learned_worst_case(run, run.task.human, max_states);
+    if (!ev.worst_case->value) return ev;
+    ev.first = ev.worst_case->episode;
+    episodes = 1;
+  }
+  const Chooser robot = learned_chooser(*run.robot, Agent::robot, greedy);
+  const Chooser human = spec == "worst-case" ? Chooser() : human_chooser(run, spec, std::make_shared<SplitMix64>(seed), greedy, source);
+  ev.episodes = episodes;
+  double total = 0, mistakes = 0, delay = 0;
+  for (int e = 0; e < episodes; ++e) {
+    const PlayedEpisode played = human ? play(run.task, robot, human) : ev.first;
+    if (e == 0) ev.first = played;
+    int m = 0, d = 0;
+    count_budget(played, m, d);
+    mistakes += m;
+    delay += d;
+    if (!played.end.terminated) continue;
+    const int t = played.end.t;
+    ev.best = ev.completed ? std::min(ev.best, t) : t;
+    ev.worst = ev.completed ? std::max(ev.worst, t) : t;
+    ++ev.completed;
+    total += t;
+  }
+  ev.mean_makespan = ev.completed ? total / ev.completed : 0;
+  ev.mean_mistakes = mistakes / episodes;
+  ev.mean_delay = delay / episodes;
+  return ev;
+}
+
+Certificate certify(AssemblyRun& run, const ValueOptions& options) {
+  Certificate c;
+  c.values = compute_values(run.task, options);
+  const AssemblyTask task = with_budget(run.task, options.budget);
+  const PlayedEpisode nominal = play(task, learned_chooser(*run.robot, Agent::robot, true),
+                                     human_chooser(run, "cooperative", std::make_shared<SplitMix64>(1), true, "certify"));
+  c.learned_nominal = nominal.end.t;
+  c.learned_nominal_complete = nominal.end.terminated;
+  c.learned_worst = learned_worst_case(run, options.budget, options.max_states);
+  if (!c.learned_worst.value && !c.learned_worst.unbounded) {
+    // Past the solver: the worst the other humans find is a lower bound on T_worst.
+    std::vector<std::string> models = {"random", "sloppy", "slow"};
+    if (run.human) models.insert(models.begin(), "trained");
+    for (const auto& m : models) {
+      const AssemblyEvaluation ev = evaluate_assembly(run, m, m == "trained" ? 1 : 50, true, 1, options.max_states, "certify");
+      if (ev.completed && (!c.learned_worst_found || ev.worst > *c.learned_worst_found)) {
+        c.learned_worst_found = ev.worst;
+        c.learned_worst_found_by = m;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace rarl

@@ -1,0 +1,75 @@
+#pragma once
+// Evaluation and certification of robots trained on assembly tasks: the learned robot against
+// each human model (scripted, the trained adversary, and the exact worst case), and side by
+// side with the exact values and the conventional baselines.
+//   human models: cooperative, random, sloppy[:P], slow[:P] (game/assembly/assembly_humans.hpp),
+//                 trained (the run's adversary), worst-case (the exact best response to the
+//                 robot's greedy policy, by dynamic programming)
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "rl/learner.hpp"
+#include "rl/train_config.hpp"
+#include "solve/plan.hpp"
+#include "solve/values.hpp"
+
+namespace rarl {
+
+struct AssemblyRun {
+  TrainConfig config;
+  AssemblyTask task;
+  std::unique_ptr<Learner> robot;
+  std::unique_ptr<Learner> human;  // adversarial runs only
+};
+AssemblyRun load_assembly_run(const std::filesystem::path& run_dir);  // InputError when damaged
+
+// A learner deciding in a live game: the most probable legal action when greedy, else sampled.
+Chooser learned_chooser(Learner& learner, Agent agent, bool greedy);
+// The same, greedy, as the exact solver asks it: from the observation and mask alone.
+ObservedPolicy learned_policy(Learner& learner);
+
+// T_worst of the run's greedy robot: the exact best response of a human within `budget`.
+// Empty past the solver's state limit (`why_not` says why).
+struct WorstCase {
+  std::optional<int> value;  // empty past the state limit, or when unbounded
+  bool unbounded = false;    // a human within the budgets keeps the robot from ever finishing
+  int64_t states = 0;
+  double seconds = 0;
+  std::string why_not;
+  PlayedEpisode episode;  // the robot against its worst human, when exact
+};
+WorstCase learned_worst_case(AssemblyRun& run, const HumanBudget& budget, int64_t max_states);
+
+struct AssemblyEvaluation {
+  std::string human;
+  int episodes = 0;
+  int completed = 0;  // episodes that ended with the product assembled (not cut off by max_time)
+  double mean_makespan = 0;  // over completed episodes
+  int best = 0, worst = 0;   // over completed episodes
+  double mean_mistakes = 0, mean_delay = 0;  // budget the human used, per episode
+  PlayedEpisode first;       // the first episode, for pictures and the move list
+  std::optional<WorstCase> worst_case;  // --human worst-case: the exact value
+};
+
+// The run's robot against a human model (above); `spec` empty: the trained adversary of an
+// adversarial run, else cooperative. Bad specs are InputErrors naming `source`.
+AssemblyEvaluation evaluate_assembly(AssemblyRun& run, const std::string& spec, int episodes, bool greedy, uint64_t seed,
+                                     int64_t max_states, const std::string& source);
+
+// Everything the certification table shows: the exact values and baselines of the task, and
+// the learned robot (greedy) with the cooperative human and against its worst-case human.
+struct Certificate {
+  AssemblyValues values;
+  int learned_nominal = 0;       // makespan with the cooperative human
+  bool learned_nominal_complete = true;
+  WorstCase learned_worst;
+  // Past the solver: the largest makespan the scripted humans and the trained adversary
+  // reached against the robot, a lower bound on its T_worst.
+  std::optional<int> learned_worst_found;
+  std::string learned_worst_found_by;
+};
+Certificate certify(AssemblyRun& run, const ValueOptions& options);
+
+}  // namespace rarl

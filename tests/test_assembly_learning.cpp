@@ -1,0 +1,199 @@
+// Learning on assemblies: the masked policy (hand-computed log-probabilities and entropy; an
+// illegal action is never drawn), PPO finding the optimal schedule with the cooperative human,
+// the exact worst case of a learned robot, and resume on assemblies.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "assembly_cooperative.hpp"
+#include "assembly_tasks.hpp"
+#include "eval/assembly_eval.hpp"
+#include "rl/learner.hpp"
+#include "rl/ppo_loss.hpp"
+#include "rl/trainer.hpp"
+#include "solve/baselines.hpp"
+#include "solve/exact_solver.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::assembly_from;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("rarl_asm_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(MaskedPolicy, LogProbabilitiesAndEntropyOverTheLegalActionsOnly) {
+  const torch::Tensor logits = torch::tensor({{1.0f, 2.0f, 3.0f, 4.0f}, {0.0f, 0.0f, 0.0f, 0.0f}});
+  const torch::Tensor legal = torch::tensor({{true, false, true, false}, {false, true, true, true}});
+  const torch::Tensor logp = masked_log_softmax(logits, legal);
+  // Row 0: a softmax over logits 1 and 3 alone.
+  const double z = std::exp(1.0) + std::exp(3.0);
+  const double p0 = std::exp(1.0) / z, p2 = std::exp(3.0) / z;
+  EXPECT_NEAR(logp[0][0].item<double>(), std::log(p0), 1e-6);
+  EXPECT_NEAR(logp[0][2].item<double>(), std::log(p2), 1e-6);
+  EXPECT_EQ(logp[0][1].exp().item<double>(), 0.0);
+  EXPECT_EQ(logp[0][3].exp().item<double>(), 0.0);
+  // Row 1: uniform over three.
+  EXPECT_NEAR(logp[1][1].item<double>(), std::log(1.0 / 3), 1e-6);
+  const torch::Tensor h = entropy_of(logp);
+  EXPECT_NEAR(h[0].item<double>(), -(p0 * std::log(p0) + p2 * std::log(p2)), 1e-6);
+  EXPECT_NEAR(h[1].item<double>(), std::log(3.0), 1e-6);
+  EXPECT_TRUE(torch::isfinite(h).all().item<bool>());
+  // Without a mask, and with every action legal, the logits pass unchanged.
+  const torch::Tensor all = torch::ones({2, 4}, torch::kBool);
+  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, all), torch::log_softmax(logits, -1)));
+  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, {}), torch::log_softmax(logits, -1)));
+}
+
+TEST(MaskedPolicy, NeverDrawsAnIllegalAction) {
+  TrainConfig c;
+  c.seed = 5;
+  const int obs = 6, actions = 7, n = 64;
+  Learner learner(c, {obs, 1, 1}, actions);
+  SplitMix64 rng(9);
+  std::vector<float> observations(n * obs);
+  std::vector<uint8_t> masks(n * actions);
+  std::vector<int32_t> chosen(n);
+  std::vector<float> log_probs(n), values(n);
+  int draws = 0;
+  for (int round = 0; round < 100; ++round) {
+    for (float& x : observations) x = static_cast<float>(rng.unit() * 4 - 2);
+    for (int i = 0; i < n; ++i) {
+      // Random masks, from one legal action to all of them.
+      const int keep = 1 + static_cast<int>(rng.below(actions));
+      for (int a = 0; a < actions; ++a) masks[i * actions + a] = 0;
+      for (int k = 0; k < keep; ++k) masks[i * actions + rng.below(actions)] = 1;
+    }
+    for (bool greedy : {false, true}) {
+      learner.act(observations, masks, n, greedy, chosen, log_probs, values);
+      for (int i = 0; i < n; ++i) {
+        ASSERT_GE(chosen[i], 0);
+        ASSERT_LT(chosen[i], actions);
+        ASSERT_TRUE(masks[i * actions + chosen[i]]) << "round " << round << " game " << i;
+        ASSERT_TRUE(std::isfinite(log_probs[i]));
+        ASSERT_LE(log_probs[i], 0.0f);
+        ++draws;
+      }
+    }
+    // The probabilities of one observation: zero where illegal, summing to one.
+    const auto p = learner.probabilities(std::span(observations).first(obs), std::span(masks).first(actions));
+    double sum = 0;
+    for (int a = 0; a < actions; ++a) {
+      if (!masks[a]) {
+        EXPECT_EQ(p[a], 0.0f);
+      }
+      sum += p[a];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-5);
+  }
+  EXPECT_EQ(draws, 100 * 2 * n);
+}
+
+TrainConfig assembly_config(const std::string& mode, int64_t steps, uint64_t seed = 1) {
+  TrainConfig c;
+  c.mode = mode;
+  c.seed = seed;
+  c.num_games = 16;
+  c.rollout_steps = 32;
+  c.total_steps = steps;
+  c.checkpoint_every = 1000;
+  return c;
+}
+
+TEST(AssemblyTraining, PpoLearnsTheOptimalScheduleWithTheCooperativeHuman) {
+  const AssemblyTask task = assembly_from(testing::kWaitOnPurpose);
+  // The task has teeth: list scheduling misses the optimum, which T_nom and the exhaustive
+  // search over the robot's actions agree on.
+  const int list = cooperative_makespan(task, critical_path_rule(task));
+  const int best = testing::BestWithCooperative(task).value(list + 1);
+  ASSERT_EQ(list, 9);
+  ASSERT_EQ(best, 8);
+  for (uint64_t seed : {1, 2}) {
+    const fs::path dir = fresh_dir("optimal" + std::to_string(seed));
+    Trainer(assembly_config("single", 20480, seed), task, dir).run();
+    AssemblyRun run = load_assembly_run(dir);
+    const AssemblyEvaluation ev = evaluate_assembly(run, "cooperative", 1, /*greedy=*/true, 1, 100000, "test");
+    EXPECT_EQ(ev.completed, 1);
+    EXPECT_EQ(ev.worst, best) << "seed " << seed;
+  }
+}
+
+TEST(AssemblyTraining, TheWorstCaseOfALearnedRobotIsExact) {
+  const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
+  const fs::path dir = fresh_dir("worst");
+  Trainer(assembly_config("adversarial", 32768), task, dir).run();
+  AssemblyRun run = load_assembly_run(dir);
+  const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
+  SolveRequest robust;
+  robust.budget = task.human;
+  const int t_rob = ExactSolver(task, robust).solve().value;
+  ASSERT_FALSE(w.unbounded) << w.why_not;
+  ASSERT_TRUE(w.value);
+  EXPECT_GE(*w.value, t_rob);  // no robot beats the robust value
+  // The worst human's episode reaches T_worst, and no random human exceeds it.
+  ASSERT_TRUE(w.episode.end.terminated);
+  EXPECT_EQ(w.episode.end.t, *w.value);
+  const AssemblyEvaluation random = evaluate_assembly(run, "random", 2000, /*greedy=*/true, 3, 1'000'000, "test");
+  EXPECT_EQ(random.completed, 2000);
+  EXPECT_LE(random.worst, *w.value);
+  const AssemblyEvaluation sloppy = evaluate_assembly(run, "sloppy:0.5", 500, true, 4, 1'000'000, "test");
+  EXPECT_LE(sloppy.worst, *w.value);
+  EXPECT_GT(sloppy.mean_mistakes, 0);
+}
+
+// The run's metrics without wall-clock fields.
+std::string episode_lines(const fs::path& dir) {
+  std::ifstream in(dir / run_files::kMetrics);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("\"episode\"") != std::string::npos) out += line + "\n";
+  return out;
+}
+
+std::string bytes_of_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(AssemblyTraining, ResumeEqualsTheUninterruptedRun) {
+  const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
+  for (const char* mode : {"single", "adversarial"}) {
+    TrainConfig c = assembly_config(mode, 8 * 16 * 32);
+    c.checkpoint_every = 3;
+    c.schedule = "alternating";
+    const fs::path whole = fresh_dir(std::string("whole_") + mode), parts = fresh_dir(std::string("parts_") + mode);
+    Trainer(c, task, whole).run();
+    int calls = 0;
+    ASSERT_TRUE(Trainer(c, task, parts).run([&](const TrainProgress&) { return ++calls < 5; }).stopped);
+    Trainer::resume(parts)->run();
+    EXPECT_FALSE(episode_lines(whole).empty());
+    EXPECT_EQ(episode_lines(whole), episode_lines(parts)) << mode;
+    EXPECT_EQ(bytes_of_file(whole / run_files::kPolicy), bytes_of_file(parts / run_files::kPolicy)) << mode;
+  }
+}
+
+TEST(AssemblyTraining, BadSettingsAreLocatedErrors) {
+  const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
+  TrainConfig c = assembly_config("single", 512);
+  c.human = "lazy";
+  EXPECT_THROW(Trainer(c, task, fresh_dir("bad_human")), InputError);
+  c.human = "sloppy:2";
+  EXPECT_THROW(Trainer(c, task, fresh_dir("bad_p")), InputError);
+  c.human = "cooperative";
+  c.network = "cnn";
+  const fs::path dir = fresh_dir("bad_net");
+  EXPECT_THROW(Trainer(c, task, dir), InputError);
+  EXPECT_FALSE(fs::exists(dir));  // nothing written
+}
+
+}  // namespace
+}  // namespace rarl
