@@ -35,13 +35,13 @@ add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp eval/assembl
 target_link_libraries(rarl_eval PUBLIC rarl_rl rarl_solve)
 
 # Pictures: cairo (PNG, SVG) and giflib (GIF); Graphviz lays out precedence graphs.
-add_library(rarl_canvas STATIC report/canvas.cpp)
+add_library(rarl_canvas STATIC report/canvas.cpp report/chart.cpp)
 target_include_directories(rarl_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_canvas PUBLIC PkgConfig::CAIRO)
+target_link_libraries(rarl_canvas PUBLIC PkgConfig::CAIRO PRIVATE fmt::fmt)
 add_library(rarl_assembly_report STATIC report/assembly_pictures.cpp)
 target_link_libraries(rarl_assembly_report PUBLIC rarl_solve PRIVATE rarl_canvas PkgConfig::GVC fmt::fmt)
-add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp)
-target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
+add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp report/assembly_study.cpp)
+target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_assembly_report rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
                     cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp

@@ -93,25 +93,39 @@ WorstCase learned_worst_case(AssemblyRun& run, const HumanBudget& budget, int64_
   return w;
 }
 
+Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint64_t seed, const std::string& source) {
+  std::shared_ptr<const ScriptedHuman> h;
+  try {
+    h = make_scripted_human(spec, task);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({source, 0, 0}, e.what(), std::string("one of trained, worst-case, ") + kScriptedHumanNames);
+  }
+  auto rng = std::make_shared<SplitMix64>(seed);
+  return [h, rng](const AssemblyGame& g, AssemblyAction robot_now) {
+    return h->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), robot_now}, *rng);
+  };
+}
+
+WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans, int episodes) {
+  WorstFound w;
+  for (const auto& h : humans)
+    for (int e = 0; e < episodes; ++e) {
+      const PlayedEpisode p = play(task, robot, h.choose);
+      if (p.end.terminated && (!w.value || p.end.t > *w.value)) w.value = p.end.t, w.by = h.name;
+    }
+  return w;
+}
+
 namespace {
 
-// A human model by name, as a chooser; `rng` feeds the scripted ones.
-Chooser human_chooser(AssemblyRun& run, const std::string& spec, std::shared_ptr<SplitMix64> rng, bool greedy,
-                      const std::string& source) {
+// A human model by name, as a chooser.
+Chooser human_chooser(AssemblyRun& run, const std::string& spec, uint64_t seed, bool greedy, const std::string& source) {
   if (spec == "trained") {
     if (!run.human)
       throw InputError({source, 0, 0}, "this run has no trained human", "expected an adversarial run, or another model");
     return learned_chooser(*run.human, Agent::human, greedy);
   }
-  std::shared_ptr<const ScriptedHuman> h;
-  try {
-    h = make_scripted_human(spec, run.task);
-  } catch (const std::invalid_argument& e) {
-    throw InputError({source, 0, 0}, e.what(), std::string("one of trained, worst-case, ") + kScriptedHumanNames);
-  }
-  return [h, rng](const AssemblyGame& g, AssemblyAction robot_now) {
-    return h->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), robot_now}, *rng);
-  };
+  return scripted_chooser(spec, run.task, seed, source);
 }
 
 // What a played episode used of the human's budgets.
@@ -139,7 +153,7 @@ AssemblyEvaluation evaluate_assembly(AssemblyRun& run, const std::string& spec_g
     episodes = 1;
   }
   const Chooser robot = learned_chooser(*run.robot, Agent::robot, greedy);
-  const Chooser human = spec == "worst-case" ? Chooser() : human_chooser(run, spec, std::make_shared<SplitMix64>(seed), greedy, source);
+  const Chooser human = spec == "worst-case" ? Chooser() : human_chooser(run, spec, seed, greedy, source);
   ev.episodes = episodes;
   double total = 0, mistakes = 0, delay = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -162,26 +176,25 @@ AssemblyEvaluation evaluate_assembly(AssemblyRun& run, const std::string& spec_g
   return ev;
 }
 
-Certificate certify(AssemblyRun& run, const ValueOptions& options) {
+Certificate certify(AssemblyRun& run, const ValueOptions& options) { return certify(run, compute_values(run.task, options), options); }
+
+Certificate certify(AssemblyRun& run, const AssemblyValues& values, const ValueOptions& options) {
   Certificate c;
-  c.values = compute_values(run.task, options);
+  c.values = values;
   const AssemblyTask task = with_budget(run.task, options.budget);
-  const PlayedEpisode nominal = play(task, learned_chooser(*run.robot, Agent::robot, true),
-                                     human_chooser(run, "cooperative", std::make_shared<SplitMix64>(1), true, "certify"));
+  const Chooser robot = learned_chooser(*run.robot, Agent::robot, true);
+  const PlayedEpisode nominal = play(task, robot, scripted_chooser("cooperative", task, 1, "certify"));
   c.learned_nominal = nominal.end.t;
   c.learned_nominal_complete = nominal.end.terminated;
   c.learned_worst = learned_worst_case(run, options.budget, options.max_states);
   if (!c.learned_worst.value && !c.learned_worst.unbounded) {
     // Past the solver: the worst the other humans find is a lower bound on T_worst.
-    std::vector<std::string> models = {"random", "sloppy", "slow"};
-    if (run.human) models.insert(models.begin(), "trained");
-    for (const auto& m : models) {
-      const AssemblyEvaluation ev = evaluate_assembly(run, m, m == "trained" ? 1 : 50, true, 1, options.max_states, "certify");
-      if (ev.completed && (!c.learned_worst_found || ev.worst > *c.learned_worst_found)) {
-        c.learned_worst_found = ev.worst;
-        c.learned_worst_found_by = m;
-      }
-    }
+    std::vector<NamedChooser> humans;
+    if (run.human) humans.push_back({"trained", learned_chooser(*run.human, Agent::human, true)});
+    for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "certify")});
+    const WorstFound w = worst_found(task, robot, humans, 20);
+    c.learned_worst_found = w.value;
+    c.learned_worst_found_by = w.by;
   }
   return c;
 }

@@ -71,5 +71,23 @@ struct Certificate {
   std::string learned_worst_found_by;
 };
 Certificate certify(AssemblyRun& run, const ValueOptions& options);
+// The same with the task's values already computed (a study certifies several seeds at once).
+Certificate certify(AssemblyRun& run, const AssemblyValues& values, const ValueOptions& options);
+
+// A scripted human (game/assembly/assembly_humans.hpp) as a chooser, drawing from its own
+// generator seeded with `seed`. Throws InputError naming `source` on a bad spec.
+Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint64_t seed, const std::string& source);
+
+// The largest makespan `humans` reach against `robot` in completed episodes (each human played
+// `episodes` times): a lower bound on the robot's T_worst, for tasks past the exact programme.
+struct NamedChooser {
+  std::string name;
+  Chooser choose;
+};
+struct WorstFound {
+  std::optional<int> value;
+  std::string by;  // the human that reached it
+};
+WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans, int episodes);
 
 }  // namespace rarl

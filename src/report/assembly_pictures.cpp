@@ -93,7 +93,21 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
     bool small_box;
   };
   std::vector<Label> labels;  // drawn after every box, so that none hides one
+  // A run of one-unit holds of one part (or of delays) is one box: what the robot is doing is
+  // guarding the part, and a row of tiny boxes would hide it.
+  std::vector<ScheduledWork> shown;
+  int last[kNumAgents] = {-1, -1};
   for (const auto& w : s.work) {
+    int& l = last[index_of(w.agent)];
+    if (l >= 0 && (w.work == Work::hold || w.work == Work::wait) && shown[l].work == w.work && shown[l].op == w.op &&
+        shown[l].end == w.start) {
+      shown[l].end = w.end;
+      continue;
+    }
+    l = static_cast<int>(shown.size());
+    shown.push_back(w);
+  }
+  for (const auto& w : shown) {
     const double end = w.end >= 0 ? w.end : s.end_time;
     const double x = x_of(w.start), len = std::max(1.0, (end - w.start) * scale), y = lane_y(w.agent);
     const Rgb own = w.agent == Agent::robot ? kRobotColour : kHumanColour;

@@ -14,22 +14,12 @@
 #include <nlohmann/json.hpp>
 
 #include "report/canvas.hpp"
+#include "report/chart.hpp"
 
 namespace rarl {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<double> running_mean(const std::vector<double>& v, size_t window) {
-  std::vector<double> out(v.size());
-  double sum = 0;
-  for (size_t i = 0; i < v.size(); ++i) {
-    sum += v[i];
-    if (i >= window) sum -= v[i - window];
-    out[i] = sum / static_cast<double>(std::min(i + 1, window));
-  }
-  return out;
-}
 
 void draw_frame(cairo_t* cr, const Task& t, const Frame& f) {
   const double c = kCellPixels;

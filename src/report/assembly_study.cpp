@@ -1,0 +1,455 @@
+#include "report/assembly_study.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "eval/assembly_eval.hpp"
+#include "report/assembly_pictures.hpp"
+#include "report/chart.hpp"
+#include "rl/trainer.hpp"
+#include "solve/baselines.hpp"
+#include "task/product_import.hpp"
+#include "util/atomic_file.hpp"
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr double kGoal = 0.05;  // the goal: within 5%
+
+struct RunResult {
+  int seed = 0;
+  fs::path dir;
+  Certificate cert;
+  std::vector<double> makespans;  // per completed training episode
+};
+
+struct ProductResult {
+  const StudyProduct* product = nullptr;
+  AssemblyValues values;
+  std::vector<RunResult> runs;
+  // Baselines whose T_worst is past the exact programme: the worst the trained adversaries and
+  // the scripted humans reached against them (a lower bound).
+  std::map<std::string, WorstFound> baseline_found;
+
+  int ops() const { return product->task.size(); }
+  std::optional<int> t_rob() const { return values.robust.value; }
+};
+
+std::optional<int> learned_worst(const RunResult& r) { return r.cert.learned_worst.value; }
+
+std::optional<double> gap(int value, std::optional<int> reference) {
+  if (!reference || *reference <= 0) return std::nullopt;
+  return static_cast<double>(value - *reference) / *reference;
+}
+
+std::string pct(std::optional<double> g) { return g ? fmt::format("{:+.1f}%", 100 * *g) : "–"; }
+std::string num(std::optional<int> v) { return v ? std::to_string(*v) : "–"; }
+std::string bounds_text(const ValueBounds& b) {
+  if (b.value) return std::to_string(*b.value);
+  return b.upper ? fmt::format("{}–{}", b.lower, *b.upper) : fmt::format("≥ {}", b.lower);
+}
+
+std::string worst_text(const RunResult& r) {
+  const WorstCase& w = r.cert.learned_worst;
+  if (w.value) return std::to_string(*w.value);
+  if (w.unbounded) return "unbounded";
+  return r.cert.learned_worst_found ? fmt::format("≥ {}", *r.cert.learned_worst_found) : "?";
+}
+
+// The best (lowest) worst case among the baselines, exact or found.
+std::optional<int> best_baseline_worst(const ProductResult& p, bool& exact) {
+  std::optional<int> best;
+  exact = true;
+  for (const auto& b : p.values.baselines) {
+    std::optional<int> v = b.worst;
+    if (!v) {
+      exact = false;
+      auto it = p.baseline_found.find(b.name);
+      if (it != p.baseline_found.end()) v = it->second.value;
+    }
+    if (v && (!best || *v < *best)) best = v;
+  }
+  return best;
+}
+
+std::vector<double> read_makespans(const fs::path& metrics) {
+  std::ifstream in(metrics);
+  std::vector<double> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("\"makespan\"") == std::string::npos || line.find("\"robot\"") == std::string::npos) continue;
+    const Json j = Json::parse(line);
+    out.push_back(j.at("makespan").get<double>());
+  }
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+// The certification table: one row per run.
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::string markdown() const {
+    std::string s = "|";
+    for (const auto& h : head) s += " " + h + " |";
+    s += "\n|";
+    for (size_t i = 0; i < head.size(); ++i) s += i < 2 ? "---|" : "---:|";
+    s += "\n";
+    for (const auto& r : rows) {
+      s += "|";
+      for (const auto& c : r) s += " " + c + " |";
+      s += "\n";
+    }
+    return s;
+  }
+  std::string html() const {
+    std::string s = "<table>\n<tr>";
+    for (const auto& h : head) s += "<th>" + html_escape(h) + "</th>";
+    s += "</tr>\n";
+    for (const auto& r : rows) {
+      s += "<tr>";
+      for (const auto& c : r) s += "<td>" + html_escape(c) + "</td>";
+      s += "</tr>\n";
+    }
+    return s + "</table>\n";
+  }
+};
+
+Table certification_table(const std::vector<ProductResult>& results) {
+  Table t;
+  t.head = {"product", "seed", "ops", "T_nom", "T_rob", "learned: cooperative", "vs T_nom", "learned: T_worst", "vs T_rob"};
+  for (const auto& b : results.front().values.baselines) t.head.push_back(b.name + " (coop / worst)");
+  t.head.push_back("robust robot (coop / worst)");
+  for (const auto& p : results)
+    for (const auto& r : p.runs) {
+      std::vector<std::string> row = {p.product->name, std::to_string(r.seed), std::to_string(p.ops()),
+                                      bounds_text(p.values.nominal), bounds_text(p.values.robust),
+                                      std::to_string(r.cert.learned_nominal), pct(gap(r.cert.learned_nominal, p.values.nominal.value)),
+                                      worst_text(r), learned_worst(r) ? pct(gap(*learned_worst(r), p.t_rob())) : "–"};
+      for (const auto& b : p.values.baselines) {
+        std::string worst = num(b.worst);
+        if (!b.worst) {
+          auto it = p.baseline_found.find(b.name);
+          if (it != p.baseline_found.end() && it->second.value) worst = fmt::format("≥ {}", *it->second.value);
+        }
+        row.push_back(fmt::format("{} / {}", b.nominal, worst));
+      }
+      row.push_back(p.values.robust_cooperative ? fmt::format("{} / {}", *p.values.robust_cooperative, num(p.t_rob())) : "–");
+      t.rows.push_back(row);
+    }
+  return t;
+}
+
+// The finding, stated from the numbers.
+std::string finding(const std::vector<ProductResult>& results, int seeds) {
+  int exact_products = 0, robust_products = 0, exact_runs = 0, robust_runs = 0, unbounded = 0, nominal_runs = 0,
+      nominal_ok = 0, beat_products = 0, compared_products = 0, all_runs = 0;
+  std::vector<double> gaps;
+  std::vector<std::string> beat, not_beat;
+  for (const auto& p : results) {
+    int ok = 0, below = 0, compared = 0;
+    bool baseline_exact = true;
+    const std::optional<int> best_baseline = best_baseline_worst(p, baseline_exact);
+    for (const auto& r : p.runs) {
+      ++all_runs;
+      if (r.cert.learned_worst.unbounded) ++unbounded;
+      if (p.values.nominal.value) {
+        ++nominal_runs;
+        if (*gap(r.cert.learned_nominal, p.values.nominal.value) <= kGoal + 1e-12) ++nominal_ok;
+      }
+      if (p.t_rob() && learned_worst(r)) {
+        ++exact_runs;
+        const double g = *gap(*learned_worst(r), p.t_rob());
+        gaps.push_back(g);
+        if (g <= kGoal + 1e-12) ++ok, ++robust_runs;
+      }
+      std::optional<int> mine = learned_worst(r);
+      if (!mine && !p.t_rob() && !r.cert.learned_worst.unbounded) mine = r.cert.learned_worst_found;
+      if (best_baseline && mine) {
+        ++compared;
+        below += *mine < *best_baseline;
+      }
+    }
+    if (p.t_rob()) {
+      ++exact_products;
+      robust_products += ok == seeds;
+    }
+    if (compared) {
+      ++compared_products;
+      // Most seeds below the best baseline's worst case.
+      if (2 * below > compared) beat_products++, beat.push_back(p.product->name);
+      else not_beat.push_back(p.product->name);
+    }
+  }
+  std::sort(gaps.begin(), gaps.end());
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s.empty() ? std::string("none") : s;
+  };
+  std::string s = fmt::format(
+      "On {} of {} products with exact values, the adversarially trained robot's T_worst is within 5% of T_rob for all "
+      "{} seeds ({} of {} runs; median gap {}, largest {}).",
+      robust_products, exact_products, seeds, robust_runs, exact_runs, gaps.empty() ? "–" : pct(gaps[gaps.size() / 2]),
+      gaps.empty() ? "–" : pct(gaps.back()));
+  if (unbounded)
+    s += fmt::format(" {} of {} learned robots can be stalled for ever by a human within the budgets (T_worst unbounded): "
+                     "the greedy policy repeats a wait or a hold in a state the adversary never led it to in training.",
+                     unbounded, all_runs);
+  s += fmt::format(" With the cooperative human its makespan is within 5% of T_nom in {} of {} runs.", nominal_ok, nominal_runs);
+  s += fmt::format(" Its T_worst is below the best conventional baseline's on {} of {} products (most seeds): {}; not on: {}.",
+                   beat_products, compared_products, join(beat), join(not_beat));
+  return s;
+}
+
+Json run_json(const ProductResult& p, const RunResult& r) {
+  const WorstCase& w = r.cert.learned_worst;
+  Json j = {{"seed", r.seed}, {"run", r.dir.string()}};
+  j["learned"] = {{"nominal", r.cert.learned_nominal},
+                  {"worst", w.value ? Json(*w.value) : Json(nullptr)},
+                  {"worst_exact", w.value.has_value() || w.unbounded},
+                  {"worst_unbounded", w.unbounded},
+                  {"worst_found", r.cert.learned_worst_found ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
+                  {"worst_found_by", r.cert.learned_worst_found_by},
+                  {"worst_states", w.states}};
+  const auto g = w.value ? gap(*w.value, p.t_rob()) : std::nullopt;
+  j["gap_to_robust"] = g ? Json(*g) : Json(nullptr);
+  j["training_episodes"] = r.makespans.size();
+  return j;
+}
+
+Json bounds_json(const ValueBounds& b) {
+  return {{"value", b.value ? Json(*b.value) : Json(nullptr)}, {"lower", b.lower},
+          {"upper", b.upper ? Json(*b.upper) : Json(nullptr)}, {"method", b.method}, {"states", b.states}};
+}
+
+}  // namespace
+
+StudyProduct generated_product(int ops, uint64_t seed) {
+  GeneratorSettings g;
+  g.ops = ops;
+  g.order_strength = 0.5;
+  g.seed = seed;
+  AgentAssignment who;
+  who.seed = seed;
+  who.human = {1, 2};
+  StudyProduct p;
+  p.task = to_assembly(generate_product(g), who);
+  p.name = fmt::format("gen{}", ops);
+  p.origin = fmt::format("generated: {} operations, order strength {:.2f} (target 0.5), times 1..10, seed {}", ops,
+                         order_strength(p.task), seed);
+  p.task.name = p.name;
+  return p;
+}
+
+fs::path study_assemblies(const std::vector<StudyProduct>& products, const AssemblyStudyOptions& o) {
+  fs::create_directories(o.out / "runs");
+  auto say = [&](const std::string& line) {
+    if (o.progress) o.progress(line);
+  };
+
+  // The exact values of each product, once.
+  std::vector<ProductResult> results(products.size());
+  for (size_t i = 0; i < products.size(); ++i) {
+    results[i].product = &products[i];
+    ValueOptions v = o.values;
+    v.budget = products[i].task.human;
+    results[i].values = compute_values(products[i].task, v);
+    say(fmt::format("{}: T_nom {}, T_rob({}, {}) {} ({:.1f} s)", products[i].name, bounds_text(results[i].values.nominal),
+                    v.budget.mistakes, v.budget.delay, bounds_text(results[i].values.robust), results[i].values.seconds));
+  }
+
+  // Train every run, o.workers at a time; each run is single-threaded and deterministic.
+  struct Job {
+    size_t product;
+    int seed;
+    fs::path dir;
+  };
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < products.size(); ++i)
+    for (int seed = 1; seed <= o.seeds; ++seed)
+      jobs.push_back({i, seed, o.out / "runs" / fmt::format("{}-seed{}", products[i].name, seed)});
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t k; (k = next++) < jobs.size();) {
+      const Job& j = jobs[k];
+      try {
+        fs::remove_all(j.dir);
+        TrainConfig c = o.config;
+        c.mode = "adversarial";
+        c.seed = static_cast<uint64_t>(j.seed);
+        Trainer(c, products[j.product].task, j.dir).run();
+        std::lock_guard lock(mutex);
+        say(fmt::format("trained {} seed {} -> {}", products[j.product].name, j.seed, j.dir.string()));
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::max(1, o.workers); ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  // Certify every run; draw each product's pictures.
+  for (auto& p : results) {
+    const AssemblyTask& task = p.product->task;
+    ValueOptions v = o.values;
+    v.budget = task.human;
+    std::vector<AssemblyRun> loaded;
+    for (int seed = 1; seed <= o.seeds; ++seed) {
+      RunResult r;
+      r.seed = seed;
+      r.dir = o.out / "runs" / fmt::format("{}-seed{}", p.product->name, seed);
+      loaded.push_back(load_assembly_run(r.dir));
+      r.cert = certify(loaded.back(), p.values, v);
+      r.makespans = read_makespans(r.dir / run_files::kMetrics);
+      p.runs.push_back(std::move(r));
+    }
+    // Baselines past the exact programme: their worst case as the trained adversaries and the
+    // scripted humans find it.
+    for (const auto& b : p.values.baselines) {
+      if (b.worst) continue;
+      const PriorityRule rule = b.name == "critical-path" ? critical_path_rule(task) : plan_rule(task, p.values.nominal_plan);
+      std::vector<NamedChooser> humans;
+      for (auto& run : loaded) humans.push_back({fmt::format("trained (seed {})", run.config.seed), learned_chooser(*run.human, Agent::human, true)});
+      for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "study")});
+      p.baseline_found[b.name] = worst_found(task, rule_chooser(rule, Agent::robot), humans, 20);
+    }
+    // Pictures: seed 1's robot with the cooperative human and against its worst human.
+    const std::string& name = p.product->name;
+    GanttMarks marks;
+    marks.nominal = p.values.nominal.value;
+    marks.robust = p.t_rob();
+    const PlayedEpisode coop = play(task, learned_chooser(*loaded.front().robot, Agent::robot, true),
+                                    scripted_chooser("cooperative", task, 1, "study"));
+    marks.title = fmt::format("{}: the learned robot (seed 1) with the cooperative human, makespan {}", name, coop.end.t);
+    for (const char* ext : {".png", ".svg"}) draw_gantt(task, coop.schedule, marks, o.out / (name + "-cooperative" + ext));
+    const WorstCase& w = p.runs.front().cert.learned_worst;
+    if (w.value) {
+      marks.title = fmt::format("{}: the learned robot (seed 1) against its worst-case human, T_worst {}", name, *w.value);
+      for (const char* ext : {".png", ".svg"}) draw_gantt(task, w.episode.schedule, marks, o.out / (name + "-worst" + ext));
+    }
+    Chart curve;
+    curve.title = fmt::format("{}: makespan per training episode (dots), mean of the last 100 (lines)", name);
+    curve.x_label = "training episode";
+    curve.y_label = "makespan";
+    const Rgb seed_colours[] = {kRobotColour, {30, 80, 200}, {230, 140, 20}, {120, 60, 160}, {20, 150, 150}};
+    for (const auto& r : p.runs) {
+      ChartSeries s{fmt::format("seed {}", r.seed), seed_colours[(r.seed - 1) % 5], {}, r.makespans, true, true, 0.12};
+      s.x.resize(r.makespans.size());
+      for (size_t i = 0; i < s.x.size(); ++i) s.x[i] = static_cast<double>(i);
+      s.y = running_mean(r.makespans, 100);
+      ChartSeries dots = s;
+      dots.name.clear();
+      dots.y = r.makespans;
+      dots.line = false;
+      dots.dot_alpha = 0.08;
+      s.dots = false;
+      curve.series.push_back(dots);
+      curve.series.push_back(s);
+    }
+    if (p.values.nominal.value) curve.lines.push_back({"T_nom", static_cast<double>(*p.values.nominal.value), {90, 90, 90}});
+    if (p.t_rob()) curve.lines.push_back({"T_rob", static_cast<double>(*p.t_rob()), kRobustLineColour});
+    for (const char* ext : {".png", ".svg"}) draw_chart(curve, o.out / (name + "-curve" + ext));
+    say(fmt::format("certified {}", name));
+  }
+
+  // (T_worst - T_rob) / T_rob against the number of operations.
+  Chart g;
+  g.title = "How far each learned robot's worst case is from the robust optimum";
+  g.x_label = "operations";
+  g.y_label = "(T_worst - T_rob) / T_rob, %";
+  ChartSeries learned{"learned robot (each seed)", kRobotColour, {}, {}, true, false, 0.7};
+  ChartSeries baseline{"best baseline", {110, 110, 110}, {}, {}, true, false, 0.7};
+  for (const auto& p : results) {
+    if (!p.t_rob()) continue;
+    for (const auto& r : p.runs)
+      if (learned_worst(r)) learned.x.push_back(p.ops()), learned.y.push_back(100 * *gap(*learned_worst(r), p.t_rob()));
+    bool exact = true;
+    const auto best = best_baseline_worst(p, exact);
+    if (best && exact) baseline.x.push_back(p.ops()), baseline.y.push_back(100 * *gap(*best, p.t_rob()));
+  }
+  g.series = {baseline, learned};
+  g.lines.push_back({"goal: 5%", 5, kRobustLineColour});
+  g.y_min = 0;
+  for (const char* ext : {".png", ".svg"}) draw_chart(g, o.out / (std::string("gap") + ext));
+
+  // The report.
+  const Table table = certification_table(results);
+  const std::string found = finding(results, o.seeds);
+  Json j;
+  j["finding"] = found;
+  j["seeds"] = o.seeds;
+  j["total_steps"] = o.config.total_steps;
+  Json list = Json::array();
+  for (const auto& p : results) {
+    Json pj = {{"name", p.product->name}, {"origin", p.product->origin}, {"operations", p.ops()},
+               {"budget", {{"mistakes", p.values.budget.mistakes}, {"delay", p.values.budget.delay}}},
+               {"nominal", bounds_json(p.values.nominal)}, {"robust", bounds_json(p.values.robust)}};
+    Json baselines = Json::object();
+    for (const auto& b : p.values.baselines) {
+      auto it = p.baseline_found.find(b.name);
+      baselines[b.name] = {{"nominal", b.nominal},
+                           {"worst", b.worst ? Json(*b.worst) : Json(nullptr)},
+                           {"worst_found", it != p.baseline_found.end() && it->second.value ? Json(*it->second.value) : Json(nullptr)}};
+    }
+    pj["baselines"] = baselines;
+    pj["robust_robot"] = {{"nominal", p.values.robust_cooperative ? Json(*p.values.robust_cooperative) : Json(nullptr)},
+                          {"worst", p.t_rob() ? Json(*p.t_rob()) : Json(nullptr)}};
+    Json runs = Json::array();
+    for (const auto& r : p.runs) runs.push_back(run_json(p, r));
+    pj["runs"] = runs;
+    list.push_back(pj);
+  }
+  j["products"] = list;
+  write_file_atomic(o.out / "results.json", j.dump(2) + "\n");
+
+  std::string md = "# Robust robots for assemblies: the study\n\n" + found + "\n\n";
+  md += fmt::format("{} seeds per product, {} environment steps per run, adversarial training ({} schedule). "
+                    "T_worst of a learned robot is exact (dynamic programming against its greedy policy) where the "
+                    "programme can run; \"≥\" marks the worst the trained adversaries and the scripted humans reached. "
+                    "\"coop\": with the cooperative human.\n\n",
+                    o.seeds, o.config.total_steps, o.config.schedule);
+  md += table.markdown() + "\n";
+  for (const auto& p : results) md += fmt::format("- {}: {}\n", p.product->name, p.product->origin);
+  md += "\n![gap](gap.png)\n";
+  write_file_atomic(o.out / "results.md", md);
+
+  std::string html = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>rarl: assembly study</title>\n"
+                     "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto}table{border-collapse:collapse;"
+                     "font-size:13px}td,th{border:1px solid #ccc;padding:3px 6px;text-align:right}img{max-width:100%}"
+                     "</style></head><body>\n<h1>Robust robots for assemblies</h1>\n";
+  html += "<p><b>Finding.</b> " + html_escape(found) + "</p>\n";
+  html += table.html();
+  html += "<h2>Worst case against the number of operations</h2>\n<img src=\"gap.png\">\n";
+  for (const auto& p : results) {
+    const std::string& name = p.product->name;
+    html += "<h2>" + html_escape(name) + "</h2>\n<p>" + html_escape(p.product->origin) + "</p>\n";
+    html += "<img src=\"" + name + "-curve.png\">\n<img src=\"" + name + "-cooperative.png\">\n";
+    if (fs::exists(o.out / (name + "-worst.png"))) html += "<img src=\"" + name + "-worst.png\">\n";
+  }
+  html += "</body></html>\n";
+  write_file_atomic(o.out / "index.html", html);
+  return o.out / "index.html";
+}
+
+}  // namespace rarl
