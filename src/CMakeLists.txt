@@ -1,4 +1,5 @@
-# One library per layer, data flowing one way: util <- task <- game <- solve / rl <- eval <- report <- cli.
+# One library per layer, data flowing one way: util <- task <- game <- solve <- rl <- eval <- report <- cli
+# (the learner trains against the solver's worst-case human).
 add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp
                              util/atomic_file.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,8 +28,8 @@ target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt PkgConfig::CB
 
 # libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
 add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.cpp
-                           rl/checkpoint.cpp rl/trainer.cpp)
-target_link_libraries(rarl_rl PUBLIC rarl_game PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
+                           rl/checkpoint.cpp rl/trainer.cpp rl/oracle_human.cpp)
+target_link_libraries(rarl_rl PUBLIC rarl_solve PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
 add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp eval/assembly_eval.cpp)

@@ -84,6 +84,16 @@ TEST(MaskedPolicy, NeverDrawsAnIllegalAction) {
         ++draws;
       }
     }
+    // The greedy shortcut picks what greedy act() picks for the same observation alone (a batch
+    // of another size may round near-ties differently).
+    for (int i = 0; i < 8; ++i) {
+      const auto o1 = std::span(observations).subspan(i * obs, obs);
+      const auto m1 = std::span(masks).subspan(i * actions, actions);
+      int32_t one = -1;
+      float lp = 0, v = 0;
+      learner.act(o1, m1, 1, true, {&one, 1}, {&lp, 1}, {&v, 1});
+      ASSERT_EQ(learner.greedy_action(o1, m1), one);
+    }
     // The probabilities of one observation: zero where illegal, summing to one.
     const auto p = learner.probabilities(std::span(observations).first(obs), std::span(masks).first(actions));
     double sum = 0;
@@ -164,10 +174,29 @@ std::string bytes_of_file(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
+// Against the exact best response to itself, the robot learns to guarantee what the robust
+// robot guarantees.
+TEST(AssemblyTraining, AgainstTheWorstCaseHumanTheRobotReachesTRob) {
+  const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
+  SolveRequest robust;
+  robust.budget = task.human;
+  const int t_rob = ExactSolver(task, robust).solve().value;
+  ASSERT_EQ(t_rob, 30);
+  const fs::path dir = fresh_dir("oracle");
+  TrainConfig c = assembly_config("single", 40960);
+  c.human = "worst-case";
+  Trainer(c, task, dir).run();
+  AssemblyRun run = load_assembly_run(dir);
+  const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
+  ASSERT_TRUE(w.value) << w.why_not;
+  EXPECT_EQ(*w.value, t_rob);
+}
+
 TEST(AssemblyTraining, ResumeEqualsTheUninterruptedRun) {
   const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
-  for (const char* mode : {"single", "adversarial"}) {
-    TrainConfig c = assembly_config(mode, 8 * 16 * 32);
+  for (const char* mode : {"single", "adversarial", "worst-case"}) {
+    TrainConfig c = assembly_config(std::string(mode) == "adversarial" ? "adversarial" : "single", 8 * 16 * 32);
+    if (std::string(mode) == "worst-case") c.human = mode, c.oracle_every = 2;  // refreshed across the checkpoint
     c.checkpoint_every = 3;
     c.schedule = "alternating";
     const fs::path whole = fresh_dir(std::string("whole_") + mode), parts = fresh_dir(std::string("parts_") + mode);

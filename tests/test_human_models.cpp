@@ -73,7 +73,8 @@ TEST(HumanModels, StubbornWaitsAndScriptedPlaysItsScript) {
 }
 
 TEST(HumanModels, BadSpecsAreInputErrors) {
-  for (const char* spec : {"lazy", "noisy-expert:x", "noisy-expert:2", "wrong-terminal:12", "scripted:DX", "trained"})
+  for (const char* spec : {"lazy", "noisy-expert:x", "noisy-expert:2", "wrong-terminal:12", "scripted:DX", "trained",
+                           "yielding:0", "yielding:1.5", "turn-back:2"})
     EXPECT_THROW(model(spec), InputError) << spec;
 }
 
@@ -111,6 +112,39 @@ TEST(Evaluation, AStubbornHumanMeansADeadlockTheRobotIsPaidFor) {
   EXPECT_DOUBLE_EQ(ev.robot.mean_return, 200);
   EXPECT_DOUBLE_EQ(ev.human.mean_return, -2000);
   EXPECT_EQ(ev.human.no_terminal, 2);
+}
+
+TEST(HumanModels, YieldingAndTurnBackHeadForTheWrongProductWhenNotBlocked) {
+  EXPECT_EQ(model("yielding")->name(), "yielding:3");
+  EXPECT_EQ(walk_alone(*model("yielding")), (std::vector<StateId>{2, 1, 3, 4, 5, 6, 7, 8, 9, 10}));
+  EXPECT_EQ(walk_alone(*model("turn-back")), (std::vector<StateId>{2, 1, 3, 4, 5, 6, 7, 8, 9, 10}));
+}
+
+// The robot waits at its start, state 1, on the human's way to the wrong product 10: the
+// wrong-terminal human is blocked for ever; the yielding one gives way after three blocks, the
+// turn-back one after one, and both reach the correct product 20. No episode completes (the
+// robot never moves), and no agent ends at a wrong product.
+TEST(Evaluation, BlockedHumansThatGiveWay) {
+  const auto wait = [](const Game&) { return W; };
+  for (const auto& [spec, blocks] : {std::pair{"yielding", 3}, std::pair{"yielding:5", 5}, std::pair{"turn-back", 1}}) {
+    auto human = model(spec);
+    const Evaluation ev = evaluate_with_human(testing::workcell(), wait, *human, 2, true);
+    EXPECT_DOUBLE_EQ(ev.collisions_per_episode, blocks) << spec;
+    EXPECT_EQ(ev.human.terminals.at(20), 2) << spec;
+    EXPECT_DOUBLE_EQ(ev.wrong_product_rate, 0) << spec;
+    EXPECT_DOUBLE_EQ(ev.completion_rate, 0) << spec;
+  }
+  auto stuck = model("wrong-terminal");
+  const Evaluation ev = evaluate_with_human(testing::workcell(), wait, *stuck, 1, true);
+  EXPECT_EQ(ev.human.no_terminal, 1);
+  EXPECT_DOUBLE_EQ(ev.wrong_product_rate, 0);
+  // The robot runs up the corridor ahead of it and turns off into 11; the human follows to 10:
+  // every episode ends at wrong products.
+  auto follower = model("wrong-terminal");
+  const Evaluation away = evaluate_with_human(testing::workcell(), script({U, U, U, U, U, R}), *follower, 2, true);
+  EXPECT_EQ(away.robot.terminals.at(11), 2);
+  EXPECT_EQ(away.human.terminals.at(10), 2);
+  EXPECT_DOUBLE_EQ(away.wrong_product_rate, 1.0);
 }
 
 TEST(Evaluation, HeadOnWithAWrongTerminalHuman) {

@@ -9,7 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "report/assembly_study.hpp"
 #include "report/reproduce.hpp"
+#include "assembly_tasks.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {
@@ -37,15 +39,59 @@ TEST(Reproduce, TheReportHoldsEveryFileItLinksTo) {
     EXPECT_TRUE(fs::exists(o.out / (*it)[1].str())) << (*it)[1].str();
   }
   EXPECT_GE(links, 10);  // figures per seed, frames, the GIF, the tables
-  for (const char* f : {"results.md", "results.json", "episode.gif", "grid.svg", "figure3-seed2.svg"})
+  for (const char* f : {"results.md", "results.json", "episode.gif", "grid.svg", "figure3-seed2.svg", "figure3-late-seed2.svg"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
   std::ifstream js(o.out / "results.json");
   const auto j = nlohmann::json::parse(js);
-  EXPECT_EQ(j["rows"].size(), 2u * 2 * 5);  // seeds x robots x human models
+  EXPECT_EQ(j["rows"].size(), 2u * 2 * 7);  // seeds x robots x human models
   EXPECT_EQ(j["seeds"], 2);
   std::ifstream md(o.out / "results.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4 + 2 + 20);  // title, finding, header, rows
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4 + 2 + 28);  // title, finding, header, rows
+}
+
+// The assembly study on a small budget: every file its page links to is there, and its JSON
+// has a row per product, recipe and seed, each certified.
+TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
+  AssemblyStudyOptions o;
+  o.seeds = 2;
+  o.config.num_games = 8;
+  o.config.rollout_steps = 32;
+  o.config.total_steps = 8 * 32 * 4;
+  o.config.oracle_every = 2;
+  o.out = fs::path(::testing::TempDir()) / ("rarl_study_" + std::to_string(getpid()));
+  fs::remove_all(o.out);
+  StudyProduct gearbox;
+  gearbox.task = testing::assembly_from(testing::kGearboxAssembly);
+  gearbox.name = "gearbox";
+  gearbox.origin = "test";
+  const std::vector<StudyProduct> products = {gearbox, generated_product(6, 1)};
+  const fs::path index = study_assemblies(products, o);
+  std::ifstream in(index);
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  const std::regex link(R"re((?:src|href)="([^"]+)")re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(fs::exists(o.out / (*it)[1].str())) << (*it)[1].str();
+  }
+  EXPECT_GE(links, 1 + 2 * 2 * 2);  // the gap plot; per product and recipe a curve and a Gantt chart at least
+  std::ifstream js(o.out / "results.json");
+  const auto j = nlohmann::json::parse(js);
+  ASSERT_EQ(j["products"].size(), 2u);
+  for (const auto& p : j["products"]) {
+    EXPECT_EQ(p["runs"].size(), 2u * 2) << p["name"];  // recipes x seeds
+    EXPECT_TRUE(p["robust"]["value"].is_number()) << p["name"];
+    for (const auto& r : p["runs"]) {
+      EXPECT_TRUE(r["learned"]["nominal"].is_number());
+      EXPECT_TRUE(r["learned"]["worst_exact"].get<bool>());
+      // No robot beats the robust optimum.
+      if (r["learned"]["worst"].is_number()) EXPECT_GE(r["learned"]["worst"], p["robust"]["value"]);
+    }
+  }
+  EXPECT_FALSE(j["finding"].get<std::string>().empty());
+  for (const char* f : {"gap.png", "gap.svg", "gearbox-rarl-curve.png", "gearbox-oracle-cooperative.svg", "results.md"})
+    EXPECT_TRUE(fs::exists(o.out / f)) << f;
 }
 
 }  // namespace

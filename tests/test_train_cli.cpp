@@ -63,11 +63,14 @@ TEST_F(TrainCli, RobustnessMatrixHasARowPerHumanModel) {
   const auto m = run_rarl({"eval", run, "--matrix", "--greedy", "--episodes", "3", "--json"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   const auto j = nlohmann::json::parse(m.out);
-  ASSERT_EQ(j["rows"].size(), 4u);  // no adversarial run given: no trained human
+  ASSERT_EQ(j["rows"].size(), 6u);  // no adversarial run given: no trained human
   EXPECT_EQ(j["rows"][0]["human_model"], "random");
-  EXPECT_EQ(j["rows"][3]["human_model"], "stubborn");
+  EXPECT_EQ(j["rows"][3]["human_model"], "yielding:3");
+  EXPECT_EQ(j["rows"][4]["human_model"], "turn-back");
+  EXPECT_EQ(j["rows"][5]["human_model"], "stubborn");
   // The stubborn human waits on 4, below the robot's path: the robot still finishes at 2.
-  EXPECT_EQ(j["rows"][3]["robot"]["terminal_rate"]["2"], 1.0);
+  EXPECT_EQ(j["rows"][5]["robot"]["terminal_rate"]["2"], 1.0);
+  EXPECT_EQ(j["rows"][5]["wrong_product_rate"], 0.0);
   EXPECT_EQ(run_rarl({"eval", run, run}).exit_code, 2);  // several runs need --matrix
   EXPECT_EQ(run_rarl({"eval", run, "--human", "lazy"}).exit_code, 2);
 }

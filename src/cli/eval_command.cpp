@@ -43,11 +43,11 @@ int robustness_matrix(const std::vector<std::string>& runs, int episodes, uint64
   Learner* adversary = nullptr;
   for (auto& r : loaded)
     if (r.human && !adversary) adversary = r.human.get();
-  std::vector<std::string> models = {"random", "wrong-terminal", "noisy-expert", "stubborn"};
+  std::vector<std::string> models = {"random", "wrong-terminal", "noisy-expert", "yielding", "turn-back", "stubborn"};
   if (adversary) models.insert(models.begin(), "trained");
   Json rows = Json::array();
-  std::string text = fmt::format("{:<34} {:<18} {:>10} {:>7} {:>10} {:>8} {:>8}  {}\n", "robot (run)", "human model",
-                                 "completion", "steps", "collisions", "robot R", "human R", "human terminals");
+  std::string text = fmt::format("{:<34} {:<18} {:>10} {:>7} {:>10} {:>6} {:>8} {:>8}  {}\n", "robot (run)", "human model",
+                                 "completion", "steps", "collisions", "wrong", "robot R", "human R", "human terminals");
   for (size_t i = 0; i < loaded.size(); ++i) {
     TrainedRun& r = loaded[i];
     for (const auto& m : models) {
@@ -56,12 +56,14 @@ int robustness_matrix(const std::vector<std::string>& runs, int episodes, uint64
       std::string terminals;
       for (const auto& [s, n] : ev.human.terminals) terminals += fmt::format("{}:{:.0f}% ", s, 100.0 * n / episodes);
       if (ev.human.no_terminal) terminals += fmt::format("none:{:.0f}%", 100.0 * ev.human.no_terminal / episodes);
-      text += fmt::format("{:<34} {:<18} {:>9.1f}% {:>7.1f} {:>10.2f} {:>8.2f} {:>8.2f}  {}\n", runs[i], ev.human_model,
-                          100 * ev.completion_rate, ev.mean_steps_to_completion, ev.collisions_per_episode,
-                          ev.robot.mean_return, ev.human.mean_return, terminals);
+      text += fmt::format("{:<34} {:<18} {:>9.1f}% {:>7.1f} {:>10.2f} {:>5.0f}% {:>8.2f} {:>8.2f}  {}\n", runs[i],
+                          ev.human_model, 100 * ev.completion_rate, ev.mean_steps_to_completion,
+                          ev.collisions_per_episode, 100 * ev.wrong_product_rate, ev.robot.mean_return,
+                          ev.human.mean_return, terminals);
       Json row = {{"run", runs[i]}, {"robot_mode", r.config.mode}, {"human_model", ev.human_model},
                   {"completion_rate", ev.completion_rate}, {"mean_steps_to_completion", ev.mean_steps_to_completion},
-                  {"collisions_per_episode", ev.collisions_per_episode}};
+                  {"collisions_per_episode", ev.collisions_per_episode},
+                  {"wrong_product_rate", ev.wrong_product_rate}};
       row["robot"] = agent_json(ev.robot, episodes);
       row["human"] = agent_json(ev.human, episodes);
       rows.push_back(row);
@@ -106,6 +108,7 @@ struct Eval {
         j["completion_rate"] = ev.completion_rate;
         j["mean_steps_to_completion"] = ev.mean_steps_to_completion;
         j["collisions_per_episode"] = ev.collisions_per_episode;
+        j["wrong_product_rate"] = ev.wrong_product_rate;
       }
       std::cout << j.dump(2) << "\n";
       return 0;
@@ -143,10 +146,11 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("runs", e->runs, "the run folder(s) written by rarl train")->required();
   cmd->add_flag("--matrix", e->matrix,
                 "robustness: every human model (the trained adversary of the first adversarial run among those "
-                "given, random, wrong-terminal, noisy-expert, stubborn) against each run's robot");
+                "given, random, wrong-terminal, noisy-expert, yielding, turn-back, stubborn) against each run's robot; "
+                "'wrong' is the share of episodes that ended at a wrong product");
   cmd->add_option("--human", e->human,
                   "play against a human model. Grid: trained (adversarial runs' default), random, wrong-terminal[:ID], "
-                  "noisy-expert[:EPS], stubborn or scripted:ACTIONS. Assembly: trained (adversarial runs' default), "
+                  "noisy-expert[:EPS], yielding[:N], turn-back, stubborn or scripted:ACTIONS. Assembly: trained (adversarial runs' default), "
                   "cooperative (otherwise the default), random, sloppy[:P], slow[:P] or worst-case (the exact best "
                   "response to the greedy robot: prints its T_worst)")
       ->type_name("MODEL");

@@ -48,9 +48,10 @@ struct Reproduce {
     o.seeds = seeds;
     o.workers = workers;
     o.out = out.empty() ? "reports/assembly" : out;
-    // The suite's default budget: enough for the small products, set so the whole study of 3
-    // seeds fits in 15 minutes on two cores (README, "The assembly study").
-    std::vector<Override> overrides = {{"train.total_steps", "200000"}};
+    // The suite's defaults: the same budget for every product, and the worst-case human
+    // refreshed every 5 iterations, set so the whole study of 3 seeds fits in 15 minutes on two
+    // cores (README, "The assembly study"); --set train.KEY=VALUE overrides them.
+    std::vector<Override> overrides = {{"train.total_steps", "200000"}, {"train.oracle_every", "5"}};
     for (const auto& s : task.train_overrides()) overrides.push_back(s);
     o.config = load_train_config(config_file, overrides);
     o.values.max_states = max_states;

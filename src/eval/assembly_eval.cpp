@@ -43,6 +43,7 @@ AssemblyRun load_assembly_run(const fs::path& run_dir) {
 }
 
 static int32_t decide(Learner& learner, std::span<const float> observation, std::span<const uint8_t> mask, bool greedy) {
+  if (greedy) return learner.greedy_action(observation, mask);
   int32_t action = 0;
   float log_prob = 0, value = 0;
   learner.act(observation, mask, 1, greedy, {&action, 1}, {&log_prob, 1}, {&value, 1});

@@ -19,12 +19,15 @@ TrainedRun load_run(const fs::path& run_dir) {
   if (!fs::exists(policy))
     throw InputError({run_dir.string(), 0, 0}, "has no final policy yet (training did not finish)",
                      "expected policy.ckpt; `rarl train --resume " + run_dir.string() + "` finishes the run");
-  run.robot = std::make_unique<Learner>(run.config, ObservationShape{kNumChannels, run.task.rows, run.task.cols});
+  // The network reads what it read in training: the entries that vary in the run's own game.
+  const Layout layout(run.task, run.config.mode == "adversarial" ? Mode::multi : Mode::single);
+  const ObservationShape shape{kNumChannels, run.task.rows, run.task.cols, layout.varying_inputs()};
+  run.robot = std::make_unique<Learner>(run.config, shape);
   const Sections sections = read_checkpoint(policy);
   try {
     run.robot->load_policy(section(sections, run_files::policy_section(Agent::robot), policy));
     if (run.config.mode == "adversarial") {
-      run.human = std::make_unique<Learner>(run.config, ObservationShape{kNumChannels, run.task.rows, run.task.cols});
+      run.human = std::make_unique<Learner>(run.config, shape);
       run.human->load_policy(section(sections, run_files::policy_section(Agent::human), policy));
     }
   } catch (const std::runtime_error& e) {
@@ -68,7 +71,7 @@ static Evaluation play(const Task& task, const RobotPolicy& robot, HumanModel* h
   ev.greedy = greedy;
   ev.human_model = human ? human->name() : "";
   Game game(task, human ? Mode::multi : Mode::single);
-  int completed = 0, collisions = 0;
+  int completed = 0, collisions = 0, wrong = 0;
   double completion_steps = 0;
   for (int e = 0; e < episodes; ++e) {
     game.reset();
@@ -95,6 +98,12 @@ static Evaluation play(const Task& task, const RobotPolicy& robot, HumanModel* h
     const EpisodeState& s = game.state();
     add_episode(ev.robot, s, Agent::robot, episodes);
     if (human) add_episode(ev.human, s, Agent::human, episodes);
+    bool at_wrong = false;
+    for (Agent a : game.layout().agents()) {
+      const StateId t = s.agent[index_of(a)].last_terminal;
+      at_wrong |= t != 0 && !task.is_designated(t);
+    }
+    wrong += at_wrong;
     bool all_done = s.terminated;
     for (Agent a : game.layout().agents()) all_done &= s.agent[index_of(a)].done;
     if (all_done) {
@@ -105,6 +114,7 @@ static Evaluation play(const Task& task, const RobotPolicy& robot, HumanModel* h
   ev.completion_rate = static_cast<double>(completed) / episodes;
   ev.mean_steps_to_completion = completed ? completion_steps / completed : 0.0;
   ev.collisions_per_episode = static_cast<double>(collisions) / episodes;
+  ev.wrong_product_rate = static_cast<double>(wrong) / episodes;
   return ev;
 }
 

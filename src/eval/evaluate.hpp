@@ -45,6 +45,7 @@ struct Evaluation {
   double completion_rate = 0;         // episodes terminated with every agent on the grid done
   double mean_steps_to_completion = 0;  // over completed episodes
   double collisions_per_episode = 0;  // moves blocked by the other agent
+  double wrong_product_rate = 0;      // episodes in which an agent ended at a non-designated terminal
   std::vector<StateId> sequence;      // the robot's states in the first episode, start first
   std::vector<Move> moves;            // the first episode's moves, in the order played
 };

@@ -82,6 +82,50 @@ class PathHuman : public HumanModel {
   std::mt19937_64 rng_;
 };
 
+// Heads for a wrong product, and changes its mind when the robot blocks it (it tried a move and
+// stayed where it was): after `patience` blocks the yielding human gives way and heads for the
+// correct product; the turn-back human, at its first block, walks back to where it started and
+// from there heads for the correct product.
+class DivertedHuman : public HumanModel {
+ public:
+  DivertedHuman(std::string name, const Layout& layout, std::vector<int> wrong, std::vector<int> right, int patience,
+                bool back_to_start, int start_cell)
+      : HumanModel(std::move(name)),
+        wrong_(std::move(wrong)),
+        right_(std::move(right)),
+        start_(distances_to(layout, start_cell)),
+        patience_(patience),
+        back_to_start_(back_to_start),
+        start_cell_(start_cell) {}
+  void reset() override {
+    blocks_ = 0;
+    phase_ = Phase::wrong;
+    last_cell_ = -1;
+    last_ = Action::wait;
+  }
+  Action act(const Game& g) override {
+    const int cell = g.cell(Agent::human);
+    if (phase_ == Phase::wrong && last_ != Action::wait && cell == last_cell_ && ++blocks_ >= patience_)
+      phase_ = back_to_start_ ? Phase::back : Phase::right;
+    if (phase_ == Phase::back && cell == start_cell_) phase_ = Phase::right;
+    const std::vector<int>& d = phase_ == Phase::wrong ? wrong_ : phase_ == Phase::back ? start_ : right_;
+    last_cell_ = cell;
+    last_ = shortest_path_action(g.layout(), d, cell);
+    return last_;
+  }
+
+ private:
+  enum class Phase { wrong, back, right };
+  std::vector<int> wrong_, right_, start_;
+  int patience_;
+  bool back_to_start_;
+  int start_cell_;
+  int blocks_ = 0;
+  Phase phase_ = Phase::wrong;
+  int last_cell_ = -1;
+  Action last_ = Action::wait;
+};
+
 class TrainedHuman : public HumanModel {
  public:
   TrainedHuman(Learner& learner, bool greedy) : HumanModel("trained"), policy_(learner_policy(learner, greedy, Agent::human)) {}
@@ -136,8 +180,21 @@ std::unique_ptr<HumanModel> make_human_model(std::string_view spec, const Task& 
     if (eps < 0 || eps > 1) throw InputError(at, "epsilon " + arg + " is out of range", "expected a probability from 0 to 1");
     return std::make_unique<PathHuman>("noisy-expert:" + (arg.empty() ? std::string("0.1") : arg), distances_to(layout, task.cell_of(task.designated.front())), eps, seed);
   }
+  if (name == "yielding" || name == "turn-back") {
+    if (name == "turn-back" && !arg.empty()) throw InputError(at, "turn-back takes no parameter", "expected turn-back");
+    const double patience = number(3);
+    if (patience < 1 || patience != static_cast<int>(patience) || patience > 1e6)
+      throw InputError(at, "yielding:" + arg + " is not a whole number of blocks", "expected e.g. yielding:3");
+    const int start = layout.start_cell[index_of(Agent::human)];
+    return std::make_unique<DivertedHuman>(
+        name == "yielding" ? "yielding:" + std::to_string(static_cast<int>(patience)) : "turn-back", layout,
+        distances_to(layout, task.cell_of(favourite_wrong_terminal(task))),
+        distances_to(layout, task.cell_of(task.designated.front())), name == "yielding" ? static_cast<int>(patience) : 1,
+        name == "turn-back", start);
+  }
   throw InputError(at, "unknown human model '" + name + "'",
-                   "expected trained, random, wrong-terminal[:ID], noisy-expert[:EPS], stubborn or scripted:ACTIONS");
+                   "expected trained, random, wrong-terminal[:ID], noisy-expert[:EPS], yielding[:N], turn-back, "
+                   "stubborn or scripted:ACTIONS");
 }
 
 }  // namespace rarl

@@ -6,6 +6,10 @@
 //                    the human is paid most for; 10 in the case study)
 //   noisy-expert[:EPS]   shortest path to the designated terminal with probability 1 - EPS
 //                    (default 0.1), a random action otherwise
+//   yielding[:N]     heads for the wrong product wrong-terminal would; after being blocked N
+//                    times (default 3) it gives way and heads for the correct product
+//   turn-back        heads for that wrong product; once blocked, walks back to its start and
+//                    from there heads for the correct product
 //   stubborn         waits
 //   scripted:ACTIONS a fixed action string (then waits)
 #include <memory>

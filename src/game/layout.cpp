@@ -59,4 +59,15 @@ std::vector<Agent> Layout::agents() const {
   return out;
 }
 
+std::vector<int32_t> Layout::varying_inputs() const {
+  std::vector<int32_t> v;
+  const bool other = num_present > 1;
+  for (int channel : {static_cast<int>(kSelf), static_cast<int>(kOther)}) {
+    if (channel == kOther && !other) continue;
+    for (int c = 0; c < cells; ++c)
+      if (static_channels[kObstacles * cells + c] == 0.0f) v.push_back(channel * cells + c);
+  }
+  return v;
+}
+
 }  // namespace rarl

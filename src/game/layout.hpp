@@ -48,6 +48,10 @@ struct Layout {
   bool is_present(Agent a) const { return present[index_of(a)]; }
   // The present agents in slot order (robot first); batched buffers index agents by slot.
   std::vector<Agent> agents() const;
+  // The observation entries that can differ between states: the self channel on open cells,
+  // and the other channel there when the other agent is present. The rest (obstacles,
+  // terminals, and every obstacle cell) are the same in every state of the task.
+  std::vector<int32_t> varying_inputs() const;
 };
 
 }  // namespace rarl

@@ -27,7 +27,20 @@ using Json = nlohmann::ordered_json;
 
 constexpr double kGoal = 0.05;  // the goal: within 5%
 
+// How a robust robot is trained: against a learning human (RARL, the paper's approach), or
+// against the exact worst-case human, the best response to its own latest policy.
+struct Recipe {
+  std::string name, mode, human, what;
+};
+const std::vector<Recipe>& recipes() {
+  static const std::vector<Recipe> r = {
+      {"rarl", "adversarial", "cooperative", "against a learning human (RARL)"},
+      {"oracle", "single", "worst-case", "against the exact worst-case human (best response to its latest self)"}};
+  return r;
+}
+
 struct RunResult {
+  std::string recipe;
   int seed = 0;
   fs::path dir;
   Certificate cert;
@@ -132,12 +145,12 @@ struct Table {
 
 Table certification_table(const std::vector<ProductResult>& results) {
   Table t;
-  t.head = {"product", "seed", "ops", "T_nom", "T_rob", "learned: cooperative", "vs T_nom", "learned: T_worst", "vs T_rob"};
+  t.head = {"product", "trained", "seed", "ops", "T_nom", "T_rob", "learned: cooperative", "vs T_nom", "learned: T_worst", "vs T_rob"};
   for (const auto& b : results.front().values.baselines) t.head.push_back(b.name + " (coop / worst)");
   t.head.push_back("robust robot (coop / worst)");
   for (const auto& p : results)
     for (const auto& r : p.runs) {
-      std::vector<std::string> row = {p.product->name, std::to_string(r.seed), std::to_string(p.ops()),
+      std::vector<std::string> row = {p.product->name, r.recipe, std::to_string(r.seed), std::to_string(p.ops()),
                                       bounds_text(p.values.nominal), bounds_text(p.values.robust),
                                       std::to_string(r.cert.learned_nominal), pct(gap(r.cert.learned_nominal, p.values.nominal.value)),
                                       worst_text(r), learned_worst(r) ? pct(gap(*learned_worst(r), p.t_rob())) : "–"};
@@ -155,18 +168,19 @@ Table certification_table(const std::vector<ProductResult>& results) {
   return t;
 }
 
-// The finding, stated from the numbers.
-std::string finding(const std::vector<ProductResult>& results, int seeds) {
+// The finding for one recipe, stated from the numbers.
+std::string recipe_finding(const std::vector<ProductResult>& results, const Recipe& recipe, int seeds) {
   int exact_products = 0, robust_products = 0, exact_runs = 0, robust_runs = 0, unbounded = 0, nominal_runs = 0,
       nominal_ok = 0, beat_products = 0, compared_products = 0, all_runs = 0;
   std::vector<double> gaps;
-  std::vector<std::string> beat, not_beat;
+  std::vector<std::string> beat, not_beat, trained_on;
   for (const auto& p : results) {
-    int ok = 0, below = 0, compared = 0;
+    int ok = 0, below = 0, compared = 0, mine_runs = 0;
     bool baseline_exact = true;
     const std::optional<int> best_baseline = best_baseline_worst(p, baseline_exact);
     for (const auto& r : p.runs) {
-      ++all_runs;
+      if (r.recipe != recipe.name) continue;
+      ++all_runs, ++mine_runs;
       if (r.cert.learned_worst.unbounded) ++unbounded;
       if (p.values.nominal.value) {
         ++nominal_runs;
@@ -177,14 +191,18 @@ std::string finding(const std::vector<ProductResult>& results, int seeds) {
         const double g = *gap(*learned_worst(r), p.t_rob());
         gaps.push_back(g);
         if (g <= kGoal + 1e-12) ++ok, ++robust_runs;
+      } else if (p.t_rob()) {
+        ++exact_runs;  // unbounded: counted, and not within the goal
       }
       std::optional<int> mine = learned_worst(r);
       if (!mine && !p.t_rob() && !r.cert.learned_worst.unbounded) mine = r.cert.learned_worst_found;
-      if (best_baseline && mine) {
+      if (best_baseline && (mine || r.cert.learned_worst.unbounded)) {
         ++compared;
-        below += *mine < *best_baseline;
+        below += mine && *mine < *best_baseline;
       }
     }
+    if (!mine_runs) continue;
+    trained_on.push_back(p.product->name);
     if (p.t_rob()) {
       ++exact_products;
       robust_products += ok == seeds;
@@ -196,6 +214,7 @@ std::string finding(const std::vector<ProductResult>& results, int seeds) {
       else not_beat.push_back(p.product->name);
     }
   }
+  if (!all_runs) return "";
   std::sort(gaps.begin(), gaps.end());
   auto join = [](const std::vector<std::string>& v) {
     std::string s;
@@ -203,23 +222,32 @@ std::string finding(const std::vector<ProductResult>& results, int seeds) {
     return s.empty() ? std::string("none") : s;
   };
   std::string s = fmt::format(
-      "On {} of {} products with exact values, the adversarially trained robot's T_worst is within 5% of T_rob for all "
-      "{} seeds ({} of {} runs; median gap {}, largest {}).",
-      robust_products, exact_products, seeds, robust_runs, exact_runs, gaps.empty() ? "–" : pct(gaps[gaps.size() / 2]),
-      gaps.empty() ? "–" : pct(gaps.back()));
+      "Trained {} ({}): on {} of {} products with exact values, T_worst is within 5% of T_rob for all {} seeds "
+      "({} of {} runs; median gap {}, largest {}).",
+      recipe.what, join(trained_on), robust_products, exact_products, seeds, robust_runs, exact_runs,
+      gaps.empty() ? "–" : pct(gaps[gaps.size() / 2]), gaps.empty() ? "–" : pct(gaps.back()));
   if (unbounded)
-    s += fmt::format(" {} of {} learned robots can be stalled for ever by a human within the budgets (T_worst unbounded): "
-                     "the greedy policy repeats a wait or a hold in a state the adversary never led it to in training.",
+    s += fmt::format(" {} of {} of these robots can be stalled for ever by a human within the budgets (T_worst "
+                     "unbounded): the greedy policy repeats a hold or a wait in a state the training never punished.",
                      unbounded, all_runs);
-  s += fmt::format(" With the cooperative human its makespan is within 5% of T_nom in {} of {} runs.", nominal_ok, nominal_runs);
-  s += fmt::format(" Its T_worst is below the best conventional baseline's on {} of {} products (most seeds): {}; not on: {}.",
+  s += fmt::format(" With the cooperative human the makespan is within 5% of T_nom in {} of {} runs.", nominal_ok, nominal_runs);
+  s += fmt::format(" T_worst is below the best conventional baseline's on {} of {} products (most seeds): {}; not on: {}.",
                    beat_products, compared_products, join(beat), join(not_beat));
+  return s;
+}
+
+std::string finding(const std::vector<ProductResult>& results, int seeds) {
+  std::string s;
+  for (const auto& r : recipes()) {
+    const std::string f = recipe_finding(results, r, seeds);
+    if (!f.empty()) s += (s.empty() ? "" : " ") + f;
+  }
   return s;
 }
 
 Json run_json(const ProductResult& p, const RunResult& r) {
   const WorstCase& w = r.cert.learned_worst;
-  Json j = {{"seed", r.seed}, {"run", r.dir.string()}};
+  Json j = {{"recipe", r.recipe}, {"seed", r.seed}, {"run", r.dir.string()}};
   j["learned"] = {{"nominal", r.cert.learned_nominal},
                   {"worst", w.value ? Json(*w.value) : Json(nullptr)},
                   {"worst_exact", w.value.has_value() || w.unbounded},
@@ -275,15 +303,22 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   }
 
   // Train every run, o.workers at a time; each run is single-threaded and deterministic.
+  // The worst-case human needs the exact programme: products past it train with RARL alone.
   struct Job {
     size_t product;
+    const Recipe* recipe;
     int seed;
     fs::path dir;
   };
+  auto run_dir = [&](const std::string& product, const Recipe& r, int seed) {
+    return o.out / "runs" / fmt::format("{}-{}-seed{}", product, r.name, seed);
+  };
   std::vector<Job> jobs;
   for (size_t i = 0; i < products.size(); ++i)
-    for (int seed = 1; seed <= o.seeds; ++seed)
-      jobs.push_back({i, seed, o.out / "runs" / fmt::format("{}-seed{}", products[i].name, seed)});
+    for (const auto& r : recipes()) {
+      if (r.human == "worst-case" && !results[i].t_rob()) continue;
+      for (int seed = 1; seed <= o.seeds; ++seed) jobs.push_back({i, &r, seed, run_dir(products[i].name, r, seed)});
+    }
   std::atomic<size_t> next{0};
   std::mutex mutex;
   std::exception_ptr failure;
@@ -293,11 +328,12 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       try {
         fs::remove_all(j.dir);
         TrainConfig c = o.config;
-        c.mode = "adversarial";
+        c.mode = j.recipe->mode;
+        c.human = j.recipe->human;
         c.seed = static_cast<uint64_t>(j.seed);
         Trainer(c, products[j.product].task, j.dir).run();
         std::lock_guard lock(mutex);
-        say(fmt::format("trained {} seed {} -> {}", products[j.product].name, j.seed, j.dir.string()));
+        say(fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string()));
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -312,17 +348,66 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   // Certify every run; draw each product's pictures.
   for (auto& p : results) {
     const AssemblyTask& task = p.product->task;
+    const std::string& name = p.product->name;
     ValueOptions v = o.values;
     v.budget = task.human;
-    std::vector<AssemblyRun> loaded;
-    for (int seed = 1; seed <= o.seeds; ++seed) {
-      RunResult r;
-      r.seed = seed;
-      r.dir = o.out / "runs" / fmt::format("{}-seed{}", p.product->name, seed);
-      loaded.push_back(load_assembly_run(r.dir));
-      r.cert = certify(loaded.back(), p.values, v);
-      r.makespans = read_makespans(r.dir / run_files::kMetrics);
-      p.runs.push_back(std::move(r));
+    // Past the exact T_rob the learned robots' worst case is rarely within reach either, and
+    // every state asks the network: a smaller limit, then the humans' lower bound.
+    if (!p.t_rob()) v.max_states = std::min<int64_t>(v.max_states, o.worst_case_states);
+    std::vector<AssemblyRun> adversaries;  // the RARL runs: their trained humans
+    for (const auto& recipe : recipes()) {
+      std::vector<AssemblyRun> loaded;
+      std::vector<RunResult> mine;
+      for (int seed = 1; seed <= o.seeds; ++seed) {
+        const fs::path dir = run_dir(name, recipe, seed);
+        if (!fs::exists(dir / run_files::kPolicy)) continue;
+        RunResult r;
+        r.recipe = recipe.name;
+        r.seed = seed;
+        r.dir = dir;
+        loaded.push_back(load_assembly_run(dir));
+        r.cert = certify(loaded.back(), p.values, v);
+        r.makespans = read_makespans(dir / run_files::kMetrics);
+        mine.push_back(std::move(r));
+      }
+      if (mine.empty()) continue;
+      // Pictures: seed 1's robot with the cooperative human and against its worst human; the
+      // learning curves of every seed.
+      const std::string stem = name + "-" + recipe.name;
+      GanttMarks marks;
+      marks.nominal = p.values.nominal.value;
+      marks.robust = p.t_rob();
+      const PlayedEpisode coop = play(task, learned_chooser(*loaded.front().robot, Agent::robot, true),
+                                      scripted_chooser("cooperative", task, 1, "study"));
+      marks.title = fmt::format("{}: the robot trained {} (seed 1) with the cooperative human, makespan {}", name,
+                                recipe.name, coop.end.t);
+      for (const char* ext : {".png", ".svg"}) draw_gantt(task, coop.schedule, marks, o.out / (stem + "-cooperative" + ext));
+      const WorstCase& w = mine.front().cert.learned_worst;
+      if (w.value) {
+        marks.title = fmt::format("{}: the robot trained {} (seed 1) against its worst-case human, T_worst {}", name,
+                                  recipe.name, *w.value);
+        for (const char* ext : {".png", ".svg"}) draw_gantt(task, w.episode.schedule, marks, o.out / (stem + "-worst" + ext));
+      }
+      Chart curve;
+      curve.title = fmt::format("{}, trained {}: makespan per training episode (dots), mean of the last 100 (lines)",
+                                name, recipe.name);
+      curve.x_label = "training episode";
+      curve.y_label = "makespan";
+      const Rgb seed_colours[] = {kRobotColour, {30, 80, 200}, {230, 140, 20}, {120, 60, 160}, {20, 150, 150}};
+      for (const auto& r : mine) {
+        const Rgb colour = seed_colours[(r.seed - 1) % 5];
+        ChartSeries dots{"", colour, {}, r.makespans, true, false, 0.08};
+        for (size_t i = 0; i < r.makespans.size(); ++i) dots.x.push_back(static_cast<double>(i));
+        ChartSeries mean{fmt::format("seed {}", r.seed), colour, dots.x, running_mean(r.makespans, 100), false, true};
+        curve.series.push_back(std::move(dots));
+        curve.series.push_back(std::move(mean));
+      }
+      if (p.values.nominal.value) curve.lines.push_back({"T_nom", static_cast<double>(*p.values.nominal.value), {90, 90, 90}});
+      if (p.t_rob()) curve.lines.push_back({"T_rob", static_cast<double>(*p.t_rob()), kRobustLineColour});
+      for (const char* ext : {".png", ".svg"}) draw_chart(curve, o.out / (stem + "-curve" + ext));
+      for (auto& r : mine) p.runs.push_back(std::move(r));
+      if (recipe.mode == "adversarial")
+        for (auto& run : loaded) adversaries.push_back(std::move(run));
     }
     // Baselines past the exact programme: their worst case as the trained adversaries and the
     // scripted humans find it.
@@ -330,46 +415,11 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       if (b.worst) continue;
       const PriorityRule rule = b.name == "critical-path" ? critical_path_rule(task) : plan_rule(task, p.values.nominal_plan);
       std::vector<NamedChooser> humans;
-      for (auto& run : loaded) humans.push_back({fmt::format("trained (seed {})", run.config.seed), learned_chooser(*run.human, Agent::human, true)});
+      for (auto& run : adversaries)
+        humans.push_back({fmt::format("trained (seed {})", run.config.seed), learned_chooser(*run.human, Agent::human, true)});
       for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "study")});
       p.baseline_found[b.name] = worst_found(task, rule_chooser(rule, Agent::robot), humans, 20);
     }
-    // Pictures: seed 1's robot with the cooperative human and against its worst human.
-    const std::string& name = p.product->name;
-    GanttMarks marks;
-    marks.nominal = p.values.nominal.value;
-    marks.robust = p.t_rob();
-    const PlayedEpisode coop = play(task, learned_chooser(*loaded.front().robot, Agent::robot, true),
-                                    scripted_chooser("cooperative", task, 1, "study"));
-    marks.title = fmt::format("{}: the learned robot (seed 1) with the cooperative human, makespan {}", name, coop.end.t);
-    for (const char* ext : {".png", ".svg"}) draw_gantt(task, coop.schedule, marks, o.out / (name + "-cooperative" + ext));
-    const WorstCase& w = p.runs.front().cert.learned_worst;
-    if (w.value) {
-      marks.title = fmt::format("{}: the learned robot (seed 1) against its worst-case human, T_worst {}", name, *w.value);
-      for (const char* ext : {".png", ".svg"}) draw_gantt(task, w.episode.schedule, marks, o.out / (name + "-worst" + ext));
-    }
-    Chart curve;
-    curve.title = fmt::format("{}: makespan per training episode (dots), mean of the last 100 (lines)", name);
-    curve.x_label = "training episode";
-    curve.y_label = "makespan";
-    const Rgb seed_colours[] = {kRobotColour, {30, 80, 200}, {230, 140, 20}, {120, 60, 160}, {20, 150, 150}};
-    for (const auto& r : p.runs) {
-      ChartSeries s{fmt::format("seed {}", r.seed), seed_colours[(r.seed - 1) % 5], {}, r.makespans, true, true, 0.12};
-      s.x.resize(r.makespans.size());
-      for (size_t i = 0; i < s.x.size(); ++i) s.x[i] = static_cast<double>(i);
-      s.y = running_mean(r.makespans, 100);
-      ChartSeries dots = s;
-      dots.name.clear();
-      dots.y = r.makespans;
-      dots.line = false;
-      dots.dot_alpha = 0.08;
-      s.dots = false;
-      curve.series.push_back(dots);
-      curve.series.push_back(s);
-    }
-    if (p.values.nominal.value) curve.lines.push_back({"T_nom", static_cast<double>(*p.values.nominal.value), {90, 90, 90}});
-    if (p.t_rob()) curve.lines.push_back({"T_rob", static_cast<double>(*p.t_rob()), kRobustLineColour});
-    for (const char* ext : {".png", ".svg"}) draw_chart(curve, o.out / (name + "-curve" + ext));
     say(fmt::format("certified {}", name));
   }
 
@@ -378,17 +428,22 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   g.title = "How far each learned robot's worst case is from the robust optimum";
   g.x_label = "operations";
   g.y_label = "(T_worst - T_rob) / T_rob, %";
-  ChartSeries learned{"learned robot (each seed)", kRobotColour, {}, {}, true, false, 0.7};
+  ChartSeries rarl{"trained with RARL (each seed)", kRobotColour, {}, {}, true, false, 0.7};
+  ChartSeries oracle{"trained against the worst case", {30, 80, 200}, {}, {}, true, false, 0.7};
   ChartSeries baseline{"best baseline", {110, 110, 110}, {}, {}, true, false, 0.7};
   for (const auto& p : results) {
     if (!p.t_rob()) continue;
-    for (const auto& r : p.runs)
-      if (learned_worst(r)) learned.x.push_back(p.ops()), learned.y.push_back(100 * *gap(*learned_worst(r), p.t_rob()));
+    for (const auto& r : p.runs) {
+      if (!learned_worst(r)) continue;
+      ChartSeries& s = r.recipe == "rarl" ? rarl : oracle;
+      s.x.push_back(p.ops());
+      s.y.push_back(100 * *gap(*learned_worst(r), p.t_rob()));
+    }
     bool exact = true;
     const auto best = best_baseline_worst(p, exact);
     if (best && exact) baseline.x.push_back(p.ops()), baseline.y.push_back(100 * *gap(*best, p.t_rob()));
   }
-  g.series = {baseline, learned};
+  g.series = {baseline, rarl, oracle};
   g.lines.push_back({"goal: 5%", 5, kRobustLineColour});
   g.y_min = 0;
   for (const char* ext : {".png", ".svg"}) draw_chart(g, o.out / (std::string("gap") + ext));
@@ -424,11 +479,13 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   write_file_atomic(o.out / "results.json", j.dump(2) + "\n");
 
   std::string md = "# Robust robots for assemblies: the study\n\n" + found + "\n\n";
-  md += fmt::format("{} seeds per product, {} environment steps per run, adversarial training ({} schedule). "
+  md += fmt::format("{} seeds per product and recipe, {} environment steps per run; rarl: adversarial training with a "
+                    "learning human ({} schedule); oracle: training against the exact worst-case human, refreshed every "
+                    "{} iterations (products the exact programme can solve). "
                     "T_worst of a learned robot is exact (dynamic programming against its greedy policy) where the "
                     "programme can run; \"≥\" marks the worst the trained adversaries and the scripted humans reached. "
                     "\"coop\": with the cooperative human.\n\n",
-                    o.seeds, o.config.total_steps, o.config.schedule);
+                    o.seeds, o.config.total_steps, o.config.schedule, o.config.oracle_every);
   md += table.markdown() + "\n";
   for (const auto& p : results) md += fmt::format("- {}: {}\n", p.product->name, p.product->origin);
   md += "\n![gap](gap.png)\n";
@@ -444,8 +501,10 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   for (const auto& p : results) {
     const std::string& name = p.product->name;
     html += "<h2>" + html_escape(name) + "</h2>\n<p>" + html_escape(p.product->origin) + "</p>\n";
-    html += "<img src=\"" + name + "-curve.png\">\n<img src=\"" + name + "-cooperative.png\">\n";
-    if (fs::exists(o.out / (name + "-worst.png"))) html += "<img src=\"" + name + "-worst.png\">\n";
+    for (const auto& r : recipes())
+      for (const char* what : {"-curve", "-cooperative", "-worst"})
+        if (fs::exists(o.out / (name + "-" + r.name + what + ".png")))
+          html += "<img src=\"" + name + "-" + r.name + what + ".png\">\n";
   }
   html += "</body></html>\n";
   write_file_atomic(o.out / "index.html", html);

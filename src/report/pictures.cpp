@@ -160,6 +160,29 @@ void plot_returns(const ReturnSeries& series, const fs::path& path, int width, i
   canvas.finish();
 }
 
+void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
+  Chart c;
+  c.title = "Training, late phase: per-episode return after the first 10% of episodes, mean of the last 50";
+  c.x_label = "episode";
+  c.y_label = "return";
+  for (const auto& [v, colour, name] :
+       {std::tuple{&series.robot, kRobotColour, "robot"}, std::tuple{&series.human, kHumanColour, "human"}}) {
+    if (v->empty()) continue;
+    const size_t from = v->size() / 10;
+    const std::vector<double> mean = running_mean(*v, 50);
+    ChartSeries dots{"", colour, {}, {}, true, false, 0.35}, line{name, colour, {}, {}, false, true};
+    for (size_t i = from; i < v->size(); ++i) {
+      dots.x.push_back(static_cast<double>(i));
+      dots.y.push_back((*v)[i]);
+      line.x.push_back(static_cast<double>(i));
+      line.y.push_back(mean[i]);
+    }
+    c.series.push_back(dots);
+    c.series.push_back(line);
+  }
+  draw_chart(c, path, 900, 520);
+}
+
 void render_frame(const Task& task, const Frame& frame, const fs::path& path) {
   Canvas canvas(path, task.cols * kCellPixels, task.rows * kCellPixels);
   draw_frame(canvas.cr(), task, frame);

@@ -22,6 +22,9 @@ ReturnSeries read_returns(const std::filesystem::path& metrics);
 
 // Writes Figure 3 as PNG or SVG, chosen by the extension of `path`.
 void plot_returns(const ReturnSeries& series, const std::filesystem::path& path, int width = 900, int height = 520);
+// Figure 3's late phase: the episodes after the first 10%, on their own scale, where the
+// collision spikes before convergence show (the first episodes' -1,500 flatten them otherwise).
+void plot_late_returns(const ReturnSeries& series, const std::filesystem::path& path);
 
 // One moment of an episode: each agent's path so far (its cells in order; the last is where it
 // stands), and whether it is still on the grid.

@@ -64,6 +64,17 @@ std::string finding(const std::vector<Row>& rows, int seeds) {
       "With the trained adversary, {} of {} seeds reach the paper's outcome: the human goes to the correct "
       "product and the robot follows, every greedy episode completed.",
       paper, seeds);
+  // Which robot lets a human who gives way through to completion.
+  for (const char* robot : {"single", "adversarial"}) {
+    double rate = 0;
+    int n = 0;
+    for (const Row& r : rows)
+      if (r.robot == robot && r.human_model.rfind("yielding", 0) == 0) rate += r.ev.completion_rate, ++n;
+    if (n)
+      s += fmt::format(" The robot {} lets the yielding human through to completion in {:.0f}% of episodes (mean over "
+                       "seeds).",
+                       std::string(robot) == "single" ? "trained alone" : "trained with the learning human", 100 * rate / n);
+  }
   for (const Row& r : rows) {
     if (r.seed != 1 || r.robot != "adversarial") continue;
     if (r.ev.completion_rate == 0 && r.ev.collisions_per_episode > 0)
@@ -114,7 +125,7 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
 
   // Evaluate every robot against every human model (the trained adversary of the same seed).
   std::vector<Row> rows;
-  const std::vector<std::string> models = {"trained", "random", "wrong-terminal", "noisy-expert", "stubborn"};
+  const std::vector<std::string> models = {"trained", "random", "wrong-terminal", "noisy-expert", "yielding", "turn-back", "stubborn"};
   for (int seed = 1; seed <= o.seeds; ++seed) {
     TrainedRun single = load_run(o.out / "runs" / fmt::format("single-seed{}", seed));
     TrainedRun adversarial = load_run(o.out / "runs" / fmt::format("adversarial-seed{}", seed));
@@ -133,6 +144,7 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
     const ReturnSeries series = read_returns(o.out / "runs" / fmt::format("adversarial-seed{}", seed) / run_files::kMetrics);
     plot_returns(series, o.out / fmt::format("figure3-seed{}.png", seed));
     plot_returns(series, o.out / fmt::format("figure3-seed{}.svg", seed));
+    for (const char* ext : {".png", ".svg"}) plot_late_returns(series, o.out / fmt::format("figure3-late-seed{}{}", seed, ext));
   }
   const Row& shown = *std::find_if(rows.begin(), rows.end(), [](const Row& r) {
     return r.seed == 1 && r.robot == "adversarial" && r.human_model == "trained";
@@ -153,16 +165,18 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
   results["finding"] = finding(rows, o.seeds);
   results["rows"] = Json::array();
   std::string md = fmt::format("# Reproduction: {}\n\n{}\n\n", task.name, finding(rows, o.seeds));
-  md += "| seed | robot | human model | completion | steps | collisions / episode | robot return | human return | human ends at |\n";
-  md += "|---|---|---|---|---|---|---|---|---|\n";
+  md += "| seed | robot | human model | completion | steps | collisions / episode | wrong product | robot return | human return | human ends at |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
   std::string table = "<table><tr><th>seed</th><th>robot</th><th>human model</th><th>completion</th><th>steps</th>"
-                      "<th>collisions / episode</th><th>robot return</th><th>human return</th><th>human ends at</th></tr>\n";
+                      "<th>collisions / episode</th><th>wrong product</th><th>robot return</th><th>human return</th>"
+                      "<th>human ends at</th></tr>\n";
   for (const Row& r : rows) {
     const Evaluation& ev = r.ev;
     const std::string cells[] = {std::to_string(r.seed), r.robot == "single" ? "trained alone" : "trained with the human",
                                  r.human_model, pct(ev.completion_rate),
                                  ev.completion_rate > 0 ? fmt::format("{:.1f}", ev.mean_steps_to_completion) : "-",
-                                 fmt::format("{:.2f}", ev.collisions_per_episode), fmt::format("{:.2f}", ev.robot.mean_return),
+                                 fmt::format("{:.2f}", ev.collisions_per_episode), pct(ev.wrong_product_rate),
+                                 fmt::format("{:.2f}", ev.robot.mean_return),
                                  fmt::format("{:.2f}", ev.human.mean_return), terminals_text(ev.human, ev.episodes)};
     md += "|";
     table += "<tr>";
@@ -171,7 +185,8 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
     table += "</tr>\n";
     results["rows"].push_back({{"seed", r.seed}, {"robot", r.robot}, {"human_model", r.human_model},
                                {"completion_rate", ev.completion_rate}, {"mean_steps_to_completion", ev.mean_steps_to_completion},
-                               {"collisions_per_episode", ev.collisions_per_episode}, {"robot", agent_json(ev.robot, ev.episodes)},
+                               {"collisions_per_episode", ev.collisions_per_episode},
+                               {"wrong_product_rate", ev.wrong_product_rate}, {"robot", agent_json(ev.robot, ev.episodes)},
                                {"human", agent_json(ev.human, ev.episodes)}});
   }
   table += "</table>\n";
@@ -179,7 +194,10 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
   for (int seed = 1; seed <= o.seeds; ++seed)
     figures += fmt::format("<figure><a href=\"figure3-seed{0}.svg\"><img src=\"figure3-seed{0}.png\" width=\"720\"></a>"
                            "<figcaption>Seed {0}: per-episode return (dots) and mean of the last 50 episodes (lines); "
-                           "robot red, human green.</figcaption></figure>\n",
+                           "robot red, human green.</figcaption></figure>\n"
+                           "<figure><a href=\"figure3-late-seed{0}.svg\"><img src=\"figure3-late-seed{0}.png\" width=\"720\"></a>"
+                           "<figcaption>Seed {0}, the late phase: the same after the first 10% of episodes, on its own "
+                           "scale (the early returns of -1,500 flatten it above).</figcaption></figure>\n",
                            seed);
   const std::string html = fmt::format(R"(<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>rarl reproduction: {0}</title>

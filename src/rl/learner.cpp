@@ -93,6 +93,8 @@ struct ActorCriticImpl : torch::nn::Module {
     }
     actor_head = register_module("actor_head", init(torch::nn::Linear(c.hidden, num_actions), 0.01));
     critic_head = register_module("critic_head", init(torch::nn::Linear(c.hidden, 1), 1.0));
+    if (!cnn && norm_obs && !s.varying.empty() && static_cast<int>(s.varying.size()) < s.size())
+      varying = torch::tensor(std::vector<int64_t>(s.varying.begin(), s.varying.end()), torch::kLong);
   }
 
   // Running observation normalisation: constant inputs (the obstacle and terminal channels)
@@ -118,22 +120,50 @@ struct ActorCriticImpl : torch::nn::Module {
     return cnn ? x.view({x.size(0), shape.channels, shape.rows, shape.cols}) : x;
   }
 
+  // Once the statistics have seen a batch, an entry that never varies has variance 0 and reaches
+  // the network as exactly 0: the first layer then reads the varying entries alone.
+  bool reads_varying_only() const { return varying.defined() && obs_count.item<double>() > 0; }
+
+  torch::Tensor shaped_varying(const torch::Tensor& flat) const {
+    const torch::Tensor var = obs_var.index_select(0, varying);
+    const torch::Tensor scale = torch::where(var > 1e-6, torch::rsqrt(var + 1e-8), torch::zeros_like(var));
+    return torch::clamp((flat.index_select(1, varying) - obs_mean.index_select(0, varying)) * scale, -10, 10);
+  }
+
+  // The MLP body (Linear, Tanh, Linear, Tanh) on the varying entries: the first layer's weight
+  // keeps every column, so checkpoints and the optimiser's state are those of the full network.
+  torch::Tensor mlp_varying(const torch::nn::Sequential& body, const torch::Tensor& x) const {
+    const auto& first = body->at<torch::nn::LinearImpl>(0);
+    const torch::Tensor h = torch::tanh(torch::addmm(first.bias, x, first.weight.index_select(1, varying).t()));
+    const auto& second = body->at<torch::nn::LinearImpl>(2);
+    return torch::tanh(torch::addmm(second.bias, h, second.weight.t()));
+  }
+
   // Logits and values together (the CNN computes its body once).
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) {
+    if (reads_varying_only()) {
+      const torch::Tensor x = shaped_varying(flat);
+      return {actor_head->forward(mlp_varying(actor_body, x)), critic_head->forward(mlp_varying(critic_body, x)).squeeze(-1)};
+    }
     const torch::Tensor x = shaped(flat);
     const torch::Tensor a = actor_body->forward(x);
     const torch::Tensor v = cnn ? a : critic_body->forward(x);
     return {actor_head->forward(a), critic_head->forward(v).squeeze(-1)};
   }
 
-  torch::Tensor logits(const torch::Tensor& flat) { return actor_head->forward(actor_body->forward(shaped(flat))); }
+  torch::Tensor logits(const torch::Tensor& flat) {
+    if (reads_varying_only()) return actor_head->forward(mlp_varying(actor_body, shaped_varying(flat)));
+    return actor_head->forward(actor_body->forward(shaped(flat)));
+  }
   torch::Tensor values(const torch::Tensor& flat) {
+    if (reads_varying_only()) return critic_head->forward(mlp_varying(critic_body, shaped_varying(flat))).squeeze(-1);
     return critic_head->forward(critic_body->forward(shaped(flat))).squeeze(-1);
   }
 
   ObservationShape shape;
   bool cnn, norm_obs;
   torch::Tensor obs_mean, obs_var, obs_count;
+  torch::Tensor varying;  // int64 indices; undefined: the network reads every entry
   torch::nn::Sequential actor_body{nullptr}, critic_body{nullptr};
   torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
 };
@@ -226,6 +256,17 @@ void Learner::value(std::span<const float> observations, int n, std::span<float>
   torch::NoGradGuard no_grad;
   const torch::Tensor v = impl_->net->values(copy_floats(observations, {n, impl_->shape.size()})).contiguous();
   std::copy_n(v.data_ptr<float>(), n, values.begin());
+}
+
+int32_t Learner::greedy_action(std::span<const float> observation, std::span<const uint8_t> mask) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()})).contiguous();
+  const float* l = logits.data_ptr<float>();
+  // The first of the largest legal logits, as argmax over the masked softmax picks it.
+  int32_t best = -1;
+  for (int32_t a = 0; a < impl_->num_actions; ++a)
+    if ((mask.empty() || mask[a]) && (best < 0 || l[a] > l[best])) best = a;
+  return best < 0 ? 0 : best;
 }
 
 std::vector<float> Learner::probabilities(std::span<const float> observation, std::span<const uint8_t> mask) {

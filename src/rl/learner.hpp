@@ -15,6 +15,10 @@ namespace rarl {
 
 struct ObservationShape {
   int channels, rows, cols;
+  // The observation entries that can differ between states (empty: all of them). With input
+  // normalisation the others always reach the network as 0, so the MLP's first layer reads the
+  // varying ones alone: the same function, with a fraction of the arithmetic.
+  std::vector<int32_t> varying = {};
   int size() const { return channels * rows * cols; }
 };
 
@@ -42,6 +46,8 @@ class Learner {
   void value(std::span<const float> observations, int n, std::span<float> values);
   // Adds n observations to the running statistics that normalise the network's input.
   void observe(std::span<const float> observations, int n);
+  // The most probable legal action for one observation: act(..., greedy) without the critic.
+  int32_t greedy_action(std::span<const float> observation, std::span<const uint8_t> mask);
   // The policy's action probabilities for one observation (masked when a mask is given).
   std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask = {});
   int num_actions() const;

@@ -26,6 +26,9 @@ const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
       {"mode", &TrainConfig::mode, 0, 0, {"single", "adversarial"}},
       {"human", &TrainConfig::human},
+      {"oracle_every", &TrainConfig::oracle_every, 1, 1e9},
+      {"oracle_states", &TrainConfig::oracle_states, 1, 1e12},
+      {"oracle_noise", &TrainConfig::oracle_noise, 0, 1},
       {"schedule", &TrainConfig::schedule, 0, 0, {"simultaneous", "alternating"}},
       {"robot_iterations", &TrainConfig::robot_iterations, 1, 100000},
       {"human_iterations", &TrainConfig::human_iterations, 1, 100000},

@@ -13,7 +13,10 @@ namespace rarl {
 
 struct TrainConfig {
   std::string mode = "single";   // single: the robot alone (grid) or with `human` (assembly); adversarial: robot and human learners
-  std::string human = "cooperative";  // assembly, single mode: the scripted human the robot learns with
+  std::string human = "cooperative";  // assembly, single mode: the human the robot learns with (scripted, or worst-case)
+  int oracle_every = 10;         // human worst-case: iterations between refreshing the robot it answers
+  int64_t oracle_states = 2000000;  // human worst-case: the exact programme's state limit
+  double oracle_noise = 0.0;     // human worst-case: probability of a random legal action instead
   std::string schedule = "simultaneous";  // adversarial: simultaneous | alternating (Pinto et al. 2017)
   int robot_iterations = 1;      // alternating: robot-only iterations per phase (human frozen)
   int human_iterations = 1;      // alternating: human-only iterations per phase (robot frozen)

@@ -12,6 +12,7 @@
 #include "game/vec_game.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/learner.hpp"
+#include "rl/oracle_human.hpp"
 #include "rl/rollout_buffer.hpp"
 #include "task/task_loader.hpp"
 #include "task/task_file.hpp"
@@ -34,6 +35,7 @@ struct Games {
   std::unique_ptr<BatchedGame> batch;
   ObservationShape shape;
   std::function<void(int game, int slot, Json&)> describe;
+  std::shared_ptr<OracleHuman> oracle;  // train.human: worst-case
 };
 
 Games make_games(const AnyTask& any, const TrainConfig& c) {
@@ -45,7 +47,7 @@ Games make_games(const AnyTask& any, const TrainConfig& c) {
     g.describe = [p = grid.get()](int game, int slot, Json& j) {
       j["terminal"] = p->episode_terminals()[static_cast<size_t>(game) * p->num_agents() + slot];
     };
-    g.shape = {kNumChannels, task->rows, task->cols};
+    g.shape = {kNumChannels, task->rows, task->cols, grid->layout().varying_inputs()};
     g.batch = std::move(grid);
     return g;
   }
@@ -53,20 +55,23 @@ Games make_games(const AnyTask& any, const TrainConfig& c) {
   if (c.network == "cnn")
     throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
                      "train.network: mlp for assembly tasks");
+  auto layout = std::make_shared<const AssemblyLayout>(task);
+  g.shape = {layout->obs_size, 1, 1};
   std::shared_ptr<const ScriptedHuman> human;
-  if (c.mode == "single") {
+  if (c.mode == "single" && c.human == "worst-case") {
+    g.oracle = std::make_shared<OracleHuman>(task, c, g.shape, layout->num_actions);
+    human = g.oracle;
+  } else if (c.mode == "single") {
     try {
       human = make_scripted_human(c.human, task);
     } catch (const std::invalid_argument& e) {
-      throw InputError({"train.human", 0, 0}, e.what(), std::string("one of ") + kScriptedHumanNames);
+      throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
     }
   }
-  auto games = std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(task), c.num_games,
-                                                 std::move(human), c.seed ^ 0x5eedull);
+  auto games = std::make_unique<AssemblyVecGame>(layout, c.num_games, std::move(human), c.seed ^ 0x5eedull);
   g.describe = [p = games.get()](int game, int, Json& j) {
     if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
   };
-  g.shape = {games->observation_size(), 1, 1};
   g.batch = std::move(games);
   return g;
 }
@@ -107,6 +112,15 @@ struct Trainer::State {
     for (Agent a : batch.agents())
       agents.push_back(std::make_unique<AgentLearner>(a, c, games.shape, batch.observation_size(), batch.num_actions()));
     for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
+    if (games.oracle) games.oracle->refresh(agents[0]->learner.save_policy());
+  }
+
+  // train.human worst-case: the human answers the robot as it is now, from this iteration on.
+  void refresh_oracle() {
+    // Whether the programme answered the last robot exactly, or stopped at its state limit.
+    Json j = {{"type", "oracle"}, {"iteration", iteration}, {"step", global_step}, {"stopped", games.oracle->stopped()}};
+    metrics << j.dump() << '\n';
+    games.oracle->refresh(agents[0]->learner.save_policy());
   }
 
   // Starts an agent from the final policy of an earlier run (train.robot_init / human_init).
@@ -257,6 +271,7 @@ struct Trainer::State {
       sections.emplace_back(learner_section(*a), a->learner.save());
       sections.emplace_back("policy_" + a->name(), a->learner.save_policy());
     }
+    if (games.oracle) sections.emplace_back("oracle", games.oracle->policy());
     write_checkpoint(run_dir / run_files::kCheckpoint, sections);
   }
 
@@ -275,6 +290,7 @@ struct Trainer::State {
       live = counters.at("live").get<std::vector<uint8_t>>();
       if (live.size() != joint.size()) throw std::runtime_error("its games do not match this run's");
       batch.restore(section(sections, "games", path));
+      if (games.oracle) games.oracle->refresh(section(sections, "oracle", path));
       open_metrics(counters.at("metrics_bytes").get<uint64_t>(), false);
     } catch (const InputError&) {
       throw;
@@ -335,6 +351,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
   while (s.iteration < iterations) {
     const auto t0 = Clock::now();
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
+    if (s.games.oracle && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_oracle();
     s.collect();
     const auto t1 = Clock::now();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;

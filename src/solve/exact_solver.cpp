@@ -216,14 +216,13 @@ class Core {
   }
 
   // The game's live state as a solver state (the same canonical form the solver reaches).
-  State<W> from_game(const AssemblyGame& g) const {
+  State<W> from_state(const AssemblyEpisode& ep, AssemblyView view) const {
     State<W> s;
     for (int x = 0; x < n_; ++x) {
-      const OpStatus st = g.status(x);
+      const OpStatus st = static_cast<OpStatus>(view.status[x]);
       if (st == OpStatus::done) s.done.set(x);
       if (st == OpStatus::defective || st == OpStatus::reworking) s.bad.set(x);
     }
-    const AssemblyEpisode& ep = g.state();
     auto job = [](const AgentWork& w) {
       Job j;
       switch (w.work) {
@@ -537,9 +536,9 @@ class Core {
 struct AnyCore {
   virtual ~AnyCore() = default;
   virtual int64_t value_from_start() = 0;
-  virtual int64_t value_of(const AssemblyGame& g) = 0;
-  virtual AssemblyAction best_robot(const AssemblyGame& g) = 0;
-  virtual AssemblyAction best_human(const AssemblyGame& g, const AssemblyAction& robot_now) = 0;
+  virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual int64_t states() const = 0;
 };
 
@@ -550,13 +549,15 @@ struct CoreOf final : AnyCore {
     int low = INT_MAX;
     return core.value(core.start(), 0, low);
   }
-  int64_t value_of(const AssemblyGame& g) override {
+  int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
     int low = INT_MAX;
-    return core.value(core.from_game(g), 0, low);
+    return core.value(core.from_state(ep, view), 0, low);
   }
-  AssemblyAction best_robot(const AssemblyGame& g) override { return core.best_robot(core.from_game(g)); }
-  AssemblyAction best_human(const AssemblyGame& g, const AssemblyAction& robot_now) override {
-    return core.best_human(core.from_game(g), robot_now);
+  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) override {
+    return core.best_robot(core.from_state(ep, view));
+  }
+  AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
+    return core.best_human(core.from_state(ep, view), robot_now);
   }
   int64_t states() const override { return core.states(); }
   Core<W> core;
@@ -628,16 +629,20 @@ SolveResult ExactSolver::solve() {
 }
 
 int ExactSolver::value_of(const AssemblyGame& game) {
-  const int64_t v = impl_->guarded([&] { return impl_->core->value_of(game); });
+  const int64_t v = impl_->guarded([&] { return impl_->core->value_of(game.state(), game.view()); });
   return v >= kInf ? kUnbounded : static_cast<int>(v);
 }
 
 AssemblyAction ExactSolver::best_robot(const AssemblyGame& game) {
-  return impl_->guarded([&] { return impl_->core->best_robot(game); });
+  return impl_->guarded([&] { return impl_->core->best_robot(game.state(), game.view()); });
 }
 
 AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {
-  return impl_->guarded([&] { return impl_->core->best_human(game, robot_now); });
+  return best_human(game.state(), game.view(), robot_now);
+}
+
+AssemblyAction ExactSolver::best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now) {
+  return impl_->guarded([&] { return impl_->core->best_human(ep, view, robot_now); });
 }
 
 int64_t ExactSolver::states() const { return impl_->core ? impl_->core->states() : 0; }

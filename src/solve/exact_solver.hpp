@@ -73,6 +73,8 @@ class ExactSolver {
   int value_of(const AssemblyGame& game);
   AssemblyAction best_robot(const AssemblyGame& game);
   AssemblyAction best_human(const AssemblyGame& game, AssemblyAction robot_now = {});
+  // The same at a state held in other buffers (a batched game's).
+  AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
 
   int64_t states() const;
 
