@@ -27,6 +27,11 @@ mkdir -p reports/demo
 "$rarl" assembly gantt tasks/gearbox_assembly.yaml --out reports/demo/gearbox-robust
 "$rarl" assembly graph tasks/gearbox_assembly.yaml --out reports/demo/gearbox-graph
 
+say "A robot trained against the exact worst-case human on the gearbox, then certified (about 10 s)"
+rm -rf reports/demo/gearbox-run
+"$rarl" train --task tasks/gearbox_assembly.yaml --set train.human=worst-case --set train.total_steps=60000 --out reports/demo/gearbox-run
+"$rarl" eval reports/demo/gearbox-run --certify
+
 say "The reproduction: 3 seeds x (robot alone, robot with a learning human), every human model (about a minute)"
 "$rarl" reproduce --seeds 3 --out reports/demo
 sed -n '3p' reports/demo/results.md

@@ -83,7 +83,7 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
     EXPECT_EQ(p["runs"].size(), 2u * 2) << p["name"];  // recipes x seeds
     EXPECT_TRUE(p["robust"]["value"].is_number()) << p["name"];
     for (const auto& r : p["runs"]) {
-      EXPECT_TRUE(r["learned"]["nominal"].is_number());
+      EXPECT_TRUE(r["learned"]["nominal"].is_number() || r["learned"]["nominal_cut_off_at"].is_number());
       EXPECT_TRUE(r["learned"]["worst_exact"].get<bool>());
       // No robot beats the robust optimum.
       if (r["learned"]["worst"].is_number()) EXPECT_GE(r["learned"]["worst"], p["robust"]["value"]);

@@ -33,6 +33,10 @@ struct Plot {
       plot_returns(series, dir / name);
       std::cout << (dir / name).string() << "\n";
     }
+    for (const char* name : {"figure3-late.png", "figure3-late.svg"}) {
+      plot_late_returns(series, dir / name);
+      std::cout << (dir / name).string() << "\n";
+    }
     return 0;
   }
 };

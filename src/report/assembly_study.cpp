@@ -73,6 +73,10 @@ std::string bounds_text(const ValueBounds& b) {
   return b.upper ? fmt::format("{}–{}", b.lower, *b.upper) : fmt::format("≥ {}", b.lower);
 }
 
+std::string nominal_text(const Certificate& c) {
+  return c.learned_nominal_complete ? std::to_string(c.learned_nominal) : fmt::format("cut off at {}", c.learned_nominal);
+}
+
 std::string worst_text(const RunResult& r) {
   const WorstCase& w = r.cert.learned_worst;
   if (w.value) return std::to_string(*w.value);
@@ -152,7 +156,8 @@ Table certification_table(const std::vector<ProductResult>& results) {
     for (const auto& r : p.runs) {
       std::vector<std::string> row = {p.product->name, r.recipe, std::to_string(r.seed), std::to_string(p.ops()),
                                       bounds_text(p.values.nominal), bounds_text(p.values.robust),
-                                      std::to_string(r.cert.learned_nominal), pct(gap(r.cert.learned_nominal, p.values.nominal.value)),
+                                      nominal_text(r.cert),
+                                      r.cert.learned_nominal_complete ? pct(gap(r.cert.learned_nominal, p.values.nominal.value)) : "–",
                                       worst_text(r), learned_worst(r) ? pct(gap(*learned_worst(r), p.t_rob())) : "–"};
       for (const auto& b : p.values.baselines) {
         std::string worst = num(b.worst);
@@ -184,7 +189,7 @@ std::string recipe_finding(const std::vector<ProductResult>& results, const Reci
       if (r.cert.learned_worst.unbounded) ++unbounded;
       if (p.values.nominal.value) {
         ++nominal_runs;
-        if (*gap(r.cert.learned_nominal, p.values.nominal.value) <= kGoal + 1e-12) ++nominal_ok;
+        if (r.cert.learned_nominal_complete && *gap(r.cert.learned_nominal, p.values.nominal.value) <= kGoal + 1e-12) ++nominal_ok;
       }
       if (p.t_rob() && learned_worst(r)) {
         ++exact_runs;
@@ -248,7 +253,8 @@ std::string finding(const std::vector<ProductResult>& results, int seeds) {
 Json run_json(const ProductResult& p, const RunResult& r) {
   const WorstCase& w = r.cert.learned_worst;
   Json j = {{"recipe", r.recipe}, {"seed", r.seed}, {"run", r.dir.string()}};
-  j["learned"] = {{"nominal", r.cert.learned_nominal},
+  j["learned"] = {{"nominal", r.cert.learned_nominal_complete ? Json(r.cert.learned_nominal) : Json(nullptr)},
+                  {"nominal_cut_off_at", r.cert.learned_nominal_complete ? Json(nullptr) : Json(r.cert.learned_nominal)},
                   {"worst", w.value ? Json(*w.value) : Json(nullptr)},
                   {"worst_exact", w.value.has_value() || w.unbounded},
                   {"worst_unbounded", w.unbounded},

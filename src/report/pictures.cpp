@@ -162,7 +162,7 @@ void plot_returns(const ReturnSeries& series, const fs::path& path, int width, i
 
 void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
   Chart c;
-  c.title = "Training, late phase: per-episode return after the first 10% of episodes, mean of the last 50";
+  c.title = "Late phase: returns after the first 10% of episodes, mean of 50 (axis from the 1st percentile)";
   c.x_label = "episode";
   c.y_label = "return";
   for (const auto& [v, colour, name] :
@@ -179,6 +179,14 @@ void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
     }
     c.series.push_back(dots);
     c.series.push_back(line);
+  }
+  // A rare collision spike of -1,500 would flatten the rest again: the axis starts at the 1st
+  // percentile, and the returns below it are drawn on its edge.
+  std::vector<double> late;
+  for (const auto& s : c.series) late.insert(late.end(), s.y.begin(), s.y.end());
+  if (!late.empty()) {
+    std::sort(late.begin(), late.end());
+    c.y_min = late[late.size() / 100];
   }
   draw_chart(c, path, 900, 520);
 }

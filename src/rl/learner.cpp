@@ -1,6 +1,7 @@
 // The only translation unit of the learner that includes libtorch.
 #include "rl/learner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <sstream>
@@ -175,8 +176,10 @@ torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shap
   return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat).clone();
 }
 
+// The masks as a bool tensor; undefined where every action is legal (the grid's agents), which
+// skips the masking altogether.
 torch::Tensor legal_of(std::span<const uint8_t> masks, int64_t n, int64_t actions) {
-  if (masks.empty()) return {};
+  if (std::all_of(masks.begin(), masks.end(), [](uint8_t m) { return m != 0; })) return {};
   return torch::from_blob(const_cast<uint8_t*>(masks.data()), {n, actions}, torch::kUInt8).to(torch::kBool);
 }
 
@@ -289,14 +292,18 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
   const torch::Tensor old_values = copy_floats(b.values, {n});
   const torch::Tensor advantages = copy_floats(b.advantages, {n});
   const torch::Tensor returns = copy_floats(b.returns, {n});
-  const torch::Tensor legal = legal_of(b.masks, n, impl_->num_actions);
   // Only the steps of a live episode are samples; where the agent did not choose its action at
   // some of them (the other agent's turn), those teach the critic but not the policy.
   std::vector<int64_t> valid;
   valid.reserve(n);
-  bool forced = false;
-  for (int64_t k = 0; k < n; ++k)
-    if (b.valid[k]) valid.push_back(k), forced |= !b.decided[k];
+  bool forced = false, masked = false;
+  const int64_t A = impl_->num_actions;
+  for (int64_t k = 0; k < n; ++k) {
+    if (!b.valid[k]) continue;
+    valid.push_back(k), forced |= !b.decided[k];
+    masked |= !std::all_of(&b.masks[k * A], &b.masks[k * A] + A, [](uint8_t m) { return m != 0; });
+  }
+  const torch::Tensor legal = masked ? legal_of(b.masks, n, A) : torch::Tensor();
   const torch::Tensor decided_all =
       forced ? torch::from_blob(const_cast<uint8_t*>(b.decided.data()), {n}, torch::kUInt8).to(torch::kFloat) : torch::Tensor();
   UpdateStats stats;
@@ -311,7 +318,7 @@ UpdateStats Learner::update(const RolloutBuffer& b, double learning_rate) {
     for (int64_t start = 0; start + mb <= n_valid; start += mb) {
       const torch::Tensor idx = order.slice(0, start, start + mb);
       const auto [logits, values] = net->forward(obs.index_select(0, idx));
-      const torch::Tensor logp_all = masked_log_softmax(logits, legal.index_select(0, idx));
+      const torch::Tensor logp_all = masked_log_softmax(logits, legal.defined() ? legal.index_select(0, idx) : legal);
       const torch::Tensor logp = logp_all.gather(-1, actions.index_select(0, idx).unsqueeze(-1)).squeeze(-1);
       const torch::Tensor entropy = entropy_of(logp_all);
       torch::Tensor adv = advantages.index_select(0, idx);
