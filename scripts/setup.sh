@@ -10,6 +10,7 @@ packages=(
   libtorch-dev libopenblas-dev
   libcairo2-dev libgif-dev fonts-dejavu-core
   coinor-libcbc-dev libgraphviz-dev
+  libcpp-httplib-dev
 )
 
 missing=()

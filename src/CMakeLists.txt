@@ -44,10 +44,14 @@ target_link_libraries(rarl_assembly_report PUBLIC rarl_solve PRIVATE rarl_canvas
 add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp report/assembly_study.cpp)
 target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_assembly_report rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
 
+# The decision service: sessions over loaded runs, and its HTTP server (cpp-httplib).
+add_library(rarl_serve STATIC serve/decision_service.cpp serve/http_server.cpp)
+target_link_libraries(rarl_serve PUBLIC rarl_eval PRIVATE fmt::fmt nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
                     cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp
                     cli/reproduce_command.cpp cli/assembly_text.cpp cli/assembly_script.cpp cli/assembly_rollout.cpp
                     cli/assembly_commands.cpp cli/assembly_picture_commands.cpp
-                    cli/assembly_values_text.cpp cli/assembly_eval_command.cpp)
-target_link_libraries(rarl PRIVATE rarl_report rarl_assembly_report CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+                    cli/assembly_values_text.cpp cli/assembly_eval_command.cpp cli/serve_command.cpp)
+target_link_libraries(rarl PRIVATE rarl_report rarl_assembly_report rarl_serve CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

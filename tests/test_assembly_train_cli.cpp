@@ -14,6 +14,8 @@
 #include <random>
 #include <thread>
 
+#include <httplib.h>
+
 #include "cli_runner.hpp"
 
 extern char** environ;
@@ -159,6 +161,56 @@ TEST(AssemblyTrainCli, ResumeAfterSigkillAtRandomMomentsEqualsTheUninterruptedRu
                   {"train", "--task", gearbox, "--mode", "adversarial", "--set", "train.total_steps=65536", "--set",
                    "train.checkpoint_every=4"},
                   3, 2.5);
+}
+
+// `rarl serve` as a user starts it: it prints its URL, answers, and SIGTERM stops it with exit
+// code 0; a folder that is not a run is exit code 2.
+TEST(AssemblyTrainCli, ServeAnswersAndStopsOnSigterm) {
+  const fs::path dir = fresh_dir("serve");
+  const std::string task = (dir / "pair.yaml").string(), run = (dir / "pair").string();
+  std::ofstream(task) << kPair;
+  ASSERT_EQ(run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16",
+                      "--set", "train.rollout_steps=32"}).exit_code, 0);
+  const fs::path out = dir / "serve.out";
+  std::vector<std::string> argv = {RARL_BIN, "serve", run, "--port", "0"};
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, RARL_BIN, &io, nullptr, args.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&io);
+  std::string url;
+  for (int i = 0; i < 200 && url.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream in(out);
+    std::getline(in, url);
+  }
+  ASSERT_EQ(url.rfind("http://127.0.0.1:", 0), 0u) << url;
+  httplib::Client client(url);
+  const auto health = client.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+  const auto created = client.Post("/v1/sessions", R"({"policy": "pair"})", "application/json");
+  ASSERT_TRUE(created);
+  EXPECT_EQ(created->status, 201);
+  const auto session = nlohmann::json::parse(created->body);
+  EXPECT_TRUE(session["next"]["action"].is_null());  // at t = 0 the human decides first
+  // The human has nothing it can do yet (b waits for a): it waits; then the robot starts a.
+  const auto acted = client.Post("/v1/sessions/" + session["session"].get<std::string>() + "/actions",
+                                 R"({"agent": "human", "action": "wait"})", "application/json");
+  ASSERT_TRUE(acted);
+  EXPECT_EQ(acted->status, 200) << acted->body;
+  EXPECT_EQ(nlohmann::json::parse(acted->body)["next"]["action"], "start:a");
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by a signal: " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(run_rarl({"serve", dir.string()}).exit_code, 2);
 }
 
 }  // namespace

@@ -86,7 +86,9 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
       EXPECT_TRUE(r["learned"]["nominal"].is_number() || r["learned"]["nominal_cut_off_at"].is_number());
       EXPECT_TRUE(r["learned"]["worst_exact"].get<bool>());
       // No robot beats the robust optimum.
-      if (r["learned"]["worst"].is_number()) EXPECT_GE(r["learned"]["worst"], p["robust"]["value"]);
+      if (r["learned"]["worst"].is_number()) {
+        EXPECT_GE(r["learned"]["worst"], p["robust"]["value"]);
+      }
     }
   }
   EXPECT_FALSE(j["finding"].get<std::string>().empty());

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::add_picture_commands(app, commands);
   cli::add_reproduce_command(app, commands);
   cli::add_assembly_commands(app, commands);
+  cli::add_serve_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,46 @@
+#pragma once
+// The decision service behind `rarl serve`: loaded runs (grid or assembly), live sessions (one
+// episode of a workcell each), and the JSON API, as a function from a request (method, path,
+// body) to a reply (status, JSON). The HTTP server in src/cli only carries requests to it, so
+// every route and every error status is testable without a socket.
+//   GET    /healthz
+//   GET    /v1/policies
+//   POST   /v1/sessions               {"policy": NAME}
+//   GET    /v1/sessions/ID
+//   DELETE /v1/sessions/ID
+//   POST   /v1/sessions/ID/actions    {"agent": "human"|"robot", "action": "U" | "start:housing" | ...}
+//   GET    /v1/sessions/ID/next
+// Requests are served one at a time (a mutex): a learner is not safe to share between threads,
+// and one session's actions must apply in the order they arrive.
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rarl {
+
+struct ServiceReply {
+  int status = 200;
+  std::string body;  // JSON
+};
+
+class DecisionService {
+ public:
+  // Loads every run (InputError when one is not a finished run, or two share a name: a run is
+  // named by its folder's last component).
+  explicit DecisionService(const std::vector<std::filesystem::path>& runs);
+  ~DecisionService();
+
+  ServiceReply handle(std::string_view method, std::string_view path, std::string_view body);
+
+  size_t sessions() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace rarl
