@@ -232,12 +232,12 @@ TEST(ScriptedHumans, StayWithinTheirBudgetsAndDoWhatTheySay) {
       EXPECT_TRUE(g.state().terminated) << spec;
     }
     const std::string s = spec;
-    if (s == "cooperative") EXPECT_EQ(mistakes + delays, 0);
-    if (s.rfind("sloppy", 0) == 0) EXPECT_GT(mistakes, 0) << spec;
-    if (s == "sloppy:1") EXPECT_EQ(mistakes, 200 * 2);  // its whole budget, every episode
-    if (s.rfind("slow", 0) == 0) EXPECT_EQ(mistakes, 0) << spec;
-    if (s == "slow") EXPECT_EQ(delays, 200 * 3);        // its whole delay budget, every episode
-    if (s == "random") EXPECT_GT(mistakes + delays, 0);
+    const bool sloppy = s.rfind("sloppy", 0) == 0, slow = s.rfind("slow", 0) == 0;
+    EXPECT_EQ(mistakes + delays == 0, s == "cooperative") << spec;  // only the cooperative human uses nothing
+    EXPECT_EQ(mistakes > 0, sloppy || s == "random") << spec;
+    EXPECT_EQ(mistakes, s == "sloppy:1" ? 200 * 2 : mistakes) << spec;  // its whole budget, every episode
+    EXPECT_EQ(delays, s == "slow" ? 200 * 3 : delays) << spec;          // its whole delay budget, every episode
+    EXPECT_TRUE(!slow || mistakes == 0) << spec;
   }
   EXPECT_THROW(make_scripted_human("lazy", task), std::invalid_argument);
   EXPECT_THROW(make_scripted_human("sloppy:1.5", task), std::invalid_argument);

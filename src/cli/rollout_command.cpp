@@ -32,18 +32,6 @@ Json position(const Task& task, int cell) {
   return Json::array({c.row + 1, c.col + 1});
 }
 
-Json events_of(const AgentRecord& rec) {
-  Json e = Json::array();
-  if (rec.events & kIllegal) e.push_back("illegal");
-  if (rec.events & kIdle) e.push_back("idle");
-  if (rec.events & kMove) e.push_back("move");
-  if (rec.events & kExplored) e.push_back("explored");
-  if (rec.events & kCollision) e.push_back("collision");
-  if (rec.events & kTerminal) e.push_back("terminal:" + std::to_string(rec.terminal));
-  if (rec.events & kDone) e.push_back("done");
-  return e;
-}
-
 Json record_json(const Task& task, int step, Agent agent, const AgentRecord& rec) {
   Json j;
   j["step"] = step;
@@ -52,7 +40,7 @@ Json record_json(const Task& task, int step, Agent agent, const AgentRecord& rec
   j["from"] = position(task, rec.from);
   j["to"] = position(task, rec.to);
   j["state"] = task.state_at(rec.to);
-  j["events"] = events_of(rec);
+  j["events"] = event_names(rec);
   j["reward"] = tidy(rec.reward);
   j["shaped_reward"] = tidy(rec.shaped_reward);
   j["terminated"] = rec.terminated;
@@ -69,9 +57,8 @@ Mode parse_mode(const std::string& name) {
 // The same records as a table for people.
 constexpr const char* kTextRow = "{:>4}  {:<5}  {:<6}  {:<11} {:<26} {:>6} {:>7}{}\n";
 std::string record_text(const Task& task, int step, Agent agent, const AgentRecord& rec) {
-  const Json events = events_of(rec);
   std::string ev;
-  for (const auto& e : events) ev += (ev.empty() ? "" : ",") + e.get<std::string>();
+  for (const auto& e : event_names(rec)) ev += (ev.empty() ? "" : ",") + e;
   const std::string move = std::to_string(task.state_at(rec.from)) + " -> " + std::to_string(task.state_at(rec.to));
   return fmt::format(kTextRow, step, name_of(agent), std::string(1, letter_of(rec.action)),
                      move, ev, fmt::format("{:g}", tidy(rec.reward)), fmt::format("{:g}", tidy(rec.shaped_reward)),

@@ -227,4 +227,16 @@ void step_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffer
   step.finish();
 }
 
+std::vector<std::string> event_names(const AgentRecord& rec) {
+  std::vector<std::string> e;
+  if (rec.events & kIllegal) e.push_back("illegal");
+  if (rec.events & kIdle) e.push_back("idle");
+  if (rec.events & kMove) e.push_back("move");
+  if (rec.events & kExplored) e.push_back("explored");
+  if (rec.events & kCollision) e.push_back("collision");
+  if (rec.events & kTerminal) e.push_back("terminal:" + std::to_string(rec.terminal));
+  if (rec.events & kDone) e.push_back("done");
+  return e;
+}
+
 }  // namespace rarl

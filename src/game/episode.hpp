@@ -1,4 +1,6 @@
 #pragma once
+#include <string>
+#include <vector>
 // The rules of the game (case-study.md, sections 2 to 6), written once. Game (one episode,
 // owning its buffers) and VecGame (N games in flat buffers) both step through these functions,
 // so a batch is N single games by construction. Nothing here allocates.
@@ -74,5 +76,9 @@ void reset_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffe
 // Precondition: !state.over().
 void step_episode(const Layout& layout, EpisodeState& state, const EpisodeBuffers& buffers,
                   const Action actions[kNumAgents], StepOutcome& out);
+
+// The events of a record as the command line and the service name them, in a fixed order:
+// illegal, idle, move, explored, collision, terminal:ID, done.
+std::vector<std::string> event_names(const AgentRecord& rec);
 
 }  // namespace rarl

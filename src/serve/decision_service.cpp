@@ -113,19 +113,12 @@ class GridSession final : public Session {
     for (Agent a : {Agent::human, Agent::robot}) {
       const AgentRecord& r = o.agent[index_of(a)];
       if (!r.acted) continue;
-      Json events = Json::array();
-      if (r.events & kIllegal) events.push_back("illegal");
-      if (r.events & kIdle) events.push_back("idle");
-      if (r.events & kMove) events.push_back("move");
-      if (r.events & kCollision) events.push_back("collision");
-      if (r.events & kTerminal) events.push_back("terminal:" + std::to_string(r.terminal));
-      if (r.events & kDone) events.push_back("done");
       records.push_back({{"step", step},
                          {"agent", name_of(a)},
                          {"action", std::string(1, letter_of(r.action))},
                          {"from", run_.task.state_at(r.from)},
                          {"to", run_.task.state_at(r.to)},
-                         {"events", events},
+                         {"events", event_names(r)},
                          {"reward", r.reward}});
     }
     out["records"] = records;
