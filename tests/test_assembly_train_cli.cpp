@@ -163,25 +163,20 @@ TEST(AssemblyTrainCli, ResumeAfterSigkillAtRandomMomentsEqualsTheUninterruptedRu
                   3, 2.5);
 }
 
-// `rarl serve` as a user starts it: it prints its URL, answers, and SIGTERM stops it with exit
-// code 0; a folder that is not a run is exit code 2.
-TEST(AssemblyTrainCli, ServeAnswersAndStopsOnSigterm) {
-  const fs::path dir = fresh_dir("serve");
-  const std::string task = (dir / "pair.yaml").string(), run = (dir / "pair").string();
-  std::ofstream(task) << kPair;
-  ASSERT_EQ(run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16",
-                      "--set", "train.rollout_steps=32"}).exit_code, 0);
+// `rarl serve RUN ARGS` in the background: its pid and the URL it printed.
+std::pair<pid_t, std::string> start_serving(const fs::path& dir, const std::vector<std::string>& args) {
   const fs::path out = dir / "serve.out";
-  std::vector<std::string> argv = {RARL_BIN, "serve", run, "--port", "0"};
-  std::vector<char*> args;
-  for (auto& a : argv) args.push_back(a.data());
-  args.push_back(nullptr);
+  std::vector<std::string> argv = {RARL_BIN, "serve"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> c_args;
+  for (auto& a : argv) c_args.push_back(a.data());
+  c_args.push_back(nullptr);
   posix_spawn_file_actions_t io;
   posix_spawn_file_actions_init(&io);
   posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, RARL_BIN, &io, nullptr, args.data(), environ), 0);
+  posix_spawn(&pid, RARL_BIN, &io, nullptr, c_args.data(), environ);
   posix_spawn_file_actions_destroy(&io);
   std::string url;
   for (int i = 0; i < 200 && url.empty(); ++i) {
@@ -189,25 +184,58 @@ TEST(AssemblyTrainCli, ServeAnswersAndStopsOnSigterm) {
     std::ifstream in(out);
     std::getline(in, url);
   }
+  return {pid, url};
+}
+
+// `rarl serve` as a user starts it: it prints its URL, answers, and SIGTERM stops it with exit
+// code 0; killed with SIGKILL and started again on its journal it has the session back; a folder
+// that is not a run is exit code 2.
+TEST(AssemblyTrainCli, ServeAnswersStopsOnSigtermAndComesBackFromItsJournal) {
+  const fs::path dir = fresh_dir("serve");
+  const std::string task = (dir / "pair.yaml").string(), run = (dir / "pair").string();
+  std::ofstream(task) << kPair;
+  ASSERT_EQ(run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16",
+                      "--set", "train.rollout_steps=32"}).exit_code, 0);
+  const std::string journal = (dir / "journal").string();
+  auto [pid, url] = start_serving(dir, {run, "--port", "0", "--journal", journal});
   ASSERT_EQ(url.rfind("http://127.0.0.1:", 0), 0u) << url;
-  httplib::Client client(url);
-  const auto health = client.Get("/healthz");
-  ASSERT_TRUE(health);
-  EXPECT_EQ(health->status, 200);
-  const auto created = client.Post("/v1/sessions", R"({"policy": "pair"})", "application/json");
-  ASSERT_TRUE(created);
-  EXPECT_EQ(created->status, 201);
-  const auto session = nlohmann::json::parse(created->body);
-  EXPECT_TRUE(session["next"]["action"].is_null());  // at t = 0 the human decides first
-  // The human has nothing it can do yet (b waits for a): it waits; then the robot starts a.
-  const auto acted = client.Post("/v1/sessions/" + session["session"].get<std::string>() + "/actions",
-                                 R"({"agent": "human", "action": "wait"})", "application/json");
-  ASSERT_TRUE(acted);
-  EXPECT_EQ(acted->status, 200) << acted->body;
-  EXPECT_EQ(nlohmann::json::parse(acted->body)["next"]["action"], "start:a");
-  kill(pid, SIGTERM);
+  std::string id, before;
+  {
+    httplib::Client client(url);
+    const auto health = client.Get("/healthz");
+    ASSERT_TRUE(health);
+    EXPECT_EQ(health->status, 200);
+    const auto created = client.Post("/v1/sessions", R"({"policy": "pair"})", "application/json");
+    ASSERT_TRUE(created);
+    EXPECT_EQ(created->status, 201);
+    const auto session = nlohmann::json::parse(created->body);
+    EXPECT_TRUE(session["next"]["action"].is_null());  // at t = 0 the human decides first
+    id = session["session"];
+    // The human has nothing it can do yet (b waits for a): it waits; then the robot starts a.
+    const auto acted = client.Post("/v1/sessions/" + id + "/actions", R"({"agent": "human", "action": "wait"})", "application/json");
+    ASSERT_TRUE(acted);
+    EXPECT_EQ(acted->status, 200) << acted->body;
+    EXPECT_EQ(nlohmann::json::parse(acted->body)["next"]["action"], "start:a");
+    const auto robot = client.Post("/v1/sessions/" + id + "/actions", R"({"agent": "robot", "action": "start:a"})", "application/json");
+    ASSERT_TRUE(robot);
+    EXPECT_EQ(robot->status, 200);
+    before = client.Get("/v1/sessions/" + id)->body;
+  }
+  kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
+  auto [again, url2] = start_serving(dir, {run, "--port", "0", "--journal", journal});
+  ASSERT_FALSE(url2.empty());
+  {
+    httplib::Client client(url2);
+    const auto after = client.Get("/v1/sessions/" + id);
+    ASSERT_TRUE(after);
+    EXPECT_EQ(after->status, 200);
+    EXPECT_EQ(after->body, before);
+    EXPECT_NE(before.find("\"work\":\"start\""), std::string::npos) << before;  // the robot is on a
+  }
+  kill(again, SIGTERM);
+  waitpid(again, &status, 0);
   EXPECT_TRUE(WIFEXITED(status)) << "killed by a signal: " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(run_rarl({"serve", dir.string()}).exit_code, 2);

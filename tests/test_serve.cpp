@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include <httplib.h>
@@ -128,6 +129,57 @@ TEST_F(Serve, AGridStepIsPlayedOnceEveryActingAgentHasReported) {
   EXPECT_EQ(played["state"]["step"], 1);
   const json next = call("GET", "/v1/sessions/" + id + "/next");
   EXPECT_EQ(next["probabilities"].size(), 5u);
+}
+
+// Every accepted change is journaled: a service started again on the journal has the sessions
+// back in the same state, a pending grid report included; a damaged tail is cut off and
+// reported, the sessions before it kept, and new changes append after it.
+TEST_F(Serve, AJournalBringsEverySessionBack) {
+  const fs::path journal = root / ("journal_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(journal);
+  std::vector<fs::path> runs = {root / "gearbox", root / "bandit"};
+  std::string a, b, gone;
+  json state_a, state_b;
+  {
+    DecisionService first(runs, journal);
+    auto post = [&](const std::string& path, const std::string& body, int expect) {
+      const ServiceReply r = first.handle("POST", path, body);
+      EXPECT_EQ(r.status, expect) << r.body;
+      return json::parse(r.body);
+    };
+    a = post("/v1/sessions", R"({"policy": "gearbox"})", 201)["session"];
+    b = post("/v1/sessions", R"({"policy": "bandit"})", 201)["session"];
+    gone = post("/v1/sessions", R"({"policy": "bandit"})", 201)["session"];
+    post("/v1/sessions/" + a + "/actions", R"({"agent": "human", "action": "start:housing"})", 200);
+    post("/v1/sessions/" + a + "/actions", R"({"agent": "human", "action": "wait"})", 409);  // refused: not journaled
+    post("/v1/sessions/" + b + "/actions", R"({"agent": "human", "action": "W"})", 200);      // pending
+    EXPECT_EQ(first.handle("DELETE", "/v1/sessions/" + gone, "").status, 200);
+    state_a = json::parse(first.handle("GET", "/v1/sessions/" + a, "").body);
+    state_b = json::parse(first.handle("GET", "/v1/sessions/" + b, "").body);
+  }
+  {
+    DecisionService again(runs, journal);
+    EXPECT_EQ(again.restored(), 2u);
+    EXPECT_TRUE(again.journal_damage().empty()) << again.journal_damage();
+    EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + a, "").body), state_a);
+    EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + b, "").body), state_b);
+    EXPECT_EQ(again.handle("GET", "/v1/sessions/" + gone, "").status, 404);
+    // The robot's report completes the pending grid step.
+    EXPECT_EQ(json::parse(again.handle("POST", "/v1/sessions/" + b + "/actions", R"({"agent": "robot", "action": "W"})").body)
+                  ["state"]["step"], 1);
+  }
+  // A write cut short at the end of the journal.
+  { std::ofstream(journal / "journal.jsonl", std::ios::app) << R"({"op": "action", "session": ")"; }
+  {
+    DecisionService damaged(runs, journal);
+    EXPECT_EQ(damaged.restored(), 2u);
+    EXPECT_NE(damaged.journal_damage().find("does not end"), std::string::npos) << damaged.journal_damage();
+    EXPECT_EQ(json::parse(damaged.handle("GET", "/v1/sessions/" + b, "").body)["state"]["step"], 1);
+    EXPECT_EQ(damaged.handle("POST", "/v1/sessions", R"({"policy": "bandit"})").status, 201);
+  }
+  DecisionService clean(runs, journal);
+  EXPECT_TRUE(clean.journal_damage().empty()) << clean.journal_damage();
+  EXPECT_EQ(clean.restored(), 3u);
 }
 
 TEST_F(Serve, OverHttpWithLimitsAndAToken) {

@@ -23,7 +23,7 @@ volatile std::sig_atomic_t stop_requested = 0;
 struct Serve {
   std::vector<std::string> runs;
   HttpOptions http;
-  std::string token_file;
+  std::string token_file, journal;
 
   int run() {
     if (!token_file.empty()) {
@@ -40,7 +40,13 @@ struct Serve {
     sigaction(SIGTERM, &on_stop, nullptr);
     sigaction(SIGINT, &on_stop, nullptr);
     std::vector<std::filesystem::path> dirs(runs.begin(), runs.end());
-    DecisionService service(dirs);
+    DecisionService service(dirs, journal);
+    if (!journal.empty()) {
+      std::cerr << fmt::format("journal {}: {} session{} restored\n", journal, service.restored(), service.restored() == 1 ? "" : "s");
+      if (!service.journal_damage().empty())
+        std::cerr << "warning: journal " << journal << ": " << service.journal_damage()
+                  << "; that line and what followed were cut off, the sessions before it kept\n";
+    }
     if (http.host != "127.0.0.1" && http.host != "localhost" && http.token.empty())
       std::cerr << "warning: listening on " << http.host << " without --token-file: anyone who can reach it may drive the robot\n";
     HttpServer server(service, http);
@@ -79,6 +85,10 @@ void add_serve_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("runs", s->runs, "the run folders to serve (each by its folder's name)")->required();
   cmd->add_option("--host", s->http.host, "address to listen on; default 127.0.0.1");
   cmd->add_option("--port", s->http.port, "port; default 8080, 0 for any free one (printed)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--journal", s->journal,
+                  "record every accepted change in DIR/journal.jsonl, flushed before each reply; started again on it, the "
+                  "service has every session back")
+      ->type_name("DIR");
   cmd->add_option("--token-file", s->token_file, "require Authorization: Bearer TOKEN, the file's first line")->type_name("FILE");
   cmd->footer(
       "Routes (JSON): GET /healthz; GET /v1/policies; POST /v1/sessions {\"policy\": NAME}; GET and DELETE\n"

@@ -1,6 +1,9 @@
 #include "serve/decision_service.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <optional>
 
@@ -225,9 +228,92 @@ std::vector<std::string_view> split_path(std::string_view path) {
   return parts;
 }
 
+// The append-only record of accepted changes: one JSON object per line, flushed to the disk
+// (fdatasync) before the service answers.
+class Journal {
+ public:
+  explicit Journal(const fs::path& file) : path_(file) {}
+  ~Journal() {
+    if (f_) std::fclose(f_);
+  }
+  void open() {
+    f_ = std::fopen(path_.c_str(), "ab");
+    if (!f_) throw std::runtime_error("cannot append to " + path_.string());
+  }
+  void append(const Json& j) {
+    const std::string line = j.dump() + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0 || fdatasync(fileno(f_)) != 0)
+      throw std::runtime_error("cannot write the journal " + path_.string());
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+  FILE* f_ = nullptr;
+};
+
 }  // namespace
 
 struct DecisionService::Impl {
+  std::unique_ptr<Journal> journal;
+
+  void record(const Json& j) {
+    if (journal) journal->append(j);
+  }
+
+  // Opens a session of `policy` under `id` (a new one when empty); the policy must exist.
+  std::string open_session(const std::string& policy, std::string id) {
+    auto it = policies.find(policy);
+    if (it == policies.end()) throw Refused{404, fmt::format("no policy '{}'", policy)};
+    std::unique_ptr<Session> s;
+    if (it->second.grid) s = std::make_unique<GridSession>(*it->second.grid);
+    else s = std::make_unique<AssemblySession>(*it->second.assembly);
+    if (id.empty())
+      do id = fmt::format("{:016x}", ids.next());
+      while (sessions.count(id));
+    sessions[id] = {policy, std::move(s)};
+    return id;
+  }
+
+  // Replays the journal; returns the damage found (empty if none) after cutting it off.
+  std::string replay(const fs::path& file, size_t& restored) {
+    std::string text;
+    if (fs::exists(file)) text = read_text_file(file.string(), "journal");
+    size_t good = 0, line_no = 0;
+    std::string damage;
+    while (good < text.size()) {
+      ++line_no;
+      const size_t end = text.find('\n', good);
+      const std::string_view line(text.data() + good, (end == std::string::npos ? text.size() : end) - good);
+      try {
+        if (end == std::string::npos) throw std::runtime_error("it does not end (a write cut short)");
+        const Json j = Json::parse(line);
+        const std::string op = j.at("op").get<std::string>(), id = j.at("session").get<std::string>();
+        if (op == "create") {
+          open_session(j.at("policy").get<std::string>(), id);
+        } else if (op == "action") {
+          const std::optional<Agent> agent = agent_named(j.at("agent"));
+          if (!agent) throw std::runtime_error("no such agent");
+          session(id).act(*agent, j.at("action").get<std::string>());
+        } else if (op == "delete") {
+          session(id);
+          sessions.erase(id);
+        } else {
+          throw std::runtime_error("unknown op '" + op + "'");
+        }
+      } catch (const Refused& r) {
+        damage = fmt::format("line {}: {}", line_no, r.message);
+      } catch (const std::exception& e) {
+        damage = fmt::format("line {}: {}", line_no, e.what());
+      }
+      if (!damage.empty()) break;
+      good = end + 1;
+    }
+    if (!damage.empty()) fs::resize_file(file, good);  // appends continue after the last good line
+    restored = sessions.size();
+    return damage;
+  }
+
   std::map<std::string, Policy> policies;
   std::map<std::string, std::pair<std::string, std::unique_ptr<Session>>> sessions;  // id -> (policy, session)
   SplitMix64 ids{static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
@@ -282,13 +368,8 @@ struct DecisionService::Impl {
       const Json j = parse_body(body);
       if (!j.contains("policy") || !j["policy"].is_string()) throw Refused{400, "expected {\"policy\": NAME}"};
       const std::string name = j["policy"].get<std::string>();
-      auto it = policies.find(name);
-      if (it == policies.end()) throw Refused{404, fmt::format("no policy '{}'", name)};
-      std::unique_ptr<Session> s;
-      if (it->second.grid) s = std::make_unique<GridSession>(*it->second.grid);
-      else s = std::make_unique<AssemblySession>(*it->second.assembly);
-      const std::string id = fmt::format("{:016x}", ids.next());
-      sessions[id] = {name, std::move(s)};
+      const std::string id = open_session(name, "");
+      record({{"op", "create"}, {"session", id}, {"policy", name}});
       Json out = session_json(id);
       out["next"] = sessions[id].second->next();
       return reply(201, out);
@@ -299,6 +380,7 @@ struct DecisionService::Impl {
       if (method == "DELETE") {
         (void)s;
         sessions.erase(std::string(parts[2]));
+        record({{"op", "delete"}, {"session", parts[2]}});
         return reply(200, {{"deleted", parts[2]}});
       }
       throw Refused{405, "use GET or DELETE"};
@@ -311,11 +393,13 @@ struct DecisionService::Impl {
       if (!agent) throw Refused{400, "expected \"agent\": \"robot\" or \"human\""};
       if (!j.contains("action") || !j["action"].is_string()) throw Refused{400, "expected \"action\": a string"};
       Json out;
+      const std::string action = j["action"].get<std::string>();
       try {
-        out = s.act(*agent, j["action"].get<std::string>());
+        out = s.act(*agent, action);
       } catch (const InputError& e) {
         throw Refused{400, e.problem() + (e.expected().empty() ? "" : " (" + e.expected() + ")")};
       }
+      record({{"op", "action"}, {"session", parts[2]}, {"agent", name_of(*agent)}, {"action", action}});
       out["state"] = s.state();
       out["next"] = s.next();
       return reply(200, out);
@@ -329,7 +413,8 @@ struct DecisionService::Impl {
   }
 };
 
-DecisionService::DecisionService(const std::vector<fs::path>& runs) : impl_(std::make_unique<Impl>()) {
+DecisionService::DecisionService(const std::vector<fs::path>& runs, const fs::path& journal_dir)
+    : impl_(std::make_unique<Impl>()) {
   for (const auto& dir : runs) {
     run_files::require_run(dir);
     Policy p;
@@ -346,6 +431,13 @@ DecisionService::DecisionService(const std::vector<fs::path>& runs) : impl_(std:
       p.task_name = p.assembly->task.name;
     }
     impl_->policies.emplace(p.name, std::move(p));
+  }
+  if (!journal_dir.empty()) {
+    fs::create_directories(journal_dir);
+    const fs::path file = journal_dir / "journal.jsonl";
+    journal_damage_ = impl_->replay(file, restored_);
+    impl_->journal = std::make_unique<Journal>(file);
+    impl_->journal->open();
   }
 }
 

@@ -12,6 +12,11 @@
 //   GET    /v1/sessions/ID/next
 // Requests are served one at a time (a mutex): a learner is not safe to share between threads,
 // and one session's actions must apply in the order they arrive.
+// With a journal (DIR/journal.jsonl) every accepted change — a session opened, an action
+// applied, a session closed — is appended and flushed to disk before the reply; a service
+// started on the same journal replays it and has every session back. A damaged or truncated
+// tail (a line that does not parse, or does not end) is reported, cut off, and what precedes it
+// kept.
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -30,17 +35,22 @@ class DecisionService {
  public:
   // Loads every run (InputError when one is not a finished run, or two share a name: a run is
   // named by its folder's last component).
-  explicit DecisionService(const std::vector<std::filesystem::path>& runs);
+  explicit DecisionService(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& journal_dir = {});
   ~DecisionService();
 
   ServiceReply handle(std::string_view method, std::string_view path, std::string_view body);
 
   size_t sessions() const;
+  // What replaying the journal found: sessions restored, and the damage cut off (empty if none).
+  size_t restored() const { return restored_; }
+  const std::string& journal_damage() const { return journal_damage_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   mutable std::mutex mutex_;
+  size_t restored_ = 0;
+  std::string journal_damage_;
 };
 
 }  // namespace rarl
