@@ -19,6 +19,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The links (src, href) of a report page; each must name a file next to it.
+int count_existing_links(const fs::path& index) {
+  std::ifstream in(index);
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  const std::regex link(R"re((?:src|href)="([^"]+)")re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(fs::exists(index.parent_path() / (*it)[1].str())) << (*it)[1].str();
+  }
+  return links;
+}
+
 TEST(Reproduce, TheReportHoldsEveryFileItLinksTo) {
   ReproduceOptions o;
   o.seeds = 2;
@@ -30,15 +43,7 @@ TEST(Reproduce, TheReportHoldsEveryFileItLinksTo) {
   fs::remove_all(o.out);
   const fs::path index = reproduce(testing::workcell(), o);
   ASSERT_TRUE(fs::exists(index));
-  std::ifstream in(index);
-  const std::string html((std::istreambuf_iterator<char>(in)), {});
-  const std::regex link(R"re((?:src|href)="([^"]+)")re");
-  int links = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator(); ++it) {
-    ++links;
-    EXPECT_TRUE(fs::exists(o.out / (*it)[1].str())) << (*it)[1].str();
-  }
-  EXPECT_GE(links, 10);  // figures per seed, frames, the GIF, the tables
+  EXPECT_GE(count_existing_links(index), 10);  // figures per seed, frames, the GIF, the tables
   for (const char* f : {"results.md", "results.json", "episode.gif", "grid.svg", "figure3-seed2.svg", "figure3-late-seed2.svg"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
   std::ifstream js(o.out / "results.json");
@@ -67,15 +72,7 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
   gearbox.origin = "test";
   const std::vector<StudyProduct> products = {gearbox, generated_product(6, 1)};
   const fs::path index = study_assemblies(products, o);
-  std::ifstream in(index);
-  const std::string html((std::istreambuf_iterator<char>(in)), {});
-  const std::regex link(R"re((?:src|href)="([^"]+)")re");
-  int links = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator(); ++it) {
-    ++links;
-    EXPECT_TRUE(fs::exists(o.out / (*it)[1].str())) << (*it)[1].str();
-  }
-  EXPECT_GE(links, 1 + 2 * 2 * 2);  // the gap plot; per product and recipe a curve and a Gantt chart at least
+  EXPECT_GE(count_existing_links(index), 1 + 2 * 2 * 2);  // the gap plot; per product and recipe a curve and a Gantt chart at least
   std::ifstream js(o.out / "results.json");
   const auto j = nlohmann::json::parse(js);
   ASSERT_EQ(j["products"].size(), 2u);

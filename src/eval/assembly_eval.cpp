@@ -107,10 +107,10 @@ Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint
   };
 }
 
-WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans, int episodes) {
+WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans) {
   WorstFound w;
   for (const auto& h : humans)
-    for (int e = 0; e < episodes; ++e) {
+    for (int e = 0; e < h.episodes; ++e) {
       const PlayedEpisode p = play(task, robot, h.choose);
       if (p.end.terminated && (!w.value || p.end.t > *w.value)) w.value = p.end.t, w.by = h.name;
     }
@@ -146,34 +146,33 @@ AssemblyEvaluation evaluate_assembly(AssemblyRun& run, const std::string& spec_g
   const std::string spec = !spec_given.empty() ? spec_given : run.human ? "trained" : "cooperative";
   AssemblyEvaluation ev;
   ev.human = spec;
-  if (spec == "worst-case") {
-    // One episode: the robot is played greedily and the human's best response is exact.
-    ev.worst_case = learned_worst_case(run, run.task.human, max_states);
-    if (!ev.worst_case->value) return ev;
-    ev.first = ev.worst_case->episode;
-    episodes = 1;
-  }
-  const Chooser robot = learned_chooser(*run.robot, Agent::robot, greedy);
-  const Chooser human = spec == "worst-case" ? Chooser() : human_chooser(run, spec, seed, greedy, source);
-  ev.episodes = episodes;
   double total = 0, mistakes = 0, delay = 0;
-  for (int e = 0; e < episodes; ++e) {
-    const PlayedEpisode played = human ? play(run.task, robot, human) : ev.first;
-    if (e == 0) ev.first = played;
+  auto tally = [&](const PlayedEpisode& played) {
+    if (ev.episodes++ == 0) ev.first = played;
     int m = 0, d = 0;
     count_budget(played, m, d);
     mistakes += m;
     delay += d;
-    if (!played.end.terminated) continue;
+    if (!played.end.terminated) return;
     const int t = played.end.t;
     ev.best = ev.completed ? std::min(ev.best, t) : t;
     ev.worst = ev.completed ? std::max(ev.worst, t) : t;
     ++ev.completed;
     total += t;
+  };
+  if (spec == "worst-case") {
+    // One episode: the robot is played greedily and the human's best response is exact.
+    ev.worst_case = learned_worst_case(run, run.task.human, max_states);
+    if (!ev.worst_case->value) return ev;
+    tally(ev.worst_case->episode);
+  } else {
+    const Chooser robot = learned_chooser(*run.robot, Agent::robot, greedy);
+    const Chooser human = human_chooser(run, spec, seed, greedy, source);
+    for (int e = 0; e < episodes; ++e) tally(play(run.task, robot, human));
   }
   ev.mean_makespan = ev.completed ? total / ev.completed : 0;
-  ev.mean_mistakes = mistakes / episodes;
-  ev.mean_delay = delay / episodes;
+  ev.mean_mistakes = mistakes / ev.episodes;
+  ev.mean_delay = delay / ev.episodes;
   return ev;
 }
 
@@ -191,9 +190,9 @@ Certificate certify(AssemblyRun& run, const AssemblyValues& values, const ValueO
   if (!c.learned_worst.value && !c.learned_worst.unbounded) {
     // Past the solver: the worst the other humans find is a lower bound on T_worst.
     std::vector<NamedChooser> humans;
-    if (run.human) humans.push_back({"trained", learned_chooser(*run.human, Agent::human, true)});
-    for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "certify")});
-    const WorstFound w = worst_found(task, robot, humans, 20);
+    if (run.human) humans.push_back({"trained", learned_chooser(*run.human, Agent::human, true), 1});
+    for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "certify"), 20});
+    const WorstFound w = worst_found(task, robot, humans);
     c.learned_worst_found = w.value;
     c.learned_worst_found_by = w.by;
   }

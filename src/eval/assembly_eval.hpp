@@ -78,16 +78,18 @@ Certificate certify(AssemblyRun& run, const AssemblyValues& values, const ValueO
 // generator seeded with `seed`. Throws InputError naming `source` on a bad spec.
 Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint64_t seed, const std::string& source);
 
-// The largest makespan `humans` reach against `robot` in completed episodes (each human played
-// `episodes` times): a lower bound on the robot's T_worst, for tasks past the exact programme.
+// The largest makespan `humans` reach against `robot` in completed episodes: a lower bound on
+// the robot's T_worst, for tasks past the exact programme. A deterministic human (a greedy
+// learner) needs one episode; a random one several.
 struct NamedChooser {
   std::string name;
   Chooser choose;
+  int episodes = 1;
 };
 struct WorstFound {
   std::optional<int> value;
   std::string by;  // the human that reached it
 };
-WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans, int episodes);
+WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans);
 
 }  // namespace rarl

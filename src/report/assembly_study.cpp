@@ -1,12 +1,9 @@
 #include "report/assembly_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +11,7 @@
 #include "eval/assembly_eval.hpp"
 #include "report/assembly_pictures.hpp"
 #include "report/chart.hpp"
+#include "report/parallel_runs.hpp"
 #include "rl/trainer.hpp"
 #include "solve/baselines.hpp"
 #include "task/product_import.hpp"
@@ -325,31 +323,16 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       if (r.human == "worst-case" && !results[i].t_rob()) continue;
       for (int seed = 1; seed <= o.seeds; ++seed) jobs.push_back({i, &r, seed, run_dir(products[i].name, r, seed)});
     }
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (size_t k; (k = next++) < jobs.size();) {
-      const Job& j = jobs[k];
-      try {
-        fs::remove_all(j.dir);
-        TrainConfig c = o.config;
-        c.mode = j.recipe->mode;
-        c.human = j.recipe->human;
-        c.seed = static_cast<uint64_t>(j.seed);
-        Trainer(c, products[j.product].task, j.dir).run();
-        std::lock_guard lock(mutex);
-        say(fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string()));
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < std::max(1, o.workers); ++w) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  train_in_parallel(jobs.size(), o.workers, [&](size_t k) {
+    const Job& j = jobs[k];
+    fs::remove_all(j.dir);
+    TrainConfig c = o.config;
+    c.mode = j.recipe->mode;
+    c.human = j.recipe->human;
+    c.seed = static_cast<uint64_t>(j.seed);
+    Trainer(c, products[j.product].task, j.dir).run();
+    return fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string());
+  }, o.progress);
 
   // Certify every run; draw each product's pictures.
   for (auto& p : results) {
@@ -422,9 +405,9 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       const PriorityRule rule = b.name == "critical-path" ? critical_path_rule(task) : plan_rule(task, p.values.nominal_plan);
       std::vector<NamedChooser> humans;
       for (auto& run : adversaries)
-        humans.push_back({fmt::format("trained (seed {})", run.config.seed), learned_chooser(*run.human, Agent::human, true)});
-      for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "study")});
-      p.baseline_found[b.name] = worst_found(task, rule_chooser(rule, Agent::robot), humans, 20);
+        humans.push_back({fmt::format("trained (seed {})", run.config.seed), learned_chooser(*run.human, Agent::human, true), 1});
+      for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "study"), 20});
+      p.baseline_found[b.name] = worst_found(task, rule_chooser(rule, Agent::robot), humans);
     }
     say(fmt::format("certified {}", name));
   }

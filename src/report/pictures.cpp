@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -94,81 +95,11 @@ ReturnSeries read_returns(const fs::path& metrics) {
   return s;
 }
 
-void plot_returns(const ReturnSeries& series, const fs::path& path, int width, int height) {
-  Canvas canvas(path, width, height);
-  cairo_t* cr = canvas.cr();
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  const double left = 70, right = 20, top = 40, bottom = 50;
-  const double w = width - left - right, h = height - top - bottom;
-  const size_t n = std::max(series.robot.size(), series.human.size());
-  double lo = 0, hi = 0;
-  for (const auto* v : {&series.robot, &series.human})
-    for (double r : *v) lo = std::min(lo, r), hi = std::max(hi, r);
-  if (hi - lo < 1e-9) hi = lo + 1;
-  const double pad = (hi - lo) * 0.04;
-  lo -= pad, hi += pad;
-  auto X = [&](double i) { return left + w * (n > 1 ? i / (n - 1) : 0.5); };
-  auto Y = [&](double r) { return top + h * (hi - r) / (hi - lo); };
-
-  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, left, top, w, h);
-  cairo_stroke(cr);
-  for (double t : ticks(lo, hi)) {
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, left, Y(t));
-    cairo_line_to(cr, left + w, Y(t));
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, 8, Y(t) + 4, fmt::format("{:g}", t), 11);
-  }
-  if (n > 1)
-    for (double t : ticks(0, static_cast<double>(n - 1))) text(cr, X(t) - 10, top + h + 18, fmt::format("{:g}", t), 11);
-  text(cr, left + w / 2 - 30, height - 12, "episode", 12);
-  text(cr, left, 24, "Training: per-episode return (dots), mean of the last 50 episodes (lines)", 14);
-
-  for (const auto& [v, colour] : {std::pair{&series.robot, kRobotColour}, std::pair{&series.human, kHumanColour}}) {
-    set(cr, colour, 0.35);
-    // At most about 5,000 dots per agent keep the SVG small; the line uses every episode.
-    const size_t stride = std::max<size_t>(1, v->size() / 5000);
-    for (size_t i = 0; i < v->size(); i += stride) {
-      cairo_arc(cr, X(static_cast<double>(i)), Y((*v)[i]), 1.6, 0, 2 * M_PI);
-      cairo_fill(cr);
-    }
-    const std::vector<double> mean = running_mean(*v, 50);
-    set(cr, colour);
-    cairo_set_line_width(cr, 2);
-    for (size_t i = 0; i < mean.size(); ++i) {
-      if (i == 0) cairo_move_to(cr, X(0), Y(mean[0]));
-      else cairo_line_to(cr, X(static_cast<double>(i)), Y(mean[i]));
-    }
-    cairo_stroke(cr);
-  }
-  // Legend.
-  const double lx = left + w - 120, ly = top + 14;
-  int row = 0;
-  for (const auto& [name, v, colour] : {std::tuple{"robot", &series.robot, kRobotColour}, std::tuple{"human", &series.human, kHumanColour}}) {
-    if (v->empty()) continue;
-    set(cr, colour);
-    cairo_rectangle(cr, lx, ly + row * 18 - 8, 18, 4);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, lx + 24, ly + row * 18, name, 12);
-    ++row;
-  }
-  canvas.finish();
-}
-
-void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
-  Chart c;
-  c.title = "Late phase: returns after the first 10% of episodes, mean of 50 (axis from the 1st percentile)";
-  c.x_label = "episode";
-  c.y_label = "return";
+// Each agent's returns from episode `from` on: dots, and the mean of the last 50 as a line.
+static void add_returns(Chart& c, const ReturnSeries& series, size_t from) {
   for (const auto& [v, colour, name] :
        {std::tuple{&series.robot, kRobotColour, "robot"}, std::tuple{&series.human, kHumanColour, "human"}}) {
-    if (v->empty()) continue;
-    const size_t from = v->size() / 10;
+    if (v->size() <= from) continue;
     const std::vector<double> mean = running_mean(*v, 50);
     ChartSeries dots{"", colour, {}, {}, true, false, 0.35}, line{name, colour, {}, {}, false, true};
     for (size_t i = from; i < v->size(); ++i) {
@@ -177,9 +108,26 @@ void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
       line.x.push_back(static_cast<double>(i));
       line.y.push_back(mean[i]);
     }
-    c.series.push_back(dots);
-    c.series.push_back(line);
+    c.series.push_back(std::move(dots));
+    c.series.push_back(std::move(line));
   }
+}
+
+void plot_returns(const ReturnSeries& series, const fs::path& path, int width, int height) {
+  Chart c;
+  c.title = "Training: per-episode return (dots), mean of the last 50 episodes (lines)";
+  c.x_label = "episode";
+  c.y_label = "return";
+  add_returns(c, series, 0);
+  draw_chart(c, path, width, height);
+}
+
+void plot_late_returns(const ReturnSeries& series, const fs::path& path) {
+  Chart c;
+  c.title = "Late phase: returns after the first 10% of episodes, mean of 50 (axis from the 1st percentile)";
+  c.x_label = "episode";
+  c.y_label = "return";
+  add_returns(c, series, std::max(series.robot.size(), series.human.size()) / 10);
   // A rare collision spike of -1,500 would flatten the rest again: the axis starts at the 1st
   // percentile, and the returns below it are drawn on its edge.
   std::vector<double> late;

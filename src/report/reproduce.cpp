@@ -1,8 +1,5 @@
 #include "report/reproduce.hpp"
 
-#include <atomic>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -10,6 +7,7 @@
 #include "eval/evaluate.hpp"
 #include "eval/human_model.hpp"
 #include "report/episode_frames.hpp"
+#include "report/parallel_runs.hpp"
 #include "report/pictures.hpp"
 #include "rl/trainer.hpp"
 #include "util/atomic_file.hpp"
@@ -98,30 +96,15 @@ fs::path reproduce(const Task& task, const ReproduceOptions& o) {
   for (int seed = 1; seed <= o.seeds; ++seed)
     for (const char* mode : {"single", "adversarial"})
       jobs.push_back({mode, seed, o.out / "runs" / fmt::format("{}-seed{}", mode, seed)});
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (size_t i; (i = next++) < jobs.size();) {
-      const Job& j = jobs[i];
-      try {
-        fs::remove_all(j.dir);
-        TrainConfig c = o.config;
-        c.mode = j.mode;
-        c.seed = static_cast<uint64_t>(j.seed);
-        Trainer(c, task, j.dir).run();
-        std::lock_guard lock(mutex);
-        say(fmt::format("trained {} seed {} -> {}", j.mode, j.seed, j.dir.string()));
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < std::max(1, o.workers); ++w) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  train_in_parallel(jobs.size(), o.workers, [&](size_t i) {
+    const Job& j = jobs[i];
+    fs::remove_all(j.dir);
+    TrainConfig c = o.config;
+    c.mode = j.mode;
+    c.seed = static_cast<uint64_t>(j.seed);
+    Trainer(c, task, j.dir).run();
+    return fmt::format("trained {} seed {} -> {}", j.mode, j.seed, j.dir.string());
+  }, o.progress);
 
   // Evaluate every robot against every human model (the trained adversary of the same seed).
   std::vector<Row> rows;

@@ -261,15 +261,30 @@ void Learner::value(std::span<const float> observations, int n, std::span<float>
   std::copy_n(v.data_ptr<float>(), n, values.begin());
 }
 
+// The first of the largest legal logits, as argmax over the masked softmax picks it.
+static int32_t first_best(const float* logits, int n, std::span<const uint8_t> mask) {
+  int32_t best = -1;
+  for (int32_t a = 0; a < n; ++a)
+    if ((mask.empty() || mask[a]) && (best < 0 || logits[a] > logits[best])) best = a;
+  return best < 0 ? 0 : best;
+}
+
 int32_t Learner::greedy_action(std::span<const float> observation, std::span<const uint8_t> mask) {
   torch::NoGradGuard no_grad;
   const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()})).contiguous();
-  const float* l = logits.data_ptr<float>();
-  // The first of the largest legal logits, as argmax over the masked softmax picks it.
-  int32_t best = -1;
-  for (int32_t a = 0; a < impl_->num_actions; ++a)
-    if ((mask.empty() || mask[a]) && (best < 0 || l[a] > l[best])) best = a;
-  return best < 0 ? 0 : best;
+  return first_best(logits.data_ptr<float>(), impl_->num_actions, mask);
+}
+
+Learner::Decision Learner::decide(std::span<const float> observation, std::span<const uint8_t> mask) {
+  torch::NoGradGuard no_grad;
+  const auto [raw, v] = impl_->net->forward(copy_floats(observation, {1, impl_->shape.size()}));
+  const torch::Tensor logits = raw.contiguous();
+  const torch::Tensor p = masked_log_softmax(logits, legal_of(mask, 1, impl_->num_actions)).exp().contiguous();
+  Decision d;
+  d.action = first_best(logits.data_ptr<float>(), impl_->num_actions, mask);
+  d.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
+  d.value = v.item<float>();
+  return d;
 }
 
 std::vector<float> Learner::probabilities(std::span<const float> observation, std::span<const uint8_t> mask) {

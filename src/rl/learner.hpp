@@ -48,6 +48,14 @@ class Learner {
   void observe(std::span<const float> observations, int n);
   // The most probable legal action for one observation: act(..., greedy) without the critic.
   int32_t greedy_action(std::span<const float> observation, std::span<const uint8_t> mask);
+  // For one observation, from one forward pass: the greedy action (as greedy_action), the
+  // probabilities of every action (masked) and the critic's value.
+  struct Decision {
+    int32_t action = 0;
+    std::vector<float> probabilities;
+    float value = 0;
+  };
+  Decision decide(std::span<const float> observation, std::span<const uint8_t> mask);
   // The policy's action probabilities for one observation (masked when a mask is given).
   std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask = {});
   int num_actions() const;

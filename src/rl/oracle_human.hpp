@@ -25,7 +25,6 @@ class OracleHuman final : public ScriptedHuman {
   void refresh(std::string_view robot_policy);
   const std::string& policy() const { return policy_bytes_; }
   bool stopped() const { return stopped_; }
-  int64_t states() const { return solver_ ? solver_->states() : 0; }
 
  private:
   AssemblyTask task_;

@@ -54,14 +54,11 @@ struct Policy {
 // The probabilities of the legal actions and the critic's value, for `next`.
 Json decision_json(Learner& learner, std::span<const float> obs, std::span<const uint8_t> mask,
                    const std::function<std::string(int)>& name_of_action) {
-  const std::vector<float> p = learner.probabilities(obs, mask);
-  float value = 0;
-  learner.value(obs, 1, {&value, 1});
-  const int32_t best = learner.greedy_action(obs, mask);
+  const Learner::Decision d = learner.decide(obs, mask);
   Json probs = Json::object();
-  for (size_t a = 0; a < p.size(); ++a)
-    if (mask.empty() || mask[a]) probs[name_of_action(static_cast<int>(a))] = p[a];
-  return {{"action", name_of_action(best)}, {"probabilities", probs}, {"value", value}};
+  for (size_t a = 0; a < d.probabilities.size(); ++a)
+    if (mask.empty() || mask[a]) probs[name_of_action(static_cast<int>(a))] = d.probabilities[a];
+  return {{"action", name_of_action(d.action)}, {"probabilities", probs}, {"value", d.value}};
 }
 
 class Session {
