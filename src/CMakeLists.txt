@@ -45,7 +45,8 @@ add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp rep
 target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_assembly_report rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
 
 # The decision service: sessions over loaded runs, and its HTTP server (cpp-httplib).
-add_library(rarl_serve STATIC serve/decision_service.cpp serve/http_server.cpp)
+add_library(rarl_serve STATIC serve/state_json.cpp serve/served_policy.cpp serve/sessions.cpp serve/journal.cpp
+            serve/service_metrics.cpp serve/decision_service.cpp serve/http_server.cpp)
 target_link_libraries(rarl_serve PUBLIC rarl_eval PRIVATE fmt::fmt nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 
 add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp

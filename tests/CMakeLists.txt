@@ -23,7 +23,7 @@ gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(rarl_rl_tests test_gae.cpp test_ppo_loss.cpp test_train_config.cpp test_training.cpp
                              test_human_models.cpp test_adversarial.cpp test_pictures.cpp test_reproduce.cpp
                              test_assembly_learning.cpp test_serve.cpp)
-target_link_libraries(rarl_rl_tests PRIVATE rarl_report rarl_serve PkgConfig::HTTPLIB GTest::gtest_main nlohmann_json::nlohmann_json
+target_link_libraries(rarl_rl_tests PRIVATE rarl_report rarl_serve PkgConfig::HTTPLIB GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
                       PkgConfig::CAIRO GIF::GIF ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_compile_definitions(rarl_rl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

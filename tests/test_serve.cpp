@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <climits>
+#include <functional>
 #include <thread>
 
+#include <fmt/format.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +18,7 @@
 #include "eval/assembly_eval.hpp"
 #include "game/assembly/assembly_humans.hpp"
 #include "rl/trainer.hpp"
+#include "solve/exact_solver.hpp"
 #include "serve/http_server.hpp"
 #include "test_tasks.hpp"
 
@@ -24,7 +28,70 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Two trained runs, shared by the tests of this file: a gearbox robot and a bandit robot.
+// An assembly episode played through the service: the robot plays what `next` says, the human
+// what `human` chooses in a mirror of the game. Every state and `next` on the way is kept, so
+// /v1/decide can be asked the same, and the game's end compared.
+using Call = std::function<json(const std::string& method, const std::string& path, const std::string& body, int expect)>;
+using HumanChoice = std::function<AssemblyAction(const AssemblyGame& mirror, AssemblyAction robot_now)>;
+struct Played {
+  int t = 0;
+  bool terminated = false;
+  std::vector<json> states, nexts;  // before every robot or human decision
+};
+Played play_assembly(const Call& call, const std::string& policy, const AssemblyTask& task, const HumanChoice& human) {
+  AssemblyGame mirror(task);
+  const std::string id = call("POST", "/v1/sessions", json{{"policy", policy}}.dump(), 201)["session"];
+  const std::string actions = "/v1/sessions/" + id + "/actions";
+  Played p;
+  while (!mirror.over() && p.states.size() < 500) {
+    p.states.push_back(call("GET", "/v1/sessions/" + id, "", 200)["state"]);
+    p.nexts.push_back(call("GET", "/v1/sessions/" + id + "/next", "", 200));
+    AssemblyAction r, h;
+    if (mirror.decides(Agent::robot)) {
+      const json& next = p.nexts.back();
+      if (!next["action"].is_string()) break;
+      r = parse_assembly_actions(next["action"].get<std::string>(), task, "next").front().action;
+      call("POST", actions, json{{"agent", "robot"}, {"action", token_of(r, task)}}.dump(), 200);
+    }
+    if (mirror.decides(Agent::human)) {
+      h = human(mirror, r);
+      call("POST", actions, json{{"agent", "human"}, {"action", token_of(h, task)}}.dump(), 200);
+    }
+    mirror.step(r, h);
+  }
+  const json end = call("GET", "/v1/sessions/" + id, "", 200)["state"];
+  EXPECT_EQ(end["t"], mirror.state().t);
+  p.t = mirror.state().t;
+  p.terminated = end["terminated"];
+  return p;
+}
+
+HumanChoice scripted(const std::string& spec, const AssemblyTask& task, uint64_t seed) {
+  auto h = std::shared_ptr<ScriptedHuman>(make_scripted_human(spec, task));
+  auto rng = std::make_shared<SplitMix64>(seed);
+  return [h, rng](const AssemblyGame& g, AssemblyAction robot_now) {
+    return h->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), robot_now}, *rng);
+  };
+}
+
+// The service over HTTP on a free loopback port, for the life of the object.
+struct Serving {
+  Serving(DecisionService& service, HttpOptions o) : server(service, any_port(o)), port(server.bind()), thread([this] { server.serve(); }) {}
+  static HttpOptions any_port(HttpOptions o) {
+    o.port = 0;
+    return o;
+  }
+  ~Serving() {
+    server.stop();
+    thread.join();
+  }
+  HttpServer server;
+  int port;
+  std::thread thread;
+};
+
+// Three trained runs, shared by the tests of this file: a gearbox robot, a bandit robot (grid) and
+// a robot of a task where every robot is bounded.
 class Serve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -36,8 +103,31 @@ class Serve : public ::testing::Test {
     c.total_steps = 4096;
     Trainer(c, testing::assembly_from(testing::kGearboxAssembly), root / "gearbox").run();
     Trainer(c, testing::task_from(testing::kBandit), root / "bandit").run();
+    Trainer(c, testing::assembly_from(kLine), root / "line").run();
   }
-  void SetUp() override { service = std::make_unique<DecisionService>(std::vector<fs::path>{root / "gearbox", root / "bandit"}); }
+  void SetUp() override {
+    service = std::make_unique<DecisionService>(std::vector<fs::path>{root / "gearbox", root / "bandit", root / "line"});
+  }
+
+  // Every operation is the human's to do too, there is no delay budget and the robot cannot
+  // hold: the human keeps working, so every robot, trained or not, has a finite worst case.
+  static constexpr const char* kLine = R"(
+kind: assembly
+name: line
+operations:
+  - {id: a, robot: 2, human: 3}
+  - {id: b, after: [a], robot: 3, human: 2}
+  - {id: c, robot: 2, human: 2}
+  - {id: d, after: [b, c], robot: 1, human: 2, rework: 1}
+human: {mistakes: 1, delay: 0}
+rules: {turns: alternating, robot_hold: false}
+)";
+
+  Call caller() {
+    return [this](const std::string& method, const std::string& path, const std::string& body, int expect) {
+      return call(method, path, body, expect);
+    };
+  }
 
   json call(const std::string& method, const std::string& path, const std::string& body = "", int expect = 200) {
     const ServiceReply r = service->handle(method, path, body);
@@ -52,7 +142,7 @@ class Serve : public ::testing::Test {
 TEST_F(Serve, HealthAndPolicies) {
   EXPECT_EQ(call("GET", "/healthz")["status"], "ok");
   const json p = call("GET", "/v1/policies")["policies"];
-  ASSERT_EQ(p.size(), 2u);
+  ASSERT_EQ(p.size(), 3u);
   EXPECT_EQ(p[0]["name"], "bandit");
   EXPECT_EQ(p[0]["kind"], "grid");
   EXPECT_EQ(p[1]["name"], "gearbox");
@@ -86,36 +176,158 @@ TEST_F(Serve, BadRequestsGetTheirStatusAndChangeNothing) {
 }
 
 // Played through the service, decision by decision, the learned robot with the cooperative
-// human ends where the same two end in the game itself.
+// human ends where the same two end in the game itself, and `next` is the learner's greedy
+// action at every robot decision.
 TEST_F(Serve, AnAssemblyEpisodeThroughTheServiceEqualsTheGame) {
   AssemblyRun run = load_assembly_run(root / "gearbox");
+  const Played p = play_assembly(caller(), "gearbox", run.task, scripted("cooperative", run.task, 1));
+  EXPECT_TRUE(p.terminated);
+  EXPECT_EQ(evaluate_assembly(run, "cooperative", 1, true, 1, 100000, "test").worst, p.t);
+  // Replayed in a game with the learner deciding, every `next` is its greedy action.
   AssemblyGame mirror(run.task);
-  const auto human = make_scripted_human("cooperative", run.task);
-  SplitMix64 rng(1);
-  json session = call("POST", "/v1/sessions", R"({"policy": "gearbox"})", 201);
-  const std::string id = session["session"];
-  int decisions = 0;
-  while (!mirror.over()) {
-    AssemblyAction r, h;
-    if (mirror.decides(Agent::robot)) {
-      r = action_at(run.robot->greedy_action(mirror.observation(Agent::robot), mirror.mask(Agent::robot)), run.task.size());
-      const json next = call("GET", "/v1/sessions/" + id + "/next");
-      ASSERT_EQ(next["action"], token_of(r, run.task));
-      call("POST", "/v1/sessions/" + id + "/actions", json{{"agent", "robot"}, {"action", token_of(r, run.task)}}.dump());
+  int robot_decisions = 0;
+  for (size_t i = 0; i < p.states.size(); ++i) {
+    if (!mirror.decides(Agent::robot)) {
+      EXPECT_TRUE(p.nexts[i]["action"].is_null());
+    } else {
+      ++robot_decisions;
+      EXPECT_EQ(p.nexts[i]["action"],
+                token_of(action_at(run.robot->greedy_action(mirror.observation(Agent::robot), mirror.mask(Agent::robot)),
+                                   run.task.size()), run.task));
     }
-    if (mirror.decides(Agent::human)) {
-      h = human->act({mirror.layout(), mirror.state(), mirror.view(), mirror.mask(Agent::human), r}, rng);
-      call("POST", "/v1/sessions/" + id + "/actions", json{{"agent", "human"}, {"action", token_of(h, run.task)}}.dump());
-    }
+    AssemblyAction r = mirror.decides(Agent::robot)
+                           ? parse_assembly_actions(p.nexts[i]["action"].get<std::string>(), run.task, "next").front().action
+                           : AssemblyAction{};
+    AssemblyAction h;
+    if (mirror.decides(Agent::human)) h = scripted("cooperative", run.task, 1)(mirror, r);  // stateless: same choice
     mirror.step(r, h);
-    ++decisions;
   }
-  const json end = call("GET", "/v1/sessions/" + id)["state"];
-  EXPECT_EQ(end["t"], mirror.state().t);
-  EXPECT_EQ(end["terminated"], true);
-  EXPECT_GT(decisions, 5);
-  EXPECT_EQ(evaluate_assembly(run, "cooperative", 1, true, 1, 100000, "test").worst, mirror.state().t);
-  call("POST", "/v1/sessions/" + id + "/actions", R"({"agent": "robot", "action": "wait"})", 409);  // over
+  EXPECT_GT(robot_decisions, 2);
+  EXPECT_EQ(mirror.state().t, p.t);
+}
+
+// /v1/decide, given the states a session went through, answers in one batch what `next`
+// answered at each (a state out of the robot's turn: null with the reason).
+TEST_F(Serve, DecideAnswersWhatNextAnsweredFromTheSameStates) {
+  AssemblyRun run = load_assembly_run(root / "gearbox");
+  for (const char* human : {"cooperative", "random", "sloppy"}) {
+    const Played p = play_assembly(caller(), "gearbox", run.task, scripted(human, run.task, 7));
+    const json d = call("POST", "/v1/decide", json{{"policy", "gearbox"}, {"states", p.states}}.dump())["decisions"];
+    ASSERT_EQ(d.size(), p.states.size());
+    for (size_t i = 0; i < d.size(); ++i) {
+      EXPECT_EQ(d[i]["action"], p.nexts[i]["action"]) << human << " state " << i << ": " << p.states[i].dump();
+      if (d[i]["action"].is_string()) {
+        EXPECT_NEAR(d[i]["value"].get<double>(), p.nexts[i]["value"].get<double>(), 1e-5);
+      }
+    }
+  }
+  // The grid: random letters for the human, the robot as `next` says; its states carry the history.
+  const std::string id = call("POST", "/v1/sessions", R"({"policy": "bandit"})", 201)["session"];
+  SplitMix64 rng(3);
+  json states = json::array();
+  std::vector<json> nexts;
+  for (int step = 0; step < 40; ++step) {
+    const json st = call("GET", "/v1/sessions/" + id)["state"];
+    states.push_back(st);
+    nexts.push_back(call("GET", "/v1/sessions/" + id + "/next"));
+    if (st["terminated"] || st["truncated"]) break;
+    const std::string actions = "/v1/sessions/" + id + "/actions";
+    if (st["agents"]["human"]["acts"])
+      call("POST", actions, json{{"agent", "human"}, {"action", std::string(1, "UDLRW"[rng.below(5)])}}.dump());
+    if (st["agents"]["robot"]["acts"]) call("POST", actions, json{{"agent", "robot"}, {"action", nexts.back()["action"]}}.dump());
+  }
+  const json d = call("POST", "/v1/decide", json{{"policy", "bandit"}, {"states", states}}.dump())["decisions"];
+  ASSERT_EQ(d.size(), states.size());
+  for (size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i]["action"], nexts[i]["action"]) << states[i].dump();
+  EXPECT_GT(states.size(), 3u);
+}
+
+TEST_F(Serve, DecideRefusesAStateItCannotReadAndNamesIt) {
+  const json start = call("POST", "/v1/sessions", R"({"policy": "gearbox"})", 201)["state"];
+  const auto refused = [&](const std::string& policy, const json& states, const std::string& says) {
+    const json e = call("POST", "/v1/decide", json{{"policy", policy}, {"states", states}}.dump(), 400);
+    EXPECT_NE(e["error"].get<std::string>().find(says), std::string::npos) << e["error"] << " should say " << says;
+  };
+  const auto changed = [&](const std::function<void(json&)>& f) {
+    json s = start;
+    f(s);
+    return json::array({start, s});
+  };
+  refused("gearbox", json::object(), "expected an array");
+  refused("gearbox", json::array({5}), "states[0]");
+  refused("gearbox", changed([](json& s) { s["kind"] = "grid"; }), "states[1].kind");
+  refused("gearbox", changed([](json& s) { s.erase("operations"); }), "\"operations\"");
+  refused("gearbox", changed([](json& s) { s["operations"][0]["id"] = "bolt"; }), "no operation 'bolt'");
+  refused("gearbox", changed([](json& s) { s["operations"][1]["id"] = "housing"; }), "given twice");
+  refused("gearbox", changed([](json& s) { s["operations"][0]["status"] = "broken"; }), "states[1].operations[0].status");
+  refused("gearbox", changed([](json& s) { s["mistakes_left"] = 1.5; }), "integer");
+  refused("gearbox", changed([](json& s) { s["delay_left"] = json::parse("123456789012345678901"); }), "delay_left");
+  refused("gearbox", changed([](json& s) { s["operations"][0]["status"] = "active"; }), "no agent works on it");
+  refused("gearbox", changed([](json& s) { s["agents"]["human"] = {{"work", "start"}, {"operation", "housing"}, {"remaining", 3}}; }),
+          "while it is todo");
+  refused("gearbox", changed([](json& s) {
+            s["operations"][0]["status"] = "active";
+            s["agents"]["human"] = {{"work", "start"}, {"operation", "housing"}, {"remaining", 99}};
+          }),
+          "remaining");
+  refused("gearbox", changed([](json& s) {
+            s["operations"][2]["status"] = "active";
+            s["agents"]["human"] = {{"work", "start"}, {"operation", "shaft"}, {"remaining", 1}};
+          }),
+          "cannot do 'shaft'");
+  refused("bandit", json::array({{{"history", {{"robot", "RX"}}}}}), "character 2 is 'X'");
+  refused("bandit", json::array({{{"history", "RR"}}}), "states[0].history");
+  call("POST", "/v1/decide", R"({"policy": "nope", "states": []})", 404);
+  call("POST", "/v1/decide", R"({"policy": "gearbox"})", 400);
+  EXPECT_EQ(call("POST", "/v1/decide", R"({"policy": "gearbox", "states": []})")["decisions"], json::array());
+  // A state the rules can reach but in which the robot does not decide: null and why.
+  const json d = call("POST", "/v1/decide", json{{"policy", "gearbox"}, {"states", {start}}}.dump())["decisions"];
+  EXPECT_TRUE(d[0]["action"].is_null());
+  EXPECT_NE(d[0]["why"].get<std::string>().find("human's turn"), std::string::npos);
+}
+
+// The bound `next` gives is the exact worst case of the served robot from the live state: it
+// starts at the T_worst `rarl eval --certify` reports, the worst human keeps it (finish_by does
+// not move and the episode ends there), and no other human ends later than any bound given.
+TEST_F(Serve, TheBoundInNextHoldsAgainstEveryHuman) {
+  AssemblyRun run = load_assembly_run(root / "line");
+  const WorstCase worst = learned_worst_case(run, run.task.human, 1'000'000);
+  ASSERT_TRUE(worst.value) << worst.why_not;
+  const json policies = call("GET", "/v1/policies")["policies"];
+  EXPECT_EQ(policies[2]["name"], "line");
+  EXPECT_EQ(policies[2]["worst_case"]["makespan"], *worst.value);
+
+  const ObservedPolicy robot = learned_policy(*run.robot);
+  SolveRequest r;
+  r.objective = Objective::worst_case;
+  r.budget = run.task.human;
+  r.policy = &robot;
+  ExactSolver solver(run.task, r);
+  const auto worst_human = [&](const AssemblyGame& g, AssemblyAction robot_now) { return solver.best_human(g, robot_now); };
+  const Played against_worst = play_assembly(caller(), "line", run.task, worst_human);
+  ASSERT_TRUE(against_worst.terminated);
+  EXPECT_EQ(against_worst.t, *worst.value);
+  for (const json& n : against_worst.nexts) EXPECT_EQ(n["bound"]["finish_by"], *worst.value) << n.dump();
+
+  for (const char* human : {"cooperative", "random", "sloppy", "slow"})
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const Played p = play_assembly(caller(), "line", run.task, scripted(human, run.task, seed));
+      ASSERT_TRUE(p.terminated);
+      int last = INT_MAX;
+      for (const json& n : p.nexts) {
+        ASSERT_TRUE(n["bound"]["finish_by"].is_number()) << n.dump();
+        const int b = n["bound"]["finish_by"];
+        EXPECT_LE(b, last) << human << ": a bound never grows";
+        EXPECT_GE(b, p.t) << human;
+        last = b;
+      }
+    }
+  // Without bounds (--max-states 0) next says why.
+  ServiceOptions no_bounds;
+  no_bounds.max_states = 0;
+  DecisionService plain({root / "line"}, no_bounds);
+  const json s = json::parse(plain.handle("POST", "/v1/sessions", R"({"policy": "line"})").body);
+  EXPECT_NE(s["next"]["bound"]["why"].get<std::string>().find("off"), std::string::npos) << s.dump();
 }
 
 TEST_F(Serve, AGridStepIsPlayedOnceEveryActingAgentHasReported) {
@@ -141,7 +353,7 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
   std::string a, b, gone;
   json state_a, state_b;
   {
-    DecisionService first(runs, journal);
+    DecisionService first(runs, {journal});
     auto post = [&](const std::string& path, const std::string& body, int expect) {
       const ServiceReply r = first.handle("POST", path, body);
       EXPECT_EQ(r.status, expect) << r.body;
@@ -158,7 +370,7 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
     state_b = json::parse(first.handle("GET", "/v1/sessions/" + b, "").body);
   }
   {
-    DecisionService again(runs, journal);
+    DecisionService again(runs, {journal});
     EXPECT_EQ(again.restored(), 2u);
     EXPECT_TRUE(again.journal_damage().empty()) << again.journal_damage();
     EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + a, "").body), state_a);
@@ -171,26 +383,23 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
   // A write cut short at the end of the journal.
   { std::ofstream(journal / "journal.jsonl", std::ios::app) << R"({"op": "action", "session": ")"; }
   {
-    DecisionService damaged(runs, journal);
+    DecisionService damaged(runs, {journal});
     EXPECT_EQ(damaged.restored(), 2u);
     EXPECT_NE(damaged.journal_damage().find("does not end"), std::string::npos) << damaged.journal_damage();
     EXPECT_EQ(json::parse(damaged.handle("GET", "/v1/sessions/" + b, "").body)["state"]["step"], 1);
     EXPECT_EQ(damaged.handle("POST", "/v1/sessions", R"({"policy": "bandit"})").status, 201);
   }
-  DecisionService clean(runs, journal);
+  DecisionService clean(runs, {journal});
   EXPECT_TRUE(clean.journal_damage().empty()) << clean.journal_damage();
   EXPECT_EQ(clean.restored(), 3u);
 }
 
 TEST_F(Serve, OverHttpWithLimitsAndAToken) {
   HttpOptions o;
-  o.port = 0;
   o.token = "s3cret";
   o.max_body = 1000;
-  HttpServer server(*service, o);
-  const int port = server.bind();
-  std::thread t([&] { server.serve(); });
-  httplib::Client client("127.0.0.1", port);
+  Serving serving(*service, o);
+  httplib::Client client("127.0.0.1", serving.port);
   EXPECT_EQ(client.Get("/healthz")->status, 401);
   const httplib::Headers auth = {{"Authorization", "Bearer s3cret"}};
   const auto ok = client.Get("/healthz", auth);
@@ -203,18 +412,96 @@ TEST_F(Serve, OverHttpWithLimitsAndAToken) {
   const auto created = client.Post("/v1/sessions", auth, R"({"policy": "gearbox"})", "application/json");
   ASSERT_TRUE(created);
   EXPECT_EQ(created->status, 201);
-  // Thousands of malformed bodies, and the server still answers.
+}
+
+// Thousands of malformed requests — random bytes, wrong types, deep nesting, huge numbers,
+// invalid UTF-8 in bodies and paths — each answered with a JSON error, and the server still
+// answers /healthz afterwards.
+TEST_F(Serve, MalformedRequestsAreRefusedAndTheServerGoesOn) {
+  Serving serving(*service, {});
+  const int port = serving.port;
+  httplib::Client client("127.0.0.1", port);
+  const std::string id = json::parse(client.Post("/v1/sessions", R"({"policy": "gearbox"})", "application/json")->body)["session"];
+  const std::vector<std::string> paths = {"/v1/sessions", "/v1/decide", "/v1/sessions/" + id + "/actions"};
+  std::vector<std::string> bodies = {
+      "", "null", "[]", "\"policy\"", R"({"policy": null})", R"({"policy": ["gearbox"]})", R"({"policy": {"a": 1}})",
+      R"({"policy": 1e999999})", R"({"policy": 123456789012345678901234567890})", R"({"policy": -0.0})",
+      R"({"policy": "gearbox", "states": [{"t": 1e400}]})", R"({"policy": "gearbox", "states": "all"})",
+      R"({"policy": "gearbox", "states": [{"mistakes_left": -1, "delay_left": 99999999999}]})",
+      R"({"policy": "bandit", "states": [{"history": {"robot": 5}}]})", R"({"agent": "robot", "action": ["wait"]})",
+      R"({"agent": 0, "action": "wait"})", R"({"agent": "human", "action": "start:)" "\xff\xfe" R"("})",
+      "{\"policy\": \"\xc3\x28\"}", "{\"policy\": \"\\ud800\"}", std::string("{\"policy\": \"a\0b\"}", 17),
+      std::string(100000, '[') + std::string(100000, ']'), std::string(100000, '{'), "{\"a\":" + std::string(50000, '[')};
   SplitMix64 rng(5);
   for (int i = 0; i < 2000; ++i) {
     std::string body(1 + rng.below(60), ' ');
     for (char& c : body) c = static_cast<char>(rng.below(256));
-    const auto r = client.Post("/v1/sessions", auth, body, "application/json");
-    ASSERT_TRUE(r);
-    ASSERT_TRUE(r->status == 400 || r->status == 404) << r->status;
+    bodies.push_back(body);
   }
-  EXPECT_EQ(client.Get("/healthz", auth)->status, 200);
-  server.stop();
-  t.join();
+  int answered = 0;
+  for (const std::string& body : bodies)
+    for (const std::string& path : paths) {
+      const auto r = client.Post(path, body, "application/json");
+      ASSERT_TRUE(r) << body.substr(0, 80);
+      // (201: a body that, for all its oddities, names a policy.)
+      ASSERT_TRUE(r->status == 201 || r->status == 400 || r->status == 404 || r->status == 409)
+          << r->status << " " << body.substr(0, 80);
+      EXPECT_TRUE(r->status == 201 || json::parse(r->body).contains("error")) << r->body;
+      ++answered;
+    }
+  for (const char* path : {"/v1/sessions/\xff\xfe", "/v1/sessions/%ff/next", "/\xc3\x28", "/v1/policies/../../etc"}) {
+    const auto r = client.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 404) << path;
+    EXPECT_TRUE(json::accept(r->body)) << r->body;
+  }
+  EXPECT_GT(answered, 6000);
+  EXPECT_EQ(client.Get("/healthz")->status, 200);
+}
+
+// Clients at once over HTTP, each with its own session and connection: every episode ends as
+// the same episode played alone ends; /metrics counts every request.
+TEST_F(Serve, ManyClientsAtOnceEachGetTheirOwnEpisode) {
+  Serving serving(*service, {});
+  const int port = serving.port;
+  const AssemblyTask task = load_assembly_run(root / "gearbox").task;
+  const auto over_http = [](httplib::Client& client) -> Call {
+    return [&client](const std::string& method, const std::string& path, const std::string& body, int expect) {
+      const auto r = method == "GET" ? client.Get(path) : client.Post(path, body, "application/json");
+      if (!r) {
+        ADD_FAILURE() << method << " " << path << ": no answer";
+        return json::object();
+      }
+      EXPECT_EQ(r->status, expect) << method << " " << path << " " << r->body;
+      return json::parse(r->body);
+    };
+  };
+  httplib::Client alone_client("127.0.0.1", port);
+  const Played alone = play_assembly(over_http(alone_client), "gearbox", task, scripted("random", task, 11));
+  constexpr int kClients = 8;
+  std::vector<Played> played(kClients);
+  std::vector<std::thread> clients;
+  for (int i = 0; i < kClients; ++i)
+    clients.emplace_back([&, i] {
+      httplib::Client client("127.0.0.1", port);
+      played[i] = play_assembly(over_http(client), "gearbox", task, scripted("random", task, 11));
+    });
+  for (auto& c : clients) c.join();
+  for (const Played& p : played) {
+    EXPECT_EQ(p.t, alone.t);
+    EXPECT_EQ(p.states, alone.states);
+  }
+  EXPECT_EQ(service->sessions(), kClients + 1u);
+  const auto metrics = alone_client.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->get_header_value("Content-Type").rfind("text/plain", 0), 0u);
+  const std::string m = metrics->body;
+  EXPECT_NE(m.find(fmt::format("rarl_requests_total{{route=\"/v1/sessions\",status=\"201\"}} {}", kClients + 1)), std::string::npos) << m;
+  EXPECT_NE(m.find(fmt::format("rarl_sessions {}", kClients + 1)), std::string::npos) << m;
+  const size_t gets = (kClients + 1) * alone.states.size();
+  EXPECT_NE(m.find(fmt::format("rarl_request_duration_seconds_count{{route=\"/v1/sessions/{{id}}/next\"}} {}", gets)),
+            std::string::npos) << m;
+  EXPECT_NE(m.find("rarl_errors_total{kind=\"server\"} 0"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -1,25 +1,28 @@
 #pragma once
 // The decision service behind `rarl serve`: loaded runs (grid or assembly), live sessions (one
 // episode of a workcell each), and the JSON API, as a function from a request (method, path,
-// body) to a reply (status, JSON). The HTTP server in src/cli only carries requests to it, so
-// every route and every error status is testable without a socket.
+// body) to a reply (status, body). The HTTP server only carries requests to it, so every route
+// and every error status is testable without a socket.
 //   GET    /healthz
+//   GET    /metrics                   Prometheus text
 //   GET    /v1/policies
 //   POST   /v1/sessions               {"policy": NAME}
 //   GET    /v1/sessions/ID
 //   DELETE /v1/sessions/ID
 //   POST   /v1/sessions/ID/actions    {"agent": "human"|"robot", "action": "U" | "start:housing" | ...}
 //   GET    /v1/sessions/ID/next
-// Requests are served one at a time (a mutex): a learner is not safe to share between threads,
-// and one session's actions must apply in the order they arrive.
+//   POST   /v1/decide                 {"policy": NAME, "states": [STATE, ...]}
+// Bodies are parsed outside the service's lock; the routes are then served one at a time (a
+// mutex): a learner is not safe to share between threads, and one session's actions must apply
+// in the order they arrive.
 // With a journal (DIR/journal.jsonl) every accepted change — a session opened, an action
 // applied, a session closed — is appended and flushed to disk before the reply; a service
 // started on the same journal replays it and has every session back. A damaged or truncated
 // tail (a line that does not parse, or does not end) is reported, cut off, and what precedes it
 // kept.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,27 +31,37 @@ namespace rarl {
 
 struct ServiceReply {
   int status = 200;
-  std::string body;  // JSON
+  std::string body;
+  std::string content_type = "application/json";
+};
+
+struct ServiceOptions {
+  std::filesystem::path journal_dir;  // empty: no journal
+  int64_t max_states = 1'000'000;     // the exact solver's limit for assembly bounds; 0: no bounds
 };
 
 class DecisionService {
  public:
   // Loads every run (InputError when one is not a finished run, or two share a name: a run is
   // named by its folder's last component).
-  explicit DecisionService(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& journal_dir = {});
+  explicit DecisionService(const std::vector<std::filesystem::path>& runs, const ServiceOptions& options = {});
   ~DecisionService();
 
   ServiceReply handle(std::string_view method, std::string_view path, std::string_view body);
+  // A request the HTTP layer answered itself (401 without the token, 413 over the size limit),
+  // counted in the metrics.
+  void count_refused(int status, double seconds);
 
   size_t sessions() const;
   // What replaying the journal found: sessions restored, and the damage cut off (empty if none).
   size_t restored() const { return restored_; }
   const std::string& journal_damage() const { return journal_damage_; }
+  // The policies' descriptions (GET /v1/policies), for the command's start-up lines.
+  std::string policies_json() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  mutable std::mutex mutex_;
   size_t restored_ = 0;
   std::string journal_damage_;
 };

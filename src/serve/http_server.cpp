@@ -16,11 +16,12 @@ struct HttpServer::Impl {
     if (!options.token.empty() && req.get_header_value("Authorization") != "Bearer " + options.token) {
       res.status = 401;
       res.set_content(R"({"error":"a token is required: Authorization: Bearer TOKEN"})", "application/json");
+      service.count_refused(401, 0.0);
       return;
     }
     const ServiceReply r = service.handle(req.method, req.path, req.body);
     res.status = r.status;
-    res.set_content(r.body, "application/json");
+    res.set_content(r.body, r.content_type);
   }
 };
 
@@ -35,10 +36,12 @@ HttpServer::HttpServer(DecisionService& service, HttpOptions options)
   s.Put(".*", handler);
   // Errors httplib answers itself (413 for a body over the limit, 400 for a broken request)
   // get a JSON body too.
-  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-    if (res.body.empty())
-      res.set_content(res.status == 413 ? R"({"error":"the body is over the limit"})" : R"({"error":"bad request"})",
-                      "application/json");
+  s.set_error_handler([this](const httplib::Request&, httplib::Response& res) {
+    // (It is called for the service's own errors too, which already have a body.)
+    if (!res.body.empty()) return;
+    impl_->service.count_refused(res.status, 0.0);
+    res.set_content(res.status == 413 ? R"({"error":"the body is over the limit"})" : R"({"error":"bad request"})",
+                    "application/json");
   });
 }
 
