@@ -12,7 +12,7 @@ target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp test_assembly_cli.cpp
-                              test_assembly_train_cli.cpp)
+                              test_assembly_train_cli.cpp test_serve_cli.cpp)
 target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::HTTPLIB)
 target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
                            RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -63,6 +63,19 @@ human: {mistakes: 0, delay: 0}
 rules: {turns: alternating, robot_hold: false}
 )";
 
+// The robot must start `a` (only it can), then the human does `b` (only it can). By hand:
+// T_nom = 2 + 3 = 5; with one unit of delay the human waits once when b opens: T_rob(0, 1) = 6.
+// Every robot that starts a at once has these values, the baselines and the learned one alike.
+inline const char* kRobotThenHuman = R"(
+kind: assembly
+name: pair
+operations:
+  - {id: a, robot: 2}
+  - {id: b, after: [a], human: 3}
+human: {mistakes: 0, delay: 1}
+rules: {turns: alternating, robot_hold: false}
+)";
+
 inline AssemblyTask assembly_from(const char* text, std::initializer_list<Override> overrides = {}) {
   return load_assembly_text(text, "<test task>", std::vector<Override>(overrides));
 }

@@ -1,15 +1,20 @@
 #pragma once
 // Runs the `rarl` binary as a user would and captures what it printed.
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+extern char** environ;
 
 namespace rarl::testing {
 
@@ -50,6 +55,31 @@ inline CliResult run_rarl(const std::vector<std::string>& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   std::remove(err_file.c_str());
   return r;
+}
+
+// `rarl ARGS` in the background: its stdout to `out`, its stderr thrown away.
+inline pid_t spawn_rarl(const std::vector<std::string>& args, const std::string& out = "/dev/null") {
+  std::vector<std::string> all = {RARL_BIN};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  posix_spawn(&pid, RARL_BIN, &io, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&io);
+  return pid;
+}
+
+// An empty folder of its own under the test temp dir (the process id keeps parallel runs apart).
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const auto p = std::filesystem::path(::testing::TempDir()) / (name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
 }
 
 }  // namespace rarl::testing

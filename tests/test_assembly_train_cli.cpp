@@ -2,9 +2,7 @@
 // --certify`, checked against values worked out by hand; and `--resume` after SIGKILL at
 // random moments, the first seconds included, ending exactly where the uninterrupted run ends.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,11 +12,8 @@
 #include <random>
 #include <thread>
 
-#include <httplib.h>
-
+#include "assembly_tasks.hpp"
 #include "cli_runner.hpp"
-
-extern char** environ;
 
 namespace rarl {
 namespace {
@@ -26,30 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_rarl;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rarl_asmcli_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh_dir(const std::string& name) { return testing::fresh_dir("rarl_asmcli_" + name); }
 
-// The robot must start `a` (only it can), then the human does `b` (only it can). By hand:
-// T_nom = 2 + 3 = 5; with one unit of delay the human waits once when b opens: T_rob(0, 1) = 6.
-// Every robot that starts a at once has these values, the baselines and the learned one alike.
-const char* kPair = R"(
-kind: assembly
-name: pair
-operations:
-  - {id: a, robot: 2}
-  - {id: b, after: [a], human: 3}
-human: {mistakes: 0, delay: 1}
-rules: {turns: alternating, robot_hold: false}
-)";
 
 TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {
   const fs::path dir = fresh_dir("certify");
   const std::string task = (dir / "pair.yaml").string(), run = (dir / "run").string();
-  std::ofstream(task) << kPair;
+  std::ofstream(task) << testing::kRobotThenHuman;
   const auto t = run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=4096", "--set",
                            "train.num_games=16", "--set", "train.rollout_steps=32"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -87,23 +65,6 @@ TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {
   EXPECT_NE(bad.err.find("train.human"), std::string::npos) << bad.err;
 }
 
-// `rarl train ARGS` in the background, its output thrown away.
-pid_t spawn_rarl(const std::vector<std::string>& args) {
-  std::vector<std::string> all = {RARL_BIN};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  posix_spawn(&pid, RARL_BIN, &io, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&io);
-  return pid;
-}
-
 std::string file_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
@@ -133,7 +94,7 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& tr
     std::vector<std::string> a = train_args;
     a.insert(a.end(), {"--out", run.string()});
     const double seconds = when(rng);
-    const pid_t pid = spawn_rarl(a);
+    const pid_t pid = testing::spawn_rarl(a);
     ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
     kill(pid, SIGKILL);
@@ -161,84 +122,6 @@ TEST(AssemblyTrainCli, ResumeAfterSigkillAtRandomMomentsEqualsTheUninterruptedRu
                   {"train", "--task", gearbox, "--mode", "adversarial", "--set", "train.total_steps=65536", "--set",
                    "train.checkpoint_every=4"},
                   3, 2.5);
-}
-
-// `rarl serve RUN ARGS` in the background: its pid and the URL it printed.
-std::pair<pid_t, std::string> start_serving(const fs::path& dir, const std::vector<std::string>& args) {
-  const fs::path out = dir / "serve.out";
-  std::vector<std::string> argv = {RARL_BIN, "serve"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> c_args;
-  for (auto& a : argv) c_args.push_back(a.data());
-  c_args.push_back(nullptr);
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  posix_spawn(&pid, RARL_BIN, &io, nullptr, c_args.data(), environ);
-  posix_spawn_file_actions_destroy(&io);
-  std::string url;
-  for (int i = 0; i < 200 && url.empty(); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::ifstream in(out);
-    std::getline(in, url);
-  }
-  return {pid, url};
-}
-
-// `rarl serve` as a user starts it: it prints its URL, answers, and SIGTERM stops it with exit
-// code 0; killed with SIGKILL and started again on its journal it has the session back; a folder
-// that is not a run is exit code 2.
-TEST(AssemblyTrainCli, ServeAnswersStopsOnSigtermAndComesBackFromItsJournal) {
-  const fs::path dir = fresh_dir("serve");
-  const std::string task = (dir / "pair.yaml").string(), run = (dir / "pair").string();
-  std::ofstream(task) << kPair;
-  ASSERT_EQ(run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16",
-                      "--set", "train.rollout_steps=32"}).exit_code, 0);
-  const std::string journal = (dir / "journal").string();
-  auto [pid, url] = start_serving(dir, {run, "--port", "0", "--journal", journal});
-  ASSERT_EQ(url.rfind("http://127.0.0.1:", 0), 0u) << url;
-  std::string id, before;
-  {
-    httplib::Client client(url);
-    const auto health = client.Get("/healthz");
-    ASSERT_TRUE(health);
-    EXPECT_EQ(health->status, 200);
-    const auto created = client.Post("/v1/sessions", R"({"policy": "pair"})", "application/json");
-    ASSERT_TRUE(created);
-    EXPECT_EQ(created->status, 201);
-    const auto session = nlohmann::json::parse(created->body);
-    EXPECT_TRUE(session["next"]["action"].is_null());  // at t = 0 the human decides first
-    id = session["session"];
-    // The human has nothing it can do yet (b waits for a): it waits; then the robot starts a.
-    const auto acted = client.Post("/v1/sessions/" + id + "/actions", R"({"agent": "human", "action": "wait"})", "application/json");
-    ASSERT_TRUE(acted);
-    EXPECT_EQ(acted->status, 200) << acted->body;
-    EXPECT_EQ(nlohmann::json::parse(acted->body)["next"]["action"], "start:a");
-    const auto robot = client.Post("/v1/sessions/" + id + "/actions", R"({"agent": "robot", "action": "start:a"})", "application/json");
-    ASSERT_TRUE(robot);
-    EXPECT_EQ(robot->status, 200);
-    before = client.Get("/v1/sessions/" + id)->body;
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  auto [again, url2] = start_serving(dir, {run, "--port", "0", "--journal", journal});
-  ASSERT_FALSE(url2.empty());
-  {
-    httplib::Client client(url2);
-    const auto after = client.Get("/v1/sessions/" + id);
-    ASSERT_TRUE(after);
-    EXPECT_EQ(after->status, 200);
-    EXPECT_EQ(after->body, before);
-    EXPECT_NE(before.find("\"work\":\"start\""), std::string::npos) << before;  // the robot is on a
-  }
-  kill(again, SIGTERM);
-  waitpid(again, &status, 0);
-  EXPECT_TRUE(WIFEXITED(status)) << "killed by a signal: " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0);
-  EXPECT_EQ(run_rarl({"serve", dir.string()}).exit_code, 2);
 }
 
 }  // namespace
