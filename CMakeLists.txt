@@ -11,6 +11,15 @@ endif()
 
 option(RARL_BUILD_TESTS "Build the tests" ON)
 option(RARL_BUILD_BENCH "Build the benchmarks" ON)
+option(RARL_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+option(RARL_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+
+# The libraries also go into the Python extension, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Debian's python3, which has python3-numpy, unless told otherwise (-DPython3_EXECUTABLE=...).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -30,6 +39,9 @@ if(RARL_BUILD_BENCH)
 endif()
 
 add_subdirectory(src)
+if(RARL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(RARL_BUILD_TESTS)
   enable_testing()
@@ -37,4 +49,7 @@ if(RARL_BUILD_TESTS)
 endif()
 if(RARL_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(RARL_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 RARL   := $(BUILD)/src/cli/rarl
 
-.PHONY: all setup configure build test demo bench clean
+.PHONY: all setup configure build test demo bench bench-serve fuzz clean
 
 all: build
 
@@ -28,6 +28,20 @@ bench: build
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_assembly --benchmark_min_time=0.3 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_nominal 10
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_train
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_serve.sh $(BUILD)
+
+# The service alone: latency of next at 2,000 requests/s and decisions/s through /v1/decide.
+bench-serve: build
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_serve.sh $(BUILD)
+
+# The libFuzzer targets (clang, sanitizers), FUZZ_RUNS inputs each; new inputs kept in build/fuzz.
+FUZZ_RUNS ?= 1000000
+fuzz: setup
+	@cmake --preset fuzz >/dev/null && cmake --build --preset fuzz
+	@mkdir -p build/fuzz/corpus/task build/fuzz/corpus/request
+	@build/fuzz/fuzz/fuzz_task_file -runs=$(FUZZ_RUNS) -max_len=4096 -timeout=10 build/fuzz/corpus/task fuzz/corpus/task
+	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp build/fuzz/fuzz/fuzz_request -runs=$(FUZZ_RUNS) -max_len=8192 \
+	  -timeout=10 -dict=fuzz/request.dict build/fuzz/corpus/request fuzz/corpus/request
 
 clean:
 	rm -rf build

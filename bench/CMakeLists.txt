@@ -9,3 +9,7 @@ target_link_libraries(bench_assembly PRIVATE rarl_solve benchmark::benchmark fmt
 
 add_executable(bench_nominal bench_nominal.cpp)
 target_link_libraries(bench_nominal PRIVATE rarl_solve)
+
+# A load generator for `rarl serve` over loopback HTTP (scripts/bench_serve.sh starts both).
+add_executable(bench_serve bench_serve.cpp)
+target_link_libraries(bench_serve PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)

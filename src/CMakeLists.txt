@@ -27,7 +27,31 @@ add_library(rarl_solve STATIC solve/exact_solver.cpp solve/plan.cpp solve/baseli
 target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt PkgConfig::CBC)
 
 # libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
-add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp rl/learner.cpp
+set(RARL_LEARNER rl/learner.cpp)
+if(RARL_BUILD_FUZZ)
+  # Clang cannot compile the libtorch headers as C++20 (libstdc++'s constexpr vector of the
+  # incomplete c10::IValue), so the fuzz build links learner.cpp compiled by GCC, uninstrumented.
+  set(RARL_LEARNER ${CMAKE_CURRENT_BINARY_DIR}/learner_gcc.o)
+  set(torch_defs)
+  foreach(t torch_cpu glog::glog gflags)
+    if(TARGET ${t})
+      get_target_property(d ${t} INTERFACE_COMPILE_DEFINITIONS)
+      if(d)
+        list(APPEND torch_defs ${d})
+      endif()
+    endif()
+  endforeach()
+  list(TRANSFORM torch_defs PREPEND -D)
+  set(torch_includes ${TORCH_INCLUDE_DIRS})
+  list(REMOVE_ITEM torch_includes /usr/include)  # already searched; -isystem would break #include_next
+  list(TRANSFORM torch_includes PREPEND -isystem)
+  add_custom_command(OUTPUT ${RARL_LEARNER}
+    COMMAND g++ -std=c++20 -O2 -g -fPIC ${TORCH_CXX_FLAGS} ${torch_defs} -I${CMAKE_CURRENT_SOURCE_DIR} ${torch_includes}
+            -MD -MF ${RARL_LEARNER}.d -c ${CMAKE_CURRENT_SOURCE_DIR}/rl/learner.cpp -o ${RARL_LEARNER}
+    DEPENDS rl/learner.cpp DEPFILE ${RARL_LEARNER}.d
+    COMMENT "Compiling rl/learner.cpp with GCC (libtorch)" VERBATIM)
+endif()
+add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp ${RARL_LEARNER}
                            rl/checkpoint.cpp rl/trainer.cpp rl/oracle_human.cpp)
 target_link_libraries(rarl_rl PUBLIC rarl_solve PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
 target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

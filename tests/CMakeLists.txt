@@ -28,3 +28,13 @@ target_link_libraries(rarl_rl_tests PRIVATE rarl_report rarl_serve PkgConfig::HT
 target_include_directories(rarl_rl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_compile_definitions(rarl_rl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_rl_tests DISCOVERY_TIMEOUT 120)
+
+# The Python module's tests (tests/python, unittest), run with the Python it was built for.
+if(RARL_BUILD_PYTHON)
+  foreach(t parallel_env single_env vec_game policy task)
+    add_test(NAME python.${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${t} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;RARL_BIN=$<TARGET_FILE:rarl>;RARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

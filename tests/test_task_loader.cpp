@@ -138,6 +138,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadText{"grid:\n  - \"# 1 2 x\"\n", 2, 12, "'x'"},
         BadText{"grid:\n  - \"1 2 1\"\n", 2, 10, "state 1 appears twice"},
         BadText{"a: [1, 2\n", 2, 1, "YAML syntax error"},
+        BadText{",RE\n", 1, 1, "unexpected ','"},
+        BadText{"terminals: [{state: 9, robot: 1, human: 3}]\n", 1, 12, "designated terminal 20 is not among"},  // yaml-cpp's LoadAll never returns on it (found by fuzzing)
+        BadText{"name: a\n---\nname: b\n---\nname: c\n", 3, 0, "holds 3 YAML documents"},
         BadText{"start: {robot: 2}\n", 1, 8, "both start on state 2"},
         BadText{"start: {robot: 10}\n", 1, 16, "is a terminal"},
         BadText{"start: {robot: 99}\n", 1, 16, "not a state of the grid"},

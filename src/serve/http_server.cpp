@@ -29,6 +29,13 @@ HttpServer::HttpServer(DecisionService& service, HttpOptions options)
     : impl_(std::make_unique<Impl>(service, std::move(options))) {
   auto& s = impl_->server;
   s.set_payload_max_length(impl_->options.max_body);
+  // Small replies on kept-alive connections: without this, Nagle's algorithm and delayed ACKs
+  // hold each one back by up to 40 ms.
+  s.set_tcp_nodelay(true);
+  // A cell controller keeps its connection: many requests on it (httplib's default closes it
+  // after 5), and threads for many such connections at once (each holds one while open).
+  s.set_keep_alive_max_count(100000);
+  s.new_task_queue = [] { return new httplib::ThreadPool(64); };
   const auto handler = [this](const httplib::Request& req, httplib::Response& res) { impl_->carry(req, res); };
   s.Get(".*", handler);
   s.Post(".*", handler);

@@ -207,6 +207,12 @@ class TaskParser {
     if (!root_["designated"].IsDefined() && defaults) {
       t.designated = defaults->designated;
       marks_.designated.assign(t.designated.size(), {r_.source(), 0, 0});
+      // Terminals of the file's own replace the case study's: its designated ones must remain.
+      for (StateId s : t.designated)
+        if (!t.terminal(s))
+          r_.fail(root_["terminals"], "terminals",
+                  "the case study's designated terminal " + std::to_string(s) + " is not among these terminals",
+                  "expected designated: [...] naming the terminals that end an episode, one of " + terminal_list(t));
     } else {
       const YAML::Node list = required(root_, "", "designated");
       if (list.IsScalar()) {  // `designated: 20` reads as the one-element list

@@ -1,11 +1,15 @@
 #include "util/yaml_reader.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 namespace rarl {
 
@@ -79,12 +83,45 @@ std::string describe_type(const YAML::Node& n) {
   }
 }
 
+namespace {
+
+// Where each document of a stream starts (its first node), and nothing else.
+struct DocumentStarts final : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  bool open = false;  // a document started and its first node is not seen yet
+  void node(const YAML::Mark& m) {
+    if (open) marks.push_back(m), open = false;
+  }
+  void OnDocumentStart(const YAML::Mark&) override { open = true; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { node(m); }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { node(m); }
+  void OnMapEnd() override {}
+};
+
+}  // namespace
+
 YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, const YamlSchema& schema) {
   std::vector<YAML::Node> docs;
   const std::string example =
       "expected a " + schema.kind + ": a mapping with keys " + join_alternatives(child_keys(schema.keys, ""));
+  const std::string whole(text);
+  DocumentStarts starts;
   try {
-    docs = YAML::LoadAll(std::string(text));
+    // Documents are counted by the parser rather than with YAML::LoadAll: on some malformed
+    // input (a stray ',') yaml-cpp 0.7 finds empty documents at the same place for ever (its
+    // issue #1040), and LoadAll keeps them until memory runs out. A document that does not move
+    // past the one before is that, and ends the count.
+    std::istringstream in(whole);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(starts) &&
+           !(starts.marks.size() > 1 && starts.marks.back().pos <= starts.marks[starts.marks.size() - 2].pos)) {
+    }
+    if (starts.marks.size() == 1) docs.push_back(YAML::Load(whole));
   } catch (const YAML::DeepRecursion& e) {
     throw InputError({source, e.mark.line + 1, e.mark.column + 1}, "the YAML is nested too deeply",
                      "expected a " + schema.kind + " file of a few levels");
@@ -92,10 +129,16 @@ YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, 
     const Location at = e.mark.is_null() ? Location{source, 0, 0} : Location{source, e.mark.line + 1, e.mark.column + 1};
     throw InputError(at, "YAML syntax error: " + e.msg, "expected valid YAML");
   }
-  if (docs.size() > 1) {
-    const YAML::Mark m = docs[1].Mark();
+  if (starts.marks.size() > 1) {
+    const YAML::Mark m = starts.marks[1];
+    if (m.pos <= starts.marks[0].pos)  // the bug above: a token no document can start with
+      throw InputError({source, m.line + 1, m.column + 1},
+                       m.pos >= 0 && static_cast<size_t>(m.pos) < whole.size() && std::isprint(static_cast<unsigned char>(whole[m.pos]))
+                           ? std::string("YAML syntax error: unexpected '") + whole[m.pos] + "'"
+                           : std::string("YAML syntax error: unexpected text"),
+                       "expected valid YAML");
     throw InputError({source, m.line >= 0 ? m.line + 1 : 0, 0},
-                     "the file holds " + std::to_string(docs.size()) + " YAML documents",
+                     "the file holds " + std::to_string(starts.marks.size()) + " YAML documents",
                      "expected one " + schema.kind + " per file");
   }
   if (docs.empty() || docs[0].IsNull())

@@ -1,0 +1,149 @@
+// rarl._core.VecGame: the batched game (BatchedGame: the grid's VecGame or AssemblyVecGame) with
+// NumPy arrays that are views of its own buffers: step() writes into the same memory, so nothing
+// is copied per step, and an array taken once shows every later step. Each view keeps the game
+// alive.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "game/assembly/assembly_humans.hpp"
+#include "game/assembly/assembly_vec_game.hpp"
+#include "game/vec_game.hpp"
+
+namespace rarl::python {
+namespace {
+
+class VecGameCore {
+ public:
+  VecGameCore(const TaskHandle& t, int num_games, uint64_t seed, const std::string& mode, const std::string& human) {
+    if (num_games < 1) throw py::value_error("num_games: expected at least 1");
+    if (const auto* grid = std::get_if<Task>(&t.task)) {
+      game_ = std::make_unique<VecGame>(*grid, grid_mode(mode), num_games);
+      obs_shape_ = {kNumChannels, grid->rows, grid->cols};
+    } else {
+      const auto& task = std::get<AssemblyTask>(t.task);
+      std::shared_ptr<const ScriptedHuman> h;
+      if (!human.empty()) h = make_scripted_human(human, task);
+      game_ = std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(task), num_games, h, seed);
+      obs_shape_ = {game_->observation_size()};
+    }
+    game_->reset();
+  }
+
+  int num_games() const { return game_->num_games(); }
+  int num_actions() const { return game_->num_actions(); }
+  py::list agents() const {
+    py::list l;
+    for (Agent a : game_->agents()) l.append(std::string(name_of(a)));
+    return l;
+  }
+  std::vector<py::ssize_t> observation_shape() const { return obs_shape_; }
+
+  void reset() { game_->reset(); }
+
+  // actions: [num_games][num_agents] action indices; read in place when already int32 and
+  // contiguous. Each must be legal where its agent decides (the mask says).
+  void step(const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& actions) {
+    const size_t want = static_cast<size_t>(num_games()) * game_->num_agents();
+    if (static_cast<size_t>(actions.size()) != want)
+      throw py::value_error(fmt::format("actions: expected {} x {} action indices, got {}", num_games(), game_->num_agents(),
+                                        actions.size()));
+    const std::span<const int32_t> a(actions.data(), want);
+    const auto masks = game_->action_masks();
+    const auto deciding = game_->deciding();
+    const int n = num_actions();
+    for (size_t i = 0; i < want; ++i) {
+      if (a[i] < 0 || a[i] >= n)
+        throw py::value_error(fmt::format("actions[{}, {}]: {} is not an action (expected 0 to {})", i / game_->num_agents(),
+                                          i % game_->num_agents(), a[i], n - 1));
+      if (deciding[i] && !masks[i * n + a[i]])
+        throw py::value_error(fmt::format("actions[{}, {}]: {} is masked out", i / game_->num_agents(), i % game_->num_agents(), a[i]));
+    }
+    game_->step(a);
+  }
+
+  // A view of one buffer as [games][agents][...] (or [games]), owned by `self`.
+  template <typename T, typename Out = T>
+  static py::array view(const py::object& self, std::span<const T> data, std::vector<py::ssize_t> shape) {
+    std::vector<py::ssize_t> strides(shape.size());
+    py::ssize_t s = sizeof(Out);
+    for (size_t i = shape.size(); i-- > 0;) strides[i] = s, s *= shape[i];
+    py::array a(py::dtype::of<Out>(), shape, strides, reinterpret_cast<const Out*>(data.data()), self);
+    a.attr("setflags")(py::arg("write") = false);  // the game's: written by step() only
+    return a;
+  }
+
+  std::vector<py::ssize_t> per_agent(std::vector<py::ssize_t> tail = {}) const {
+    std::vector<py::ssize_t> s = {num_games(), game_->num_agents()};
+    s.insert(s.end(), tail.begin(), tail.end());
+    return s;
+  }
+
+  BatchedGame& game() { return *game_; }
+
+ private:
+  std::unique_ptr<BatchedGame> game_;
+  std::vector<py::ssize_t> obs_shape_;
+};
+
+}  // namespace
+
+void bind_vec_game(py::module_& m) {
+  using V = VecGameCore;
+  py::class_<V>(m, "VecGameCore")
+      .def(py::init<const TaskHandle&, int, uint64_t, const std::string&, const std::string&>(), py::arg("task"),
+           py::arg("num_games"), py::arg("seed") = 0, py::arg("mode") = "multi", py::arg("human") = "")
+      .def_property_readonly("num_games", &V::num_games)
+      .def_property_readonly("num_actions", &V::num_actions)
+      .def_property_readonly("agents", &V::agents)
+      .def_property_readonly("observation_shape", &V::observation_shape)
+      .def("reset", &V::reset)
+      .def("step", &V::step, py::arg("actions"))
+      .def_property_readonly("observations", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<float>(self, v.game().observations(), v.per_agent(v.observation_shape()));
+      })
+      .def_property_readonly("final_observations", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<float>(self, v.game().final_observations(), v.per_agent(v.observation_shape()));
+      })
+      .def_property_readonly("action_masks", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<uint8_t, bool>(self, v.game().action_masks(), v.per_agent({v.num_actions()}));
+      })
+      .def_property_readonly("deciding", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<uint8_t, bool>(self, v.game().deciding(), v.per_agent());
+      })
+      .def_property_readonly("rewards", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<float>(self, v.game().rewards(), v.per_agent());
+      })
+      .def_property_readonly("shaped_rewards", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<float>(self, v.game().shaped_rewards(), v.per_agent());
+      })
+      .def_property_readonly("terminated", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<uint8_t, bool>(self, v.game().terminated(), {v.num_games()});
+      })
+      .def_property_readonly("truncated", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<uint8_t, bool>(self, v.game().truncated(), {v.num_games()});
+      })
+      .def_property_readonly("episode_returns", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<float>(self, v.game().episode_returns(), v.per_agent());
+      })
+      .def_property_readonly("episode_lengths", [](py::object self) {
+        V& v = self.cast<V&>();
+        return V::view<int32_t>(self, v.game().episode_lengths(), {v.num_games()});
+      });
+}
+
+}  // namespace rarl::python

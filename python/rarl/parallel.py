@@ -1,0 +1,101 @@
+"""rarl.parallel_env: a game of both agents in the PettingZoo ParallelEnv API. reset and step run
+in C++ (rarl._core), dictionaries included; this class adds the API's attributes and spaces."""
+
+from . import _core, spaces
+
+try:
+    from pettingzoo import ParallelEnv as _Base
+except ImportError:  # the same API without the base class
+    _Base = object
+
+
+def render(render_mode, core):
+    """The game as text: returned ("ansi"), printed ("human"), or nothing (None)."""
+    if render_mode is None:
+        return None
+    text = core.render()
+    if render_mode == "human":
+        print(text)
+        return None
+    return text
+
+
+class ParallelEnv(_Base):
+    """Both agents of a task in the PettingZoo parallel API.
+
+    Grid: every live agent gives a move (0 up, 1 down, 2 left, 3 right, 4 wait) each step; an agent
+    that is done leaves `agents` (and its last step still reports it, terminated). Observations
+    are float32 images [4, rows, cols] (obstacles, self, other, terminals).
+
+    Assembly: both agents stay in `agents` until the product is assembled (terminated) or
+    max_time is reached (truncated); each observation is {"observation": float32 [n],
+    "action_mask": int8 [actions]}. An agent that does not decide this step has only 0 (wait) in
+    its mask and its action is ignored; an action its mask rules out is a ValueError.
+    """
+
+    metadata = {"render_modes": ["ansi", "human"], "name": "rarl_v0", "is_parallelizable": True}
+
+    def __init__(self, task, render_mode=None, mode="multi"):
+        if render_mode not in (None, "ansi", "human"):
+            raise ValueError(f"render_mode: expected None, 'ansi' or 'human', not {render_mode!r}")
+        self.render_mode = render_mode
+        self.task = task
+        if task.kind == "grid":
+            self._core = _core.GridCore(task, mode)
+            self.possible_agents = list(self._core.possible_agents)
+            shape = tuple(self._core.observation_shape)
+            self._observation_spaces = {a: spaces.box(0.0, 1.0, shape) for a in self.possible_agents}
+            self._action_spaces = {a: spaces.discrete(5) for a in self.possible_agents}
+            self.state_space = spaces.box(0.0, 1.0, shape)
+        else:
+            if mode != "multi":
+                raise ValueError("mode: an assembly has both agents; for the robot alone use rarl.env(task)")
+            self._core = _core.AssemblyCore(task)
+            self.possible_agents = ["robot", "human"]
+            n, a = self._core.observation_size, self._core.num_actions
+            self._observation_spaces = {
+                agent: spaces.dictionary(
+                    {"observation": spaces.box(0.0, float("inf"), (n,)), "action_mask": spaces.box(0, 1, (a,), dtype="int8")}
+                )
+                for agent in self.possible_agents
+            }
+            self._action_spaces = {agent: spaces.discrete(a) for agent in self.possible_agents}
+            self.state_space = spaces.box(0.0, float("inf"), (n,))
+        self.agents = []
+
+    @property
+    def num_agents(self):
+        return len(self.agents)
+
+    @property
+    def max_num_agents(self):
+        return len(self.possible_agents)
+
+    def observation_space(self, agent):
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent):
+        return self._action_spaces[agent]
+
+    def reset(self, seed=None, options=None):
+        """The rules are deterministic; `seed` seeds the action spaces' samplers."""
+        if seed is not None:
+            for i, agent in enumerate(self.possible_agents):
+                self._action_spaces[agent].seed(seed + i)
+        observations, infos = self._core.reset()
+        self.agents = list(self._core.agents)
+        return observations, infos
+
+    def step(self, actions):
+        result = self._core.step(actions)
+        self.agents = list(self._core.agents)
+        return result
+
+    def state(self):
+        return self._core.state()
+
+    def render(self):
+        return render(self.render_mode, self._core)
+
+    def close(self):
+        pass

@@ -1,0 +1,203 @@
+"""The PettingZoo ParallelEnv API as its documentation states it, checked over thousands of
+random steps on the grid and on an assembly, and the same actions giving the episode `rarl
+rollout` plays."""
+
+import unittest
+
+import numpy as np
+
+import rarl
+from helpers import ACTION_LETTERS, GEARBOX, rollout
+
+
+def random_episode(env, seed, check):
+    """One episode of masked random actions; `check` sees every step."""
+    observations, infos = env.reset(seed=seed)
+    check.reset(env, observations, infos)
+    steps = 0
+    while env.agents:
+        actions = {}
+        for a in env.agents:
+            obs = observations[a]
+            mask = obs["action_mask"] if isinstance(obs, dict) else None
+            actions[a] = env.action_space(a).sample(mask)
+        before = list(env.agents)
+        observations, rewards, terminations, truncations, infos = env.step(actions)
+        check.step(env, before, actions, observations, rewards, terminations, truncations, infos)
+        steps += 1
+    return steps
+
+
+class ApiProperties:
+    """The properties every step must have (PettingZoo's parallel API)."""
+
+    def __init__(self, test):
+        self.t = test
+        self.gone = set()
+        self.history = []
+
+    def reset(self, env, observations, infos):
+        self.gone = set()
+        self.t.assertEqual(env.agents, env.possible_agents)
+        self.t.assertEqual(set(observations), set(env.agents))
+        self.t.assertEqual(set(infos), set(env.agents))
+        for a, o in observations.items():
+            self.t.assertTrue(env.observation_space(a).contains(o), a)
+        self.history = []
+
+    def step(self, env, before, actions, observations, rewards, terminations, truncations, infos):
+        t = self.t
+        for d in (observations, rewards, terminations, truncations, infos):
+            t.assertEqual(set(d), set(before), "every dict has the agents that were live at the step")
+        for a in before:
+            t.assertTrue(env.observation_space(a).contains(observations[a]), a)
+            t.assertIsInstance(rewards[a], float)
+            t.assertIsInstance(terminations[a], bool)
+            t.assertIsInstance(truncations[a], bool)
+            if terminations[a] or truncations[a]:
+                t.assertNotIn(a, env.agents, "a done agent leaves agents")
+                self.gone.add(a)
+            else:
+                t.assertIn(a, env.agents)
+        t.assertFalse(self.gone & set(env.agents), "a done agent never comes back")
+        t.assertTrue(set(env.agents) <= set(env.possible_agents))
+        self.history.append((actions, observations, rewards, terminations, truncations))
+
+
+def same_history(a, b):
+    if len(a) != len(b):
+        return False
+    for (acts1, obs1, r1, te1, tr1), (acts2, obs2, r2, te2, tr2) in zip(a, b):
+        if acts1 != acts2 or r1 != r2 or te1 != te2 or tr1 != tr2:
+            return False
+        for k in obs1:
+            x, y = obs1[k], obs2[k]
+            if isinstance(x, dict):
+                if not all(np.array_equal(x[f], y[f]) for f in x):
+                    return False
+            elif not np.array_equal(x, y):
+                return False
+    return True
+
+
+class ParallelEnvApi(unittest.TestCase):
+    def check_many_episodes(self, env, episodes):
+        check = ApiProperties(self)
+        steps = 0
+        for e in range(episodes):
+            steps += random_episode(env, seed=e, check=check)
+        self.assertEqual(env.agents, [])
+        return steps
+
+    def test_grid_over_thousands_of_random_steps(self):
+        for task in (rarl.load_task(), rarl.load_task(rules__turns="simultaneous", rules__explored_by="any")):
+            env = rarl.parallel_env(task)
+            self.assertEqual(env.possible_agents, ["robot", "human"])
+            self.assertEqual(env.observation_space("robot").shape, (4, 15, 7))
+            self.assertEqual(env.action_space("human").n, 5)
+            self.assertGreater(self.check_many_episodes(env, 40), 2000)
+
+    def test_the_robot_alone(self):
+        env = rarl.parallel_env(mode="single")
+        self.assertEqual(env.possible_agents, ["robot"])
+        self.check_many_episodes(env, 10)
+
+    def test_assembly_over_thousands_of_random_steps_with_masks(self):
+        for turns in ("alternating", "simultaneous"):
+            env = rarl.parallel_env(rarl.load_task(GEARBOX, rules__turns=turns))
+            check = ApiProperties(self)
+            steps = 0
+            for e in range(150):
+                observations, _ = env.reset(seed=e)
+                check.reset(env, observations, {a: {} for a in env.agents})
+                while env.agents:
+                    actions = {a: env.action_space(a).sample(observations[a]["action_mask"]) for a in env.agents}
+                    for a, x in actions.items():
+                        self.assertEqual(observations[a]["action_mask"][x], 1, "a sampled action respects its mask")
+                    before = list(env.agents)
+                    observations, rewards, terms, truncs, infos = env.step(actions)
+                    check.step(env, before, actions, observations, rewards, terms, truncs, infos)
+                    steps += 1
+            self.assertGreater(steps, 2000)
+
+    def test_a_masked_out_action_is_refused(self):
+        env = rarl.parallel_env(GEARBOX)
+        observations, _ = env.reset()
+        mask = observations["human"]["action_mask"]
+        illegal = int(np.flatnonzero(mask == 0)[0])
+        with self.assertRaisesRegex(ValueError, "masked out"):
+            env.step({"robot": 0, "human": illegal})
+        with self.assertRaisesRegex(ValueError, "no action for the human"):
+            env.step({"robot": 0})
+
+    def test_reset_with_a_seed_is_reproducible(self):
+        for task in (None, GEARBOX):
+            env = rarl.parallel_env(task)
+            runs = []
+            for _ in range(2):
+                check = ApiProperties(self)
+                random_episode(env, seed=7, check=check)
+                runs.append(check.history)
+            self.assertTrue(same_history(runs[0], runs[1]))
+            other = ApiProperties(self)
+            random_episode(env, seed=8, check=other)
+            self.assertFalse(same_history(runs[0], other.history), "another seed, another episode")
+
+    def test_the_same_actions_give_the_episode_rarl_rollout_plays(self):
+        env = rarl.parallel_env()
+        check = ApiProperties(self)
+        random_episode(env, seed=3, check=check)
+        letters = {"robot": "", "human": ""}
+        records = []
+        for actions, _, rewards, _, _ in check.history:
+            for a in ("human", "robot"):  # rollout prints the human's record first
+                if a in actions:
+                    letters[a] += ACTION_LETTERS[int(actions[a])]
+                    records.append((a, rewards[a]))
+        lines = rollout("--mode", "multi", "--robot", letters["robot"], "--human", letters["human"])
+        self.assertEqual([(r["agent"], r["reward"]) for r in lines[:-1]], records)
+        self.assertEqual(lines[-1]["steps"], len(check.history))
+
+    def test_the_same_assembly_actions_give_the_rollout(self):
+        env = rarl.parallel_env(GEARBOX)
+        ops = env.task.operations
+        n = len(ops)
+
+        def token(i):
+            if i == 0:
+                return "wait"
+            return f"{('start', 'rework', 'hold')[(i - 1) // n]}:{ops[(i - 1) % n]}"
+
+        for seed in range(5):
+            observations, infos = env.reset(seed=seed)
+            tokens = {"robot": [], "human": []}
+            returns = {"robot": 0.0, "human": 0.0}
+            while env.agents:
+                actions = {a: env.action_space(a).sample(observations[a]["action_mask"]) for a in env.agents}
+                for a in ("robot", "human"):
+                    if infos[a]["deciding"]:
+                        tokens[a].append(token(int(actions[a])))
+                observations, rewards, _, _, infos = env.step(actions)
+                for a in rewards:
+                    returns[a] += rewards[a]
+            lines = rollout("--task", GEARBOX, "--robot", ",".join(tokens["robot"]), "--human", ",".join(tokens["human"]))
+            self.assertTrue(lines[-1]["terminated"])
+            self.assertEqual(lines[-1]["makespan"], infos["robot"]["t"])
+            self.assertAlmostEqual(lines[-1]["returns"]["robot"], returns["robot"])
+            self.assertAlmostEqual(lines[-1]["returns"]["human"], returns["human"])
+
+    def test_state_render_and_bad_arguments(self):
+        env = rarl.parallel_env(render_mode="ansi")
+        env.reset()
+        self.assertTrue(env.state_space.contains(env.state()))
+        self.assertIn("R", env.render())
+        with self.assertRaises(ValueError):
+            rarl.parallel_env(render_mode="rgb")
+        with self.assertRaisesRegex(ValueError, "not an action"):
+            env.step({"robot": 9, "human": 0})
+        with self.assertRaisesRegex(ValueError, "unknown agent"):
+            env.step({"robot": 0, "human": 0, "cat": 1})
+
+
+if __name__ == "__main__":
+    unittest.main()
