@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 RARL   := $(BUILD)/src/cli/rarl
 
-.PHONY: all setup configure build test demo bench bench-serve fuzz clean
+.PHONY: all setup configure build test demo bench bench-serve bench-python fuzz clean
 
 all: build
 
@@ -29,6 +29,11 @@ bench: build
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_nominal 10
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_train
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_serve.sh $(BUILD)
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/bench_python.py
+
+# The Python module alone: VecGame and the PettingZoo env from Python.
+bench-python: build
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/bench_python.py
 
 # The service alone: latency of next at 2,000 requests/s and decisions/s through /v1/decide.
 bench-serve: build

@@ -6,7 +6,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
 set(RARL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/rarl)
-pybind11_add_module(rarl_python MODULE module.cpp bind_task.cpp bind_envs.cpp bind_vec_game.cpp bind_policy.cpp)
+# NO_EXTRAS: no link-time optimisation (the libraries linked in are compiled without it anyway).
+pybind11_add_module(rarl_python MODULE NO_EXTRAS module.cpp bind_task.cpp bind_envs.cpp bind_vec_game.cpp bind_policy.cpp)
 set_target_properties(rarl_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${RARL_PYTHON_DIR})
 target_include_directories(rarl_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rarl_python PRIVATE rarl_eval fmt::fmt)

@@ -123,10 +123,10 @@ class GridCore {
     for (int r = 0; r < L.rows; ++r) {
       for (int c = 0; c < L.cols; ++c) {
         const int cell = r * L.cols + c;
-        std::string s = L.task.state_at(cell) == 0 ? "#" : std::to_string(L.task.state_at(cell));
-        if (game_.cell(Agent::robot) == cell) s = "R";
-        if (game_.cell(Agent::human) == cell) s = "H";
-        out += fmt::format("{:>4}", s);
+        if (game_.cell(Agent::robot) == cell) out += "   R";
+        else if (game_.cell(Agent::human) == cell) out += "   H";
+        else if (L.task.state_at(cell) == 0) out += "   #";
+        else out += fmt::format("{:>4}", L.task.state_at(cell));
       }
       out += "\n";
     }
@@ -307,7 +307,7 @@ Mode grid_mode(const std::string& m) {
   if (m == "multi") return Mode::multi;
   if (m == "single") return Mode::single;
   if (m == "single-human") return Mode::single_human;
-  throw py::value_error("mode: expected 'multi', 'single' (the robot alone) or 'single-human', not '" + m + "'");
+  throw py::value_error(fmt::format("mode: expected 'multi', 'single' (the robot alone) or 'single-human', not '{}'", m));
 }
 
 void bind_envs(py::module_& m) {
