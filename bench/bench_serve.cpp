@@ -5,6 +5,7 @@
 //      behind it as it would a cell controller's, rather than hiding them), p50 / p99 / max;
 //   2. decisions per second through POST /v1/decide, batches of states sent back to back.
 // Usage: bench_serve URL POLICY [--rate 2000] [--seconds 10] [--connections 4] [--batch 1024]
+//        [--path /healthz]   (another GET for the latency phase, to compare with next)
 // The policy must be an assembly run's; its states are gathered from a played episode.
 #include <algorithm>
 #include <chrono>
@@ -25,11 +26,13 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::string url, policy;
+  std::string path;  // the GET of the latency phase; default the session's next
   double rate = 2000, seconds = 10;
   int connections = 4, batch = 1024, decide_clients = 2;
 };
 
-constexpr const char* kUsage = "usage: bench_serve URL POLICY [--rate 2000] [--seconds 10] [--connections 4] [--batch 1024]";
+constexpr const char* kUsage =
+    "usage: bench_serve URL POLICY [--rate 2000] [--seconds 10] [--connections 4] [--batch 1024] [--path /healthz]";
 
 [[noreturn]] void die(const std::string& what) {
   std::fprintf(stderr, "bench_serve: %s\n", what.c_str());
@@ -100,7 +103,7 @@ double percentile(std::vector<double>& v, double p) {
 }
 
 void next_latency(const Options& o, const std::string& id) {
-  const std::string path = "/v1/sessions/" + id + "/next";
+  const std::string path = o.path.empty() ? "/v1/sessions/" + id + "/next" : o.path;
   const auto period = std::chrono::duration<double>(o.connections / o.rate);
   const Clock::time_point start = Clock::now() + std::chrono::milliseconds(100);
   const Clock::time_point end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
@@ -130,8 +133,8 @@ void next_latency(const Options& o, const std::string& id) {
   int failed = 0;
   for (int t = 0; t < o.connections; ++t) all.insert(all.end(), latencies[t].begin(), latencies[t].end()), failed += failures[t];
   const double sent = static_cast<double>(all.size());
-  std::printf("GET /v1/sessions/ID/next at %.0f requests/s over %d connections, %.0f s: %zu requests, %d failed\n", o.rate,
-              o.connections, o.seconds, all.size(), failed);
+  std::printf("GET %s at %.0f requests/s over %d connections, %.0f s: %zu requests, %d failed\n",
+              o.path.empty() ? "/v1/sessions/ID/next" : o.path.c_str(), o.rate, o.connections, o.seconds, all.size(), failed);
   std::printf("  latency p50 %.0f us, p90 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us (achieved %.0f requests/s)\n",
               percentile(all, 0.5), percentile(all, 0.9), percentile(all, 0.99), percentile(all, 0.999),
               *std::max_element(all.begin(), all.end()), sent / o.seconds);
@@ -181,6 +184,10 @@ int main(int argc, char** argv) {
     else if (a == "--seconds") o.seconds = value();
     else if (a == "--connections") o.connections = static_cast<int>(value());
     else if (a == "--batch") o.batch = static_cast<int>(value());
+    else if (a == "--path") {
+      if (i + 1 >= argc) die(a + " needs a value");
+      o.path = argv[++i];
+    }
     else if (a == "--help" || a == "-h") {
       std::puts(kUsage);
       return 0;

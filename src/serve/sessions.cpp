@@ -31,7 +31,7 @@ class GridSession final : public Session {
     return grid_state_json(game_, history_, reported);
   }
 
-  Json act(Agent agent, const std::string& text) override {
+  Json play(Agent agent, const std::string& text) override {
     if (!game_.acts(agent))
       throw Refused{409, fmt::format("the {} does not act: {}", name_of(agent), game_.over() ? "the episode is over" : "it is done")};
     if (pending_[index_of(agent)])
@@ -67,7 +67,7 @@ class GridSession final : public Session {
     return out;
   }
 
-  Json next() override {
+  Json decide_next() override {
     if (!game_.acts(Agent::robot)) return {{"action", nullptr}, {"why", game_.over() ? "the episode is over" : "the robot is done"}};
     return decision_json(*run_.robot, game_.observation(Agent::robot), {},
                          [](int a) { return std::string(1, letter_of(static_cast<Action>(a))); });
@@ -89,7 +89,7 @@ class AssemblySession final : public Session {
     return assembly_state_json(game_, reported);
   }
 
-  Json act(Agent agent, const std::string& text) override {
+  Json play(Agent agent, const std::string& text) override {
     const std::vector<ScriptedAction> parsed = parse_assembly_actions(text, run_.task, "action");
     if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID or wait"};
     const AssemblyAction action = parsed.front().action;
@@ -121,7 +121,7 @@ class AssemblySession final : public Session {
     return out;
   }
 
-  Json next() override {
+  Json decide_next() override {
     if (game_.over()) return {{"action", nullptr}, {"why", "the episode is over"}};
     Json out;
     if (!game_.decides(Agent::robot)) {

@@ -5,6 +5,7 @@
 //             at which both decide is played once both have reported
 // A refused action (out of turn, against the rules) is Refused (409) and changes nothing.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "game/action.hpp"
@@ -19,10 +20,25 @@ class Session {
   virtual Json state() const = 0;  // state_json.hpp's format
   // The action of `agent` given as text: the step's records when it was played, else
   // {"waiting_for": AGENT}.
-  virtual Json act(Agent agent, const std::string& action) = 0;
+  Json act(Agent agent, const std::string& action) {
+    Json out = play(agent, action);
+    next_.reset();  // accepted: the state may have changed
+    return out;
+  }
   // The robot's greedy action, the probabilities of its legal actions, the critic's value and
-  // (assemblies) the certified bound; {"action": null, "why"} when it does not decide.
-  virtual Json next() = 0;
+  // (assemblies) the certified bound; {"action": null, "why"} when it does not decide. Worked out
+  // once per state: it is a function of the state, and a controller may ask again and again.
+  const Json& next() {
+    if (!next_) next_ = decide_next();
+    return *next_;
+  }
+
+ protected:
+  virtual Json play(Agent agent, const std::string& action) = 0;
+  virtual Json decide_next() = 0;
+
+ private:
+  std::optional<Json> next_;
 };
 
 // A new episode of the policy's task; the session keeps a reference to the policy.
