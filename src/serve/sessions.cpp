@@ -31,6 +31,7 @@ class GridSession final : public Session {
     return grid_state_json(game_, history_, reported);
   }
 
+ private:
   Json play(Agent agent, const std::string& text) override {
     if (!game_.acts(agent))
       throw Refused{409, fmt::format("the {} does not act: {}", name_of(agent), game_.over() ? "the episode is over" : "it is done")};
@@ -73,7 +74,6 @@ class GridSession final : public Session {
                          [](int a) { return std::string(1, letter_of(static_cast<Action>(a))); });
   }
 
- private:
   TrainedRun& run_;
   Game game_;
   std::optional<Action> pending_[kNumAgents];
@@ -89,6 +89,7 @@ class AssemblySession final : public Session {
     return assembly_state_json(game_, reported);
   }
 
+ private:
   Json play(Agent agent, const std::string& text) override {
     const std::vector<ScriptedAction> parsed = parse_assembly_actions(text, run_.task, "action");
     if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID or wait"};
@@ -136,7 +137,6 @@ class AssemblySession final : public Session {
     return out;
   }
 
- private:
   ServedPolicy& policy_;
   AssemblyRun& run_;
   AssemblyGame game_;
