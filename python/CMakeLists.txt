@@ -10,7 +10,7 @@ set(RARL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/rarl)
 pybind11_add_module(rarl_python MODULE NO_EXTRAS module.cpp bind_task.cpp bind_envs.cpp bind_vec_game.cpp bind_policy.cpp)
 set_target_properties(rarl_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${RARL_PYTHON_DIR})
 target_include_directories(rarl_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_python PRIVATE rarl_eval fmt::fmt)
+target_link_libraries(rarl_python PRIVATE rarl_report fmt::fmt)
 
 set(RARL_PYTHON_FILES __init__.py spaces.py parallel.py single.py policy.py)
 foreach(f IN LISTS RARL_PYTHON_FILES)

@@ -14,6 +14,7 @@
 #include "game/assembly/assembly_game.hpp"
 #include "game/assembly/assembly_humans.hpp"
 #include "game/game.hpp"
+#include "report/pictures.hpp"
 #include "util/random.hpp"
 
 namespace rarl::python {
@@ -82,6 +83,10 @@ class GridCore {
 
   py::tuple reset() {
     game_.reset();
+    frame_ = Frame{};
+    for (Agent a : possible_) path_of(a).push_back(game_.cell(a));
+    frame_.robot_on_grid = game_.layout().is_present(Agent::robot);
+    frame_.human_on_grid = game_.layout().is_present(Agent::human);
     py::dict obs, infos;
     for (Agent a : live()) {
       obs[agent_key(a)] = observation(a);
@@ -97,8 +102,11 @@ class GridCore {
     const auto action = [&](Agent a) { return static_cast<Action>(chosen[index_of(a)].value_or(4)); };
     const StepOutcome& o = game_.step(action(Agent::robot), action(Agent::human));
     py::dict obs, rewards, terms, truncs, infos;
+    frame_.step = game_.state().time_step;
     for (Agent a : acting) {
       const AgentRecord& r = o.agent[index_of(a)];
+      if (r.to >= 0 && r.to != path_of(a).back()) path_of(a).push_back(r.to);
+      if (game_.state().agent[index_of(a)].done) (a == Agent::robot ? frame_.robot_on_grid : frame_.human_on_grid) = false;
       const py::str k = agent_key(a);
       obs[k] = observation(a);
       rewards[k] = r.reward;
@@ -116,6 +124,15 @@ class GridCore {
 
   // The global state: the robot's image, which shows both agents' paths (or the one agent's).
   py::array_t<float> state() const { return observation(possible_.front()); }
+
+  // The picture `rarl render` draws: [rows * 40][cols * 40][3] uint8.
+  py::array_t<uint8_t> render_rgb() const {
+    const Layout& L = game_.layout();
+    const std::vector<uint8_t> rgb = frame_rgb(L.task, frame_);
+    py::array_t<uint8_t> a({L.rows * kCellPixels, L.cols * kCellPixels, 3});
+    std::copy(rgb.begin(), rgb.end(), a.mutable_data());
+    return a;
+  }
 
   std::string render() const {
     const Layout& L = game_.layout();
@@ -146,9 +163,11 @@ class GridCore {
     return l;
   }
   py::array_t<float> observation(Agent a) const { return copy_of(game_.observation(a), observation_shape()); }
+  std::vector<int>& path_of(Agent a) { return a == Agent::robot ? frame_.robot_path : frame_.human_path; }
 
   Game game_;
   std::vector<Agent> possible_;
+  Frame frame_;  // each agent's path so far, for render_rgb
 };
 
 // ---- assemblies -----------------------------------------------------------------------------
@@ -319,7 +338,8 @@ void bind_envs(py::module_& m) {
       .def("reset", &GridCore::reset)
       .def("step", &GridCore::step)
       .def("state", &GridCore::state)
-      .def("render", &GridCore::render);
+      .def("render", &GridCore::render)
+      .def("render_rgb", &GridCore::render_rgb);
   py::class_<AssemblyCore>(m, "AssemblyCore")
       .def(py::init<const TaskHandle&>(), py::arg("task"))
       .def_property_readonly("agents", &AssemblyCore::agents)

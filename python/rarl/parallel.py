@@ -9,10 +9,19 @@ except ImportError:  # the same API without the base class
     _Base = object
 
 
+def check_render_mode(render_mode, task):
+    modes = (None, "ansi", "human", "rgb_array") if task.kind == "grid" else (None, "ansi", "human")
+    if render_mode not in modes:
+        raise ValueError(f"render_mode: expected one of {modes} for a {task.kind} task, not {render_mode!r}")
+
+
 def render(render_mode, core):
-    """The game as text: returned ("ansi"), printed ("human"), or nothing (None)."""
+    """The game as a picture ("rgb_array": uint8 [rows * 40, cols * 40, 3], the grid only) or as
+    text: returned ("ansi"), printed ("human"); nothing without a render mode."""
     if render_mode is None:
         return None
+    if render_mode == "rgb_array":
+        return core.render_rgb()
     text = core.render()
     if render_mode == "human":
         print(text)
@@ -33,11 +42,10 @@ class ParallelEnv(_Base):
     its mask and its action is ignored; an action its mask rules out is a ValueError.
     """
 
-    metadata = {"render_modes": ["ansi", "human"], "name": "rarl_v0", "is_parallelizable": True}
+    metadata = {"render_modes": ["ansi", "human", "rgb_array"], "name": "rarl_v0", "is_parallelizable": True}
 
     def __init__(self, task, render_mode=None, mode="multi"):
-        if render_mode not in (None, "ansi", "human"):
-            raise ValueError(f"render_mode: expected None, 'ansi' or 'human', not {render_mode!r}")
+        check_render_mode(render_mode, task)
         self.render_mode = render_mode
         self.task = task
         if task.kind == "grid":

@@ -5,7 +5,7 @@ sloppy[:P] or slow[:P]) that acts by itself between the robot's decisions."""
 import itertools
 
 from . import _core, spaces
-from .parallel import render
+from .parallel import check_render_mode, render
 
 try:
     import gymnasium as _gym
@@ -17,13 +17,12 @@ except ImportError:  # the same API without the base class
 
 
 class Env(_Base):
-    metadata = {"render_modes": ["ansi", "human"]}
+    metadata = {"render_modes": ["ansi", "human", "rgb_array"]}
 
     def __init__(self, task, agent="robot", human="cooperative", render_mode=None):
         if agent not in ("robot", "human"):
             raise ValueError(f"agent: expected 'robot' or 'human', not {agent!r}")
-        if render_mode not in (None, "ansi", "human"):
-            raise ValueError(f"render_mode: expected None, 'ansi' or 'human', not {render_mode!r}")
+        check_render_mode(render_mode, task)
         self.render_mode = render_mode
         self.task = task
         self.agent = agent

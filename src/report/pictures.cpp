@@ -145,6 +145,27 @@ void render_frame(const Task& task, const Frame& frame, const fs::path& path) {
   canvas.finish();
 }
 
+std::vector<uint8_t> frame_rgb(const Task& task, const Frame& frame) {
+  const int w = task.cols * kCellPixels, h = task.rows * kCellPixels;
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t* cr = cairo_create(surface);
+  draw_frame(cr, task, frame);
+  cairo_destroy(cr);
+  cairo_surface_flush(surface);
+  std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int y = 0; y < h; ++y) {
+    const auto* px = reinterpret_cast<const uint32_t*>(data + y * stride);
+    for (int x = 0; x < w; ++x) {
+      uint8_t* out = &rgb[(static_cast<size_t>(y) * w + x) * 3];
+      out[0] = (px[x] >> 16) & 0xFF, out[1] = (px[x] >> 8) & 0xFF, out[2] = px[x] & 0xFF;
+    }
+  }
+  cairo_surface_destroy(surface);
+  return rgb;
+}
+
 void write_gif(const Task& task, const std::vector<Frame>& frames, const fs::path& path, int delay_cs) {
   const int w = task.cols * kCellPixels, h = task.rows * kCellPixels;
   // A fixed palette: the picture's colours, the agents' colours blended on white and light

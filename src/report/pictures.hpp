@@ -5,6 +5,7 @@
 //   Figure 2 frames        the grid: black obstacles, light-blue terminals, state ids, the robot
 //                          a red circle, the human a green circle, each path in its agent's colour.
 // Files are written to a temporary name and renamed.
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -39,6 +40,10 @@ inline constexpr int kCellPixels = 40;
 // The grid of `task` at `frame`, as PNG or SVG by the extension of `path`;
 // kCellPixels per cell.
 void render_frame(const Task& task, const Frame& frame, const std::filesystem::path& path);
+
+// The same picture as RGB bytes, [rows * kCellPixels][cols * kCellPixels][3], for programs that
+// show it themselves (the Python environments' rgb_array rendering).
+std::vector<uint8_t> frame_rgb(const Task& task, const Frame& frame);
 
 // An animated GIF, one frame per entry, `delay_cs` hundredths of a second each.
 void write_gif(const Task& task, const std::vector<Frame>& frames, const std::filesystem::path& path, int delay_cs = 50);

@@ -186,6 +186,23 @@ class ParallelEnvApi(unittest.TestCase):
             self.assertAlmostEqual(lines[-1]["returns"]["robot"], returns["robot"])
             self.assertAlmostEqual(lines[-1]["returns"]["human"], returns["human"])
 
+    def test_rgb_array_draws_the_grid_as_rarl_render_does(self):
+        env = rarl.parallel_env(render_mode="rgb_array")
+        env.reset()
+        picture = env.render()
+        self.assertEqual((picture.shape, picture.dtype), ((15 * 40, 7 * 40, 3), np.uint8))
+
+        def centre(row, col):  # 0-based cell
+            return tuple(int(v) for v in picture[row * 40 + 20, col * 40 + 20])
+
+        self.assertEqual(centre(9, 2), (215, 30, 30), "the robot, red, on its start")
+        self.assertEqual(centre(10, 2), (30, 165, 50), "the human, green, on its start")
+        self.assertEqual(centre(0, 0), (0, 0, 0), "an obstacle, black")
+        env.step({"robot": 1, "human": 4})  # the robot tries down: the human is there, it stays
+        self.assertEqual(tuple(int(v) for v in env.render()[9 * 40 + 20, 2 * 40 + 20]), (215, 30, 30))
+        with self.assertRaisesRegex(ValueError, "rgb_array"):
+            rarl.parallel_env(GEARBOX, render_mode="rgb_array")
+
     def test_state_render_and_bad_arguments(self):
         env = rarl.parallel_env(render_mode="ansi")
         env.reset()
