@@ -74,7 +74,7 @@ class GridCore {
  public:
   GridCore(const TaskHandle& t, const std::string& mode) : game_(std::get<Task>(t.task), grid_mode(mode)) {
     for (Agent a : game_.layout().agents()) possible_.push_back(a);
-    game_.reset();
+    restart();
   }
 
   py::list possible_agents() const { return names(possible_); }
@@ -82,11 +82,7 @@ class GridCore {
   std::vector<py::ssize_t> observation_shape() const { return {kNumChannels, game_.layout().rows, game_.layout().cols}; }
 
   py::tuple reset() {
-    game_.reset();
-    frame_ = Frame{};
-    for (Agent a : possible_) path_of(a).push_back(game_.cell(a));
-    frame_.robot_on_grid = game_.layout().is_present(Agent::robot);
-    frame_.human_on_grid = game_.layout().is_present(Agent::human);
+    restart();
     py::dict obs, infos;
     for (Agent a : live()) {
       obs[agent_key(a)] = observation(a);
@@ -99,7 +95,9 @@ class GridCore {
     const std::vector<Agent> acting = live();
     if (acting.empty()) throw py::value_error("step() after the episode ended: call reset()");
     const auto chosen = read_actions(actions, acting, kNumActions);
-    const auto action = [&](Agent a) { return static_cast<Action>(chosen[index_of(a)].value_or(4)); };
+    const auto action = [&](Agent a) {
+      return static_cast<Action>(chosen[index_of(a)].value_or(static_cast<int32_t>(Action::wait)));
+    };
     const StepOutcome& o = game_.step(action(Agent::robot), action(Agent::human));
     py::dict obs, rewards, terms, truncs, infos;
     frame_.step = game_.state().time_step;
@@ -164,6 +162,13 @@ class GridCore {
   }
   py::array_t<float> observation(Agent a) const { return copy_of(game_.observation(a), observation_shape()); }
   std::vector<int>& path_of(Agent a) { return a == Agent::robot ? frame_.robot_path : frame_.human_path; }
+  void restart() {
+    game_.reset();
+    frame_ = Frame{};
+    for (Agent a : possible_) path_of(a).push_back(game_.cell(a));
+    frame_.robot_on_grid = game_.layout().is_present(Agent::robot);
+    frame_.human_on_grid = game_.layout().is_present(Agent::human);
+  }
 
   Game game_;
   std::vector<Agent> possible_;

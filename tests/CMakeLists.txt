@@ -37,4 +37,8 @@ if(RARL_BUILD_PYTHON)
     set_tests_properties(python.${t} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;RARL_BIN=$<TARGET_FILE:rarl>;RARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # The README's random episode runs as shown.
+  add_test(NAME python.example_random_episode COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/random_episode.py)
+  set_tests_properties(python.example_random_episode PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+                       PASS_REGULAR_EXPRESSION "^[0-9]+ steps; returns: robot -?[0-9.]+, human -?[0-9.]+\nBox\(0.0, 1.0, \(4, 15, 7\), float32\) Discrete\(5\)")
 endif()
