@@ -192,6 +192,14 @@ std::string assembly_text(const AssemblyGame& game) {
   return out;
 }
 
+// What an agent of an assembly observes, as the environments give it: {"observation", "action_mask"}.
+py::dict observation_dict(const AssemblyGame& game, Agent a) {
+  py::dict d;
+  d["observation"] = copy_of(game.observation(a), {game.layout().obs_size});
+  d["action_mask"] = mask_of(game.mask(a));
+  return d;
+}
+
 // Both agents, in the PettingZoo parallel API: every live agent gives an action each step; an
 // agent that does not decide has only `wait` in its mask, and its action is ignored.
 class AssemblyCore {
@@ -243,12 +251,7 @@ class AssemblyCore {
 
   std::string render() const { return assembly_text(game_); }
 
-  py::dict observation(Agent a) const {
-    py::dict d;
-    d["observation"] = copy_of(game_.observation(a), {observation_size()});
-    d["action_mask"] = mask_of(game_.mask(a));
-    return d;
-  }
+  py::dict observation(Agent a) const { return observation_dict(game_, a); }
 
  private:
   py::dict info(Agent a) const {
@@ -293,12 +296,7 @@ class AssemblyWithHuman {
 
   std::string render() const { return assembly_text(game_); }
 
-  py::dict observation() const {
-    py::dict d;
-    d["observation"] = copy_of(game_.observation(Agent::robot), {observation_size()});
-    d["action_mask"] = mask_of(game_.mask(Agent::robot));
-    return d;
-  }
+  py::dict observation() const { return observation_dict(game_, Agent::robot); }
 
  private:
   py::dict info() const {

@@ -13,29 +13,19 @@
 #include "eval/assembly_eval.hpp"
 #include "eval/evaluate.hpp"
 #include "rl/trainer.hpp"
-#include "util/text_file.hpp"
 
 namespace rarl::python {
 namespace {
 
-namespace fs = std::filesystem;
-
 class PolicyCore {
  public:
   explicit PolicyCore(const std::string& dir) {
-    run_files::require_run(dir);
-    const fs::path task = fs::path(dir) / run_files::kTask;
-    if (declared_kind(read_text_file(task.string(), "task"), task.string()) == TaskKind::grid) {
+    if (run_files::task_kind(dir) == TaskKind::grid) {
       TrainedRun r = load_run(dir);
-      obs_size_ = kNumChannels * r.task.rows * r.task.cols;
-      num_actions_ = kNumActions;
       robot_ = std::move(r.robot), human_ = std::move(r.human);
       task_ = TaskHandle{std::move(r.task)};
     } else {
       AssemblyRun r = load_assembly_run(dir);
-      const AssemblyLayout layout(r.task);
-      obs_size_ = layout.obs_size;
-      num_actions_ = layout.num_actions;
       robot_ = std::move(r.robot), human_ = std::move(r.human);
       task_ = TaskHandle{std::move(r.task)};
     }
@@ -50,11 +40,11 @@ class PolicyCore {
                            const std::optional<py::array_t<uint8_t, py::array::c_style | py::array::forcecast>>& masks,
                            bool greedy) {
     Learner& learner = learner_of(agent);
-    if (observations.ndim() < 1 || observations.size() % obs_size_ != 0 || observations.shape(0) * obs_size_ != observations.size())
-      throw py::value_error(fmt::format("observations: expected [n][{} values] (one observation per row)", obs_size_));
+    const py::ssize_t obs_size = learner.observation_size(), num_actions = learner.num_actions();
+    if (observations.ndim() < 1 || observations.shape(0) * obs_size != observations.size())
+      throw py::value_error(fmt::format("observations: expected [n][{} values] (one observation per row)", obs_size));
     const auto n = static_cast<int>(observations.shape(0));
-    if (masks && masks->size() != static_cast<py::ssize_t>(n) * num_actions_)
-      throw py::value_error(fmt::format("masks: expected [{}][{}]", n, num_actions_));
+    if (masks && masks->size() != n * num_actions) throw py::value_error(fmt::format("masks: expected [{}][{}]", n, num_actions));
     py::array_t<int32_t> actions(n);
     if (n == 0) return actions;
     learner.act({observations.data(), static_cast<size_t>(observations.size())},
@@ -73,7 +63,6 @@ class PolicyCore {
 
   TaskHandle task_{Task{}};
   std::unique_ptr<Learner> robot_, human_;
-  int obs_size_ = 0, num_actions_ = 0;
 };
 
 }  // namespace

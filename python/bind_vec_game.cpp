@@ -78,9 +78,13 @@ class VecGameCore {
     return a;
   }
 
-  std::vector<py::ssize_t> per_agent(std::vector<py::ssize_t> tail = {}) const {
+  // How a buffer is indexed: [game], [game][agent], then per action or per observation entry.
+  enum class Per { game, agent, action, observation };
+  std::vector<py::ssize_t> shape(Per per) const {
+    if (per == Per::game) return {num_games()};
     std::vector<py::ssize_t> s = {num_games(), game_->num_agents()};
-    s.insert(s.end(), tail.begin(), tail.end());
+    if (per == Per::action) s.push_back(num_actions());
+    if (per == Per::observation) s.insert(s.end(), obs_shape_.begin(), obs_shape_.end());
     return s;
   }
 
@@ -91,59 +95,40 @@ class VecGameCore {
   std::vector<py::ssize_t> obs_shape_;
 };
 
+// A read-only property of the batch's buffer `buffer`, as a view of `Out` values.
+template <typename T, typename Out = T>
+void add_view(py::class_<VecGameCore>& c, const char* name, std::span<const T> (BatchedGame::*buffer)() const,
+              VecGameCore::Per per) {
+  c.def_property_readonly(name, [buffer, per](const py::object& self) {
+    VecGameCore& v = self.cast<VecGameCore&>();
+    return VecGameCore::view<T, Out>(self, (v.game().*buffer)(), v.shape(per));
+  });
+}
+
 }  // namespace
 
 void bind_vec_game(py::module_& m) {
   using V = VecGameCore;
-  py::class_<V>(m, "VecGameCore")
-      .def(py::init<const TaskHandle&, int, uint64_t, const std::string&, const std::string&>(), py::arg("task"),
+  py::class_<V> c(m, "VecGameCore");
+  c.def(py::init<const TaskHandle&, int, uint64_t, const std::string&, const std::string&>(), py::arg("task"),
            py::arg("num_games"), py::arg("seed") = 0, py::arg("mode") = "multi", py::arg("human") = "")
       .def_property_readonly("num_games", &V::num_games)
       .def_property_readonly("num_actions", &V::num_actions)
       .def_property_readonly("agents", &V::agents)
       .def_property_readonly("observation_shape", &V::observation_shape)
       .def("reset", &V::reset)
-      .def("step", &V::step, py::arg("actions"))
-      .def_property_readonly("observations", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<float>(self, v.game().observations(), v.per_agent(v.observation_shape()));
-      })
-      .def_property_readonly("final_observations", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<float>(self, v.game().final_observations(), v.per_agent(v.observation_shape()));
-      })
-      .def_property_readonly("action_masks", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<uint8_t, bool>(self, v.game().action_masks(), v.per_agent({v.num_actions()}));
-      })
-      .def_property_readonly("deciding", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<uint8_t, bool>(self, v.game().deciding(), v.per_agent());
-      })
-      .def_property_readonly("rewards", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<float>(self, v.game().rewards(), v.per_agent());
-      })
-      .def_property_readonly("shaped_rewards", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<float>(self, v.game().shaped_rewards(), v.per_agent());
-      })
-      .def_property_readonly("terminated", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<uint8_t, bool>(self, v.game().terminated(), {v.num_games()});
-      })
-      .def_property_readonly("truncated", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<uint8_t, bool>(self, v.game().truncated(), {v.num_games()});
-      })
-      .def_property_readonly("episode_returns", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<float>(self, v.game().episode_returns(), v.per_agent());
-      })
-      .def_property_readonly("episode_lengths", [](py::object self) {
-        V& v = self.cast<V&>();
-        return V::view<int32_t>(self, v.game().episode_lengths(), {v.num_games()});
-      });
+      .def("step", &V::step, py::arg("actions"));
+  using P = V::Per;
+  add_view<float>(c, "observations", &BatchedGame::observations, P::observation);
+  add_view<float>(c, "final_observations", &BatchedGame::final_observations, P::observation);
+  add_view<uint8_t, bool>(c, "action_masks", &BatchedGame::action_masks, P::action);
+  add_view<uint8_t, bool>(c, "deciding", &BatchedGame::deciding, P::agent);
+  add_view<float>(c, "rewards", &BatchedGame::rewards, P::agent);
+  add_view<float>(c, "shaped_rewards", &BatchedGame::shaped_rewards, P::agent);
+  add_view<uint8_t, bool>(c, "terminated", &BatchedGame::terminated, P::game);
+  add_view<uint8_t, bool>(c, "truncated", &BatchedGame::truncated, P::game);
+  add_view<float>(c, "episode_returns", &BatchedGame::episode_returns, P::agent);
+  add_view<int32_t>(c, "episode_lengths", &BatchedGame::episode_lengths, P::game);
 }
 
 }  // namespace rarl::python

@@ -9,17 +9,10 @@
 #include "report/assembly_pictures.hpp"
 #include "rl/trainer.hpp"
 #include "task/task_file.hpp"
-#include "util/text_file.hpp"
 
 namespace rarl::cli {
 
 namespace fs = std::filesystem;
-
-bool is_assembly_run(const fs::path& run_dir) {
-  const fs::path task = run_dir / run_files::kTask;
-  if (!fs::exists(task)) return false;
-  return declared_kind(read_text_file(task.string(), "task"), task.string()) == TaskKind::assembly;
-}
 
 namespace {
 

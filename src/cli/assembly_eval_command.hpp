@@ -16,8 +16,6 @@ struct AssemblyEvalOptions {
   double milp_seconds = 10;
 };
 
-// Whether the run folder holds a run trained on an assembly task.
-bool is_assembly_run(const std::filesystem::path& run_dir);
 int eval_assembly_run(const AssemblyEvalOptions& o);
 
 }  // namespace rarl::cli

@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/human_model.hpp"
+#include "rl/trainer.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl::cli {
@@ -88,7 +89,7 @@ struct Eval {
     if (runs.size() != 1)
       throw InputError({"eval", 0, 0}, std::to_string(runs.size()) + " runs given", "expected one run, or --matrix for several");
     const std::string& run = runs.front();
-    if (is_assembly_run(run))
+    if (run_files::task_kind(run) == TaskKind::assembly)
       return eval_assembly_run({run, human, gantt, episodes, seed, greedy, json, certify, max_states, milp_seconds});
     if (certify || !gantt.empty())
       throw InputError({certify ? "--certify" : "--gantt", 0, 0}, "applies to runs trained on an assembly task",

@@ -230,6 +230,8 @@ Learner::Learner(const TrainConfig& config, ObservationShape shape, int num_acti
 
 int Learner::num_actions() const { return impl_->num_actions; }
 
+int Learner::observation_size() const { return impl_->shape.size(); }
+
 Learner::~Learner() = default;
 
 void Learner::act(std::span<const float> observations, std::span<const uint8_t> masks, int n, bool greedy,

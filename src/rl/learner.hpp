@@ -59,6 +59,7 @@ class Learner {
   // The policy's action probabilities for one observation (masked when a mask is given).
   std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask = {});
   int num_actions() const;
+  int observation_size() const;  // floats per observation
 
   // K epochs of shuffled minibatches over the buffer (advantages already computed): the value
   // loss over its valid steps, the policy loss over the steps at which the agent decided.

@@ -18,6 +18,7 @@
 #include "task/task_file.hpp"
 #include "util/atomic_file.hpp"
 #include "util/input_error.hpp"
+#include "util/text_file.hpp"
 
 namespace rarl {
 
@@ -327,6 +328,12 @@ void run_files::require_run(const fs::path& run_dir) {
   if (!fs::exists(run_dir / kConfig))
     throw InputError({run_dir.string(), 0, 0}, "is not a training run (it has no config.yaml)",
                      "expected the folder a `rarl train` wrote");
+}
+
+TaskKind run_files::task_kind(const fs::path& run_dir) {
+  require_run(run_dir);
+  const fs::path task = run_dir / kTask;
+  return declared_kind(read_text_file(task.string(), "task"), task.string());
 }
 
 std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {

@@ -64,6 +64,8 @@ inline std::string policy_section(Agent a) { return a == Agent::robot ? "policy"
 
 // Throws InputError unless `run_dir` holds a run that `rarl train` started.
 void require_run(const std::filesystem::path& run_dir);
+// The kind of task the run was trained on (InputError as require_run, or on a bad task file).
+TaskKind task_kind(const std::filesystem::path& run_dir);
 }  // namespace run_files
 
 }  // namespace rarl

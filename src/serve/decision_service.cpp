@@ -127,9 +127,9 @@ struct DecisionService::Impl {
   }
 
   // The robot's next action, counted when it decides.
-  Json next_of(Session& s) {
-    Json n = s.next();
-    if (!n["action"].is_null()) metrics.add_decisions(1);
+  const Json& next_of(Session& s) {
+    const Json& n = s.next();
+    if (!n.at("action").is_null()) metrics.add_decisions(1);
     return n;
   }
 

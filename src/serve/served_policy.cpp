@@ -1,21 +1,15 @@
 #include "serve/served_policy.hpp"
 
-#include <fmt/format.h>
-
 #include "rl/trainer.hpp"
 #include "serve/state_json.hpp"
-#include "util/input_error.hpp"
-#include "util/text_file.hpp"
 
 namespace rarl {
 
 namespace fs = std::filesystem;
 
 ServedPolicy::ServedPolicy(const fs::path& dir, int64_t max_states) {
-  run_files::require_run(dir);
+  kind_ = run_files::task_kind(dir);
   name_ = (dir.filename().empty() ? dir.parent_path().filename() : dir.filename()).string();
-  const fs::path task = dir / run_files::kTask;
-  kind_ = declared_kind(read_text_file(task.string(), "task"), task.string());
   if (kind_ == TaskKind::grid) {
     grid_ = std::make_unique<TrainedRun>(load_run(dir));
     replay_ = std::make_unique<Game>(grid_->task, Mode::multi);
@@ -59,6 +53,11 @@ Json ServedPolicy::describe() const {
   return j;
 }
 
+std::string ServedPolicy::action_name(int32_t action) const {
+  if (grid_) return std::string(1, letter_of(static_cast<Action>(action)));
+  return token_of(action_at(action, layout_->n), assembly_->task);
+}
+
 Json ServedPolicy::bound(const AssemblyGame& game) {
   if (!no_bound_.empty()) return {{"time_to_go", nullptr}, {"why", no_bound_}};
   int v = 0;
@@ -82,15 +81,16 @@ Json ServedPolicy::decide(const Json& states) {
   if (actions_.size() < n) actions_.resize(n), values_.resize(n);
 
   // Each state observed into the next free slot of the batch; the others say why not.
-  std::vector<std::string> why(n);
+  why_.assign(n, nullptr);
+  const JsonPath all{nullptr, "states"};
   int batch = 0;
   for (size_t i = 0; i < n; ++i) {
-    const std::string where = fmt::format("states[{}]", i);
+    const JsonPath where = all[i];
     float* obs = observations_.data() + static_cast<size_t>(batch) * obs_size;
     if (grid_) {
       replay_grid_state(states[i], *replay_, where);
       if (!replay_->acts(Agent::robot)) {
-        why[i] = replay_->over() ? "the episode is over" : "the robot is done";
+        why_[i] = replay_->over() ? "the episode is over" : "the robot is done";
         continue;
       }
       const auto seen = replay_->observation(Agent::robot);
@@ -101,11 +101,11 @@ Json ServedPolicy::decide(const Json& states) {
                               {masks_.data() + static_cast<size_t>(batch) * num_actions, nullptr}};
       read_assembly_state(states[i], *layout_, ep, b, where);
       if (ep.over()) {
-        why[i] = "the episode is over";
+        why_[i] = "the episode is over";
         continue;
       }
       if (!ep.decides(Agent::robot)) {
-        why[i] = "the robot does not decide now (busy, or the human's turn)";
+        why_[i] = "the robot does not decide now (busy, or the human's turn)";
         continue;
       }
     }
@@ -120,14 +120,11 @@ Json ServedPolicy::decide(const Json& states) {
   Json out = Json::array();
   int k = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (!why[i].empty()) {
-      out.push_back({{"action", nullptr}, {"why", why[i]}});
+    if (why_[i]) {
+      out.push_back({{"action", nullptr}, {"why", why_[i]}});
       continue;
     }
-    const int32_t a = actions_[k];
-    const std::string action = grid_ ? std::string(1, letter_of(static_cast<Action>(a)))
-                                     : token_of(action_at(a, layout_->n), assembly_->task);
-    out.push_back({{"action", action}, {"value", values_[k]}});
+    out.push_back({{"action", action_name(actions_[k])}, {"value", values_[k]}});
     ++k;
   }
   return out;

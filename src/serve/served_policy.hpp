@@ -28,6 +28,9 @@ class ServedPolicy {
   TrainedRun& grid() { return *grid_; }
   AssemblyRun& assembly() { return *assembly_; }
 
+  // An action index as the API names it: a grid letter, or an assembly token ("start:housing").
+  std::string action_name(int32_t action) const;
+
   // {"name", "kind", "task", "agents"} and, for assemblies, the certified worst makespan.
   Json describe() const;
 
@@ -55,6 +58,7 @@ class ServedPolicy {
   std::vector<uint8_t> masks_;
   std::vector<int32_t> actions_;
   std::vector<float> values_;
+  std::vector<const char*> why_;  // [state]: why the robot does not decide there; null where it does
 
   // The worst-case solver of the assembly robot (asks the network once per robot state).
   ObservedPolicy policy_;

@@ -8,10 +8,8 @@ namespace rarl {
 
 void ServiceMetrics::observe(std::string_view route, int status, double seconds) {
   std::lock_guard lock(mutex_);
-  ++requests_[{std::string(route), status}];
-  auto it = latency_.find(route);
-  if (it == latency_.end()) it = latency_.emplace(std::string(route), Latency{}).first;
-  Latency& l = it->second;
+  ++requests_[{route, status}];
+  Latency& l = latency_[route];
   const size_t bucket = std::lower_bound(kBuckets.begin(), kBuckets.end(), seconds) - kBuckets.begin();
   ++l.counts[bucket];
   l.sum += seconds;

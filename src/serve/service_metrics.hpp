@@ -19,8 +19,9 @@ class ServiceMetrics {
   static constexpr std::array<double, 12> kBuckets = {0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025,
                                                       0.005,   0.01,   0.025,   0.1,    1.0,   10.0};
 
-  // One request answered: `route` is its pattern ("GET /v1/sessions/{id}/next"), not its path,
-  // so the number of series stays fixed whatever clients send.
+  // One request answered: `route` is its pattern ("/v1/sessions/{id}/next"), not its path, so
+  // the number of series stays fixed whatever clients send. It is kept, not copied: a string
+  // literal (the service's route names), so that counting allocates nothing per request.
   void observe(std::string_view route, int status, double seconds);
   void add_decisions(uint64_t n);
   std::string text(size_t sessions, size_t policies) const;
@@ -32,8 +33,8 @@ class ServiceMetrics {
     uint64_t count = 0;
   };
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, int>, uint64_t> requests_;
-  std::map<std::string, Latency, std::less<>> latency_;
+  std::map<std::pair<std::string_view, int>, uint64_t> requests_;
+  std::map<std::string_view, Latency> latency_;
   uint64_t client_errors_ = 0, server_errors_ = 0, decisions_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };

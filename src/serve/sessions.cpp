@@ -1,6 +1,5 @@
 #include "serve/sessions.hpp"
 
-#include <functional>
 #include <optional>
 
 #include <fmt/format.h>
@@ -12,19 +11,19 @@
 namespace rarl {
 namespace {
 
-// The probabilities of the legal actions and the critic's value, from one forward pass.
-Json decision_json(Learner& learner, std::span<const float> obs, std::span<const uint8_t> mask,
-                   const std::function<std::string(int)>& name_of_action) {
-  const Learner::Decision d = learner.decide(obs, mask);
+// The robot's greedy action, the probabilities of its legal actions and the critic's value,
+// from one forward pass.
+Json decision_json(const ServedPolicy& policy, Learner& robot, std::span<const float> obs, std::span<const uint8_t> mask) {
+  const Learner::Decision d = robot.decide(obs, mask);
   Json probs = Json::object();
   for (size_t a = 0; a < d.probabilities.size(); ++a)
-    if (mask.empty() || mask[a]) probs[name_of_action(static_cast<int>(a))] = d.probabilities[a];
-  return {{"action", name_of_action(d.action)}, {"probabilities", probs}, {"value", d.value}};
+    if (mask.empty() || mask[a]) probs[policy.action_name(static_cast<int32_t>(a))] = d.probabilities[a];
+  return {{"action", policy.action_name(d.action)}, {"probabilities", probs}, {"value", d.value}};
 }
 
 class GridSession final : public Session {
  public:
-  explicit GridSession(TrainedRun& run) : run_(run), game_(run.task, Mode::multi) {}
+  explicit GridSession(ServedPolicy& policy) : policy_(policy), run_(policy.grid()), game_(run_.task, Mode::multi) {}
 
   Json state() const override {
     const bool reported[kNumAgents] = {pending_[0].has_value(), pending_[1].has_value()};
@@ -70,10 +69,10 @@ class GridSession final : public Session {
 
   Json decide_next() override {
     if (!game_.acts(Agent::robot)) return {{"action", nullptr}, {"why", game_.over() ? "the episode is over" : "the robot is done"}};
-    return decision_json(*run_.robot, game_.observation(Agent::robot), {},
-                         [](int a) { return std::string(1, letter_of(static_cast<Action>(a))); });
+    return decision_json(policy_, *run_.robot, game_.observation(Agent::robot), {});
   }
 
+  const ServedPolicy& policy_;
   TrainedRun& run_;
   Game game_;
   std::optional<Action> pending_[kNumAgents];
@@ -128,10 +127,7 @@ class AssemblySession final : public Session {
     if (!game_.decides(Agent::robot)) {
       out = {{"action", nullptr}, {"why", "the robot does not decide now (busy, or the human's turn)"}};
     } else {
-      const AssemblyTask& t = run_.task;
-      const int n = t.size();
-      out = decision_json(*run_.robot, game_.observation(Agent::robot), game_.mask(Agent::robot),
-                          [&t, n](int a) { return token_of(action_at(a, n), t); });
+      out = decision_json(policy_, *run_.robot, game_.observation(Agent::robot), game_.mask(Agent::robot));
     }
     out["bound"] = policy_.bound(game_);
     return out;
@@ -146,7 +142,7 @@ class AssemblySession final : public Session {
 }  // namespace
 
 std::unique_ptr<Session> open_session(ServedPolicy& policy) {
-  if (policy.kind() == TaskKind::grid) return std::make_unique<GridSession>(policy.grid());
+  if (policy.kind() == TaskKind::grid) return std::make_unique<GridSession>(policy);
   return std::make_unique<AssemblySession>(policy);
 }
 

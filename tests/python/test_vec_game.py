@@ -1,6 +1,7 @@
 """rarl.VecGame: the arrays are views of the C++ buffers (no copy per step, read-only), and N
 batched games equal N single games (the PettingZoo env's Game) across their auto-resets."""
 
+import gc
 import unittest
 
 import numpy as np
@@ -34,8 +35,12 @@ class VecGameArrays(unittest.TestCase):
         self.assertTrue(np.shares_memory(rewards, vg.rewards) and np.shares_memory(done, vg.terminated))
         with self.assertRaises(ValueError):
             obs[0, 0, 0, 0, 0] = 1.0
-        del vg  # the views keep the game alive
-        self.assertEqual(float(obs.sum()), float(obs.sum()))
+        kept = obs.copy()
+        del vg  # the views keep the game alive: its buffers are neither freed nor reused
+        gc.collect()
+        junk = [np.full(obs.shape, 7.0, dtype=np.float32) for _ in range(8)]
+        self.assertTrue(np.array_equal(obs, kept))
+        del junk
 
     def test_bad_actions_are_refused(self):
         vg = rarl.VecGame(GEARBOX, num_games=4)
