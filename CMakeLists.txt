@@ -38,6 +38,9 @@ if(RARL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# The learner plugin (src/rl/learner.hpp) is found through each program's run path.
+set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+
 add_subdirectory(src)
 if(RARL_BUILD_PYTHON)
   add_subdirectory(python)

@@ -17,10 +17,10 @@
 
 #include <fmt/format.h>
 
-#include "game/assembly/assembly_vec_game.hpp"
-#include "solve/bounds.hpp"
-#include "solve/exact_solver.hpp"
-#include "task/product_import.hpp"
+#include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/solve/bounds.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
+#include "kinds/assembly/product_import.hpp"
 
 namespace rarl {
 namespace {

@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "solve/values.hpp"
-#include "task/product_import.hpp"
+#include "kinds/assembly/solve/values.hpp"
+#include "kinds/assembly/product_import.hpp"
 
 int main(int argc, char** argv) {
   using namespace rarl;

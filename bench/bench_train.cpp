@@ -13,12 +13,15 @@
 
 #include <unistd.h>
 
-#include "eval/evaluate.hpp"
-#include "game/vec_game.hpp"
+#include "kinds/assembly/assembly_kind.hpp"
+#include "kinds/assembly/product_import.hpp"
+#include "kinds/grid/grid_eval.hpp"
+#include "kinds/grid/grid_kind.hpp"
+#include "kinds/grid/grid_loader.hpp"
+#include "kinds/grid/grid_vec_game.hpp"
 #include "rl/learner.hpp"
+#include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "task/product_import.hpp"
-#include "task/task_loader.hpp"
 
 namespace fs = std::filesystem;
 using namespace rarl;
@@ -36,7 +39,8 @@ static double seconds_since(std::chrono::steady_clock::time_point t0) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line at a time, also into a log
   const int64_t steps = argc > 1 ? std::atoll(argv[1]) : 204800;
-  const Task task = builtin_task();
+  const GridTask task = builtin_grid_task();
+  const TaskFile task_file = grid_task_file(task);
   for (const char* mode : {"single", "adversarial"}) {
     std::printf("training throughput, %s, case study, default config, %lld steps per run\n",
                 std::string(mode) == "single" ? "robot alone" : "robot and human learning (simultaneous)",
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
         c.total_steps = steps;
         const fs::path dir = scratch("rate");
         const auto t0 = std::chrono::steady_clock::now();
-        const TrainOutcome out = Trainer(c, task, dir).run();
+        const TrainOutcome out = Trainer(c, task_file, dir).run();
         rates.push_back(static_cast<double>(out.steps) / seconds_since(t0));
         fs::remove_all(dir);
       }
@@ -62,9 +66,9 @@ int main(int argc, char** argv) {
 
   const fs::path dir = scratch("solve");
   const auto t0 = std::chrono::steady_clock::now();
-  Trainer(TrainConfig{}, task, dir).run();
-  TrainedRun run = load_run(dir);
-  const Evaluation ev = evaluate_robot_alone(run.task, *run.robot, 1, /*greedy=*/true);
+  Trainer(TrainConfig{}, task_file, dir).run();
+  TrainedRun run = load_trained_run(dir);
+  const GridEvaluation ev = evaluate_robot_alone(task, *run.robot, 1, /*greedy=*/true);
   const double wall = seconds_since(t0);
   const std::vector<StateId> red_path = {1, 2, 12, 13, 14, 18, 19, 20};
   std::printf("solve: default config (%lld steps), train + greedy eval in %.1f s wall: %s\n",
@@ -80,9 +84,9 @@ int main(int argc, char** argv) {
     TrainConfig c;
     c.seed = seed;
     const fs::path d = scratch("seed");
-    Trainer(c, task, d).run();
-    TrainedRun r = load_run(d);
-    red += evaluate_robot_alone(r.task, *r.robot, 1, true).sequence == red_path;
+    Trainer(c, task_file, d).run();
+    TrainedRun r = load_trained_run(d);
+    red += evaluate_robot_alone(task, *r.robot, 1, true).sequence == red_path;
     fs::remove_all(d);
   }
   std::printf("red path learned with the default config in %d of 4 seeds (1-4)\n", red);
@@ -92,13 +96,13 @@ int main(int argc, char** argv) {
   // entries that vary. Same data, same run, alternating, median of 5.
   {
     const TrainConfig c;
-    VecGame games(task, Mode::single, c.num_games);
-    RolloutBuffer buffer(c.rollout_steps, c.num_games, games.observation_size(), kNumActions);
+    GridVecGame games(task, GridMode::single, c.num_games);
+    RolloutBuffer buffer(c.rollout_steps, c.num_games, games.observation_size(), kGridActions);
     SplitMix64 rng(3);
     std::vector<int32_t> random_actions(c.num_games);
     for (int t = 0; t < c.rollout_steps; ++t) {
       std::copy(games.observations().begin(), games.observations().end(), buffer.observations.begin() + buffer.at(t, 0) * games.observation_size());
-      for (auto& a : random_actions) a = static_cast<int32_t>(rng.below(kNumActions));
+      for (auto& a : random_actions) a = static_cast<int32_t>(rng.below(kGridActions));
       games.step(random_actions);
     }
     for (size_t i = 0; i < buffer.advantages.size(); ++i) buffer.advantages[i] = static_cast<float>(rng.unit() - 0.5), buffer.returns[i] = -1;
@@ -107,7 +111,8 @@ int main(int argc, char** argv) {
       for (int variant = 0; variant < 2; ++variant) {
         ObservationShape shape{kNumChannels, task.rows, task.cols};
         if (variant == 1) shape.varying = games.layout().varying_inputs();
-        Learner learner(c, shape);
+        const auto made = make_learner(c, shape, kGridActions);
+        Learner& learner = *made;
         std::vector<int32_t> actions(c.num_games);
         const auto t0 = std::chrono::steady_clock::now();
         for (int it = 0; it < 5; ++it) {
@@ -150,7 +155,7 @@ int main(int argc, char** argv) {
       c.total_steps = w.steps;
       const fs::path d = scratch("assembly");
       const auto t0 = std::chrono::steady_clock::now();
-      const TrainOutcome out = Trainer(c, product, d).run();
+      const TrainOutcome out = Trainer(c, assembly_task_file(product), d).run();
       rates.push_back(static_cast<double>(out.steps) / seconds_since(t0));
       fs::remove_all(d);
     }

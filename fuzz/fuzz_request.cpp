@@ -16,8 +16,7 @@
 
 #include "rl/trainer.hpp"
 #include "serve/decision_service.hpp"
-#include "task/task_file.hpp"
-#include "task/task_loader.hpp"
+#include "core/task_file.hpp"
 
 namespace {
 
@@ -36,7 +35,7 @@ struct Fixture {
     c.num_games = 8;
     c.rollout_steps = 16;
     c.total_steps = 512;
-    rarl::Trainer(c, rarl::load_any_task_file(RARL_SOURCE_DIR "/tasks/gearbox_assembly.yaml"), root / "gearbox").run();
+    rarl::Trainer(c, rarl::load_task_file(RARL_SOURCE_DIR "/tasks/gearbox_assembly.yaml"), root / "gearbox").run();
     rarl::Trainer(c, rarl::builtin_task(), root / "grid").run();
     service = std::make_unique<rarl::DecisionService>(std::vector<fs::path>{root / "gearbox", root / "grid"});
     open();

@@ -8,10 +8,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "game/assembly/assembly_game.hpp"
-#include "game/game.hpp"
-#include "task/product_import.hpp"
-#include "task/task_file.hpp"
+#include "core/kind.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "util/input_error.hpp"
 
 namespace {
@@ -22,22 +20,17 @@ namespace {
 }
 
 void yaml_task(std::string_view text) {
-  const rarl::AnyTask task = rarl::load_any_task_text(text, "<fuzz>");
+  const rarl::TaskFile task = rarl::load_task_text(text, "<fuzz>");
   const std::string yaml = rarl::to_yaml(task);
-  rarl::AnyTask again;
+  std::string again;
   try {
-    again = rarl::load_any_task_text(yaml, "<round trip>");
+    again = rarl::to_yaml(rarl::load_task_text(yaml, "<round trip>"));
   } catch (const rarl::InputError& e) {
     fail("a loaded task does not load again from its own YAML", std::string(e.what()) + "\n" + yaml);
   }
-  if (!(again == task)) fail("the round trip through to_yaml changed the task", yaml);
-  if (const auto* grid = std::get_if<rarl::Task>(&task)) {
-    rarl::Game game(*grid, rarl::Mode::multi);
-    game.reset();
-  } else {
-    rarl::AssemblyGame game(std::get<rarl::AssemblyTask>(task));
-    game.reset();
-  }
+  // Every key is written, so a task that changed would write other YAML.
+  if (again != yaml) fail("the round trip through to_yaml changed the task", yaml + "\n---\n" + again);
+  task.kind().make_environment(task, {})->reset(1);
 }
 
 void product(std::string_view bytes, bool in2) {

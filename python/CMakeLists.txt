@@ -10,7 +10,9 @@ set(RARL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/rarl)
 pybind11_add_module(rarl_python MODULE NO_EXTRAS module.cpp bind_task.cpp bind_envs.cpp bind_vec_game.cpp bind_policy.cpp)
 set_target_properties(rarl_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${RARL_PYTHON_DIR})
 target_include_directories(rarl_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_python PRIVATE rarl_report fmt::fmt)
+target_link_libraries(rarl_python PRIVATE rarl_kinds rarl_rl fmt::fmt)
+# Installed, the module finds the learner plugin beside itself.
+set_target_properties(rarl_python PROPERTIES INSTALL_RPATH "$ORIGIN")
 
 set(RARL_PYTHON_FILES __init__.py spaces.py parallel.py single.py policy.py)
 foreach(f IN LISTS RARL_PYTHON_FILES)
@@ -20,4 +22,5 @@ endforeach()
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_paths()['platlib'])"
                 OUTPUT_VARIABLE RARL_SITE_PACKAGES OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS rarl_python LIBRARY DESTINATION ${RARL_SITE_PACKAGES}/rarl COMPONENT python)
+install(TARGETS rarl_torch LIBRARY DESTINATION ${RARL_SITE_PACKAGES}/rarl COMPONENT python)
 install(DIRECTORY ${RARL_PYTHON_DIR}/ DESTINATION ${RARL_SITE_PACKAGES}/rarl COMPONENT python FILES_MATCHING PATTERN "*.py")

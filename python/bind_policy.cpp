@@ -1,6 +1,6 @@
 // rarl._core.PolicyCore: the trained robot (and, for adversarial runs, human) of a run folder,
 // deciding for a batch of observations in one forward pass, as `rarl eval` and `rarl serve`
-// decide (Learner::act; greedy: the most probable legal action).
+// decide (Policy::act; greedy: the most probable legal action).
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,36 +10,26 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "eval/assembly_eval.hpp"
-#include "eval/evaluate.hpp"
-#include "rl/trainer.hpp"
+#include "core/kind.hpp"
+#include "rl/trained_run.hpp"
 
 namespace rarl::python {
 namespace {
 
 class PolicyCore {
  public:
-  explicit PolicyCore(const std::string& dir) {
-    if (run_files::task_kind(dir) == TaskKind::grid) {
-      TrainedRun r = load_run(dir);
-      robot_ = std::move(r.robot), human_ = std::move(r.human);
-      task_ = TaskHandle{std::move(r.task)};
-    } else {
-      AssemblyRun r = load_assembly_run(dir);
-      robot_ = std::move(r.robot), human_ = std::move(r.human);
-      task_ = TaskHandle{std::move(r.task)};
-    }
-  }
+  explicit PolicyCore(const std::string& dir) : run_(load_trained_run(dir)), task_{run_.task()} {}
 
   const TaskHandle& task() const { return task_; }
-  bool has_human() const { return human_ != nullptr; }
+  bool has_human() const { return run_.human != nullptr; }
+  std::vector<int> observation_shape() const { return run_.kind().observation_spec(run_.task()).shape; }
 
   // observations: [n][observation...] float32; masks: [n][num_actions], nonzero = legal.
   py::array_t<int32_t> act(const std::string& agent,
                            const py::array_t<float, py::array::c_style | py::array::forcecast>& observations,
                            const std::optional<py::array_t<uint8_t, py::array::c_style | py::array::forcecast>>& masks,
                            bool greedy) {
-    Learner& learner = learner_of(agent);
+    Policy& learner = learner_of(agent);
     const py::ssize_t obs_size = learner.observation_size(), num_actions = learner.num_actions();
     if (observations.ndim() < 1 || observations.shape(0) * obs_size != observations.size())
       throw py::value_error(fmt::format("observations: expected [n][{} values] (one observation per row)", obs_size));
@@ -54,15 +44,15 @@ class PolicyCore {
   }
 
  private:
-  Learner& learner_of(const std::string& agent) {
-    if (agent == "robot") return *robot_;
-    if (agent == "human" && human_) return *human_;
+  Policy& learner_of(const std::string& agent) {
+    if (agent == "robot") return *run_.robot;
+    if (agent == "human" && run_.human) return *run_.human;
     throw py::value_error(agent == "human" ? "this run has no trained human (only adversarial runs do)"
                                            : "agent: expected 'robot' or 'human'");
   }
 
-  TaskHandle task_{Task{}};
-  std::unique_ptr<Learner> robot_, human_;
+  TrainedRun run_;
+  TaskHandle task_;
 };
 
 }  // namespace
@@ -72,6 +62,7 @@ void bind_policy(py::module_& m) {
       .def(py::init<const std::string&>(), py::arg("run_dir"))
       .def_property_readonly("task", &PolicyCore::task)
       .def_property_readonly("has_human", &PolicyCore::has_human)
+      .def_property_readonly("observation_shape", &PolicyCore::observation_shape)
       .def("act", &PolicyCore::act, py::arg("agent"), py::arg("observations"), py::arg("masks") = py::none(),
            py::arg("greedy") = true);
 }

@@ -1,4 +1,4 @@
-// rarl._core.Task and load_task: a task file of either kind, with --set style overrides.
+// rarl._core.Task and load_task: a task file of any kind, with --set style overrides.
 #include <optional>
 #include <string>
 #include <utility>
@@ -7,32 +7,44 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "task/assembly_loader.hpp"
-#include "task/task_loader.hpp"
+#include "core/kind.hpp"
 
 namespace rarl::python {
 
+py::object to_python(const Json& j) {
+  if (j.is_null()) return py::none();
+  if (j.is_boolean()) return py::bool_(j.get<bool>());
+  if (j.is_number_integer()) return py::int_(j.get<int64_t>());
+  if (j.is_number()) return py::float_(j.get<double>());
+  if (j.is_string()) return py::str(j.get_ref<const std::string&>());
+  if (j.is_array()) {
+    py::list l;
+    for (const Json& v : j) l.append(to_python(v));
+    return std::move(l);
+  }
+  py::dict d;
+  for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+  return std::move(d);
+}
+
+// A fact of the task (Kind::facts), None where its kind gives none.
+static py::object fact(const TaskHandle& t, const char* key) {
+  const Json facts = t.task.kind().facts(t.task);
+  const auto it = facts.find(key);
+  return it == facts.end() ? py::none() : to_python(*it);
+}
+
 void bind_task(py::module_& m) {
   py::class_<TaskHandle>(m, "Task", "A loaded task: the grid world or a shared-state assembly")
-      .def_property_readonly("kind", [](const TaskHandle& t) { return std::string(name_of(kind_of(t.task))); })
-      .def_property_readonly("name", [](const TaskHandle& t) { return name_of(t.task); })
-      .def_property_readonly("rows", [](const TaskHandle& t) -> std::optional<int> {
-        if (const auto* g = std::get_if<Task>(&t.task)) return g->rows;
-        return std::nullopt;
-      })
-      .def_property_readonly("cols", [](const TaskHandle& t) -> std::optional<int> {
-        if (const auto* g = std::get_if<Task>(&t.task)) return g->cols;
-        return std::nullopt;
-      })
-      .def_property_readonly("operations", [](const TaskHandle& t) {
-        std::vector<std::string> ids;
-        if (const auto* a = std::get_if<AssemblyTask>(&t.task))
-          for (const Operation& op : a->operations) ids.push_back(op.id);
-        return ids;
-      })
+      .def_property_readonly("kind", [](const TaskHandle& t) { return std::string(t.task.kind().name()); })
+      .def_property_readonly("name", [](const TaskHandle& t) { return t.task.name(); })
+      .def_property_readonly("rows", [](const TaskHandle& t) { return fact(t, "rows"); }, "a grid's rows (None otherwise)")
+      .def_property_readonly("cols", [](const TaskHandle& t) { return fact(t, "cols"); }, "a grid's columns (None otherwise)")
+      .def_property_readonly("operations", [](const TaskHandle& t) { return fact(t, "operations"); },
+                             "an assembly's operation ids (None otherwise)")
       .def("to_yaml", [](const TaskHandle& t) { return to_yaml(t.task); }, "The task as a complete task file")
       .def("__repr__", [](const TaskHandle& t) {
-        return "<rarl.Task " + std::string(name_of(kind_of(t.task))) + " '" + name_of(t.task) + "'>";
+        return "<rarl.Task " + std::string(t.task.kind().name()) + " '" + t.task.name() + "'>";
       });
 
   m.def(
@@ -41,7 +53,7 @@ void bind_task(py::module_& m) {
         std::vector<Override> overrides;
         for (const auto& [key, value] : sets) overrides.push_back({key, value});
         if (!path) return TaskHandle{builtin_task(overrides)};
-        return TaskHandle{load_any_task_file(*path, overrides)};
+        return TaskHandle{load_task_file(*path, overrides)};
       },
       py::arg("path"), py::arg("overrides"));
 }

@@ -1,4 +1,4 @@
-// rarl._core.VecGame: the batched game (BatchedGame: the grid's VecGame or AssemblyVecGame) with
+// rarl._core.VecGameCore: the batched game of any kind (the BatchedGame its Kind makes) with
 // NumPy arrays that are views of its own buffers: step() writes into the same memory, so nothing
 // is copied per step, and an array taken once shows every later step. Each view keeps the game
 // alive.
@@ -11,9 +11,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "game/assembly/assembly_humans.hpp"
-#include "game/assembly/assembly_vec_game.hpp"
-#include "game/vec_game.hpp"
+#include "core/kind.hpp"
 
 namespace rarl::python {
 namespace {
@@ -22,16 +20,10 @@ class VecGameCore {
  public:
   VecGameCore(const TaskHandle& t, int num_games, uint64_t seed, const std::string& mode, const std::string& human) {
     if (num_games < 1) throw py::value_error("num_games: expected at least 1");
-    if (const auto* grid = std::get_if<Task>(&t.task)) {
-      game_ = std::make_unique<VecGame>(*grid, grid_mode(mode), num_games);
-      obs_shape_ = {kNumChannels, grid->rows, grid->cols};
-    } else {
-      const auto& task = std::get<AssemblyTask>(t.task);
-      std::shared_ptr<const ScriptedHuman> h;
-      if (!human.empty()) h = make_scripted_human(human, task);
-      game_ = std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(task), num_games, h, seed);
-      obs_shape_ = {game_->observation_size()};
-    }
+    const Kind& kind = t.task.kind();
+    game_ = kind.make_batch(t.task, num_games, seed, {mode, human, std::nullopt});
+    const std::vector<int> shape = kind.observation_spec(t.task).shape;
+    obs_shape_.assign(shape.begin(), shape.end());
     game_->reset();
   }
 

@@ -1,7 +1,8 @@
-# One library per layer, data flowing one way: util <- task <- game <- solve <- rl <- eval <- report <- cli
-# (the learner trains against the solver's worst-case human).
-add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/yaml_reader.cpp
-                             util/atomic_file.cpp)
+# One library per layer, data flowing one way: util <- core <- rl, report, serve <- kinds <- cli.
+# core holds the vocabulary every layer speaks with a kind of task (core/kind.hpp); each kind
+# (src/kinds/KIND/) implements it and registers itself, so only the programs link the kinds in.
+add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/text_wrap.cpp
+                             util/yaml_reader.cpp util/atomic_file.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rarl_util PUBLIC yaml-cpp)
 
@@ -9,29 +10,19 @@ target_link_libraries(rarl_util PUBLIC yaml-cpp)
 set(RARL_WORKCELL_YAML ${PROJECT_SOURCE_DIR}/tasks/workcell.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RARL_WORKCELL_YAML})
 file(READ ${RARL_WORKCELL_YAML} RARL_BUILTIN_TASK_YAML)
-configure_file(task/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
+configure_file(core/builtin_task_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp @ONLY)
 
-add_library(rarl_task STATIC task/task.cpp task/task_loader.cpp task/task_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp
-                             task/assembly_task.cpp task/assembly_loader.cpp task/task_file.cpp task/product_import.cpp)
-target_link_libraries(rarl_task PUBLIC rarl_util PRIVATE fmt::fmt)
+add_library(rarl_core STATIC core/agents.cpp core/json.cpp core/kind_registry.cpp core/run_folder.cpp core/served_run.cpp
+                             core/task_file.cpp core/train_config.cpp core/vec_game.cpp
+                             ${CMAKE_CURRENT_BINARY_DIR}/builtin_task_text.cpp)
+target_link_libraries(rarl_core PUBLIC rarl_util nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 
-add_library(rarl_game STATIC game/action.cpp game/layout.cpp game/episode.cpp game/game.cpp game/vec_game.cpp
-                             game/assembly/assembly_action.cpp game/assembly/assembly_layout.cpp
-                             game/assembly/assembly_rules.cpp game/assembly/assembly_game.cpp
-                             game/assembly/assembly_vec_game.cpp game/assembly/assembly_humans.cpp game/assembly/schedule.cpp)
-target_link_libraries(rarl_game PUBLIC rarl_task PRIVATE fmt::fmt)
-
-# Exact values, bounds and baselines of assembly tasks; the game knows nothing of it.
-add_library(rarl_solve STATIC solve/exact_solver.cpp solve/plan.cpp solve/baselines.cpp solve/bounds.cpp solve/milp.cpp
-                             solve/values.cpp)
-target_link_libraries(rarl_solve PUBLIC rarl_game PRIVATE fmt::fmt PkgConfig::CBC)
-
-# libtorch is compiled in learner.cpp alone: its headers take half a minute per file.
-set(RARL_LEARNER rl/learner.cpp)
+# The learner's network and maths (libtorch) are a plugin, librarl_torch.so, loaded on first use
+# (rl/learner.hpp): the programs do not link libtorch, whose loading costs most of a second.
+set(RARL_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib)
 if(RARL_BUILD_FUZZ)
   # Clang cannot compile the libtorch headers as C++20 (libstdc++'s constexpr vector of the
-  # incomplete c10::IValue), so the fuzz build links learner.cpp compiled by GCC, uninstrumented.
-  set(RARL_LEARNER ${CMAKE_CURRENT_BINARY_DIR}/learner_gcc.o)
+  # incomplete c10::IValue), so the fuzz build makes the plugin with GCC, uninstrumented.
   set(torch_defs)
   foreach(t torch_cpu glog::glog gflags)
     if(TARGET ${t})
@@ -45,38 +36,71 @@ if(RARL_BUILD_FUZZ)
   set(torch_includes ${TORCH_INCLUDE_DIRS})
   list(REMOVE_ITEM torch_includes /usr/include)  # already searched; -isystem would break #include_next
   list(TRANSFORM torch_includes PREPEND -isystem)
-  add_custom_command(OUTPUT ${RARL_LEARNER}
-    COMMAND g++ -std=c++20 -O2 -g -fPIC ${TORCH_CXX_FLAGS} ${torch_defs} -I${CMAKE_CURRENT_SOURCE_DIR} ${torch_includes}
-            -MD -MF ${RARL_LEARNER}.d -c ${CMAKE_CURRENT_SOURCE_DIR}/rl/learner.cpp -o ${RARL_LEARNER}
-    DEPENDS rl/learner.cpp DEPFILE ${RARL_LEARNER}.d
-    COMMENT "Compiling rl/learner.cpp with GCC (libtorch)" VERBATIM)
+  set(plugin ${RARL_PLUGIN_DIR}/librarl_torch.so)
+  add_custom_command(OUTPUT ${plugin}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${RARL_PLUGIN_DIR}
+    COMMAND g++ -std=c++20 -O2 -g -fPIC -shared -fvisibility=hidden ${TORCH_CXX_FLAGS} ${torch_defs}
+            -I${CMAKE_CURRENT_SOURCE_DIR} ${torch_includes} -MD -MF ${plugin}.d
+            ${CMAKE_CURRENT_SOURCE_DIR}/rl/torch_learner.cpp -o ${plugin} -ltorch -ltorch_cpu -lc10
+    DEPENDS rl/torch_learner.cpp DEPFILE ${plugin}.d
+    COMMENT "Building the learner plugin (libtorch) with GCC" VERBATIM)
+  add_custom_target(rarl_torch ALL DEPENDS ${plugin})
+else()
+  add_library(rarl_torch_objects OBJECT rl/torch_learner.cpp)
+  set_target_properties(rarl_torch_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(rarl_torch_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(rarl_torch_objects SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+  target_compile_options(rarl_torch_objects PUBLIC ${TORCH_CXX_FLAGS})
+  target_link_libraries(rarl_torch_objects PUBLIC ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  add_library(rarl_torch MODULE $<TARGET_OBJECTS:rarl_torch_objects>)
+  target_link_libraries(rarl_torch PRIVATE ${TORCH_LIBRARIES})
+  set_target_properties(rarl_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RARL_PLUGIN_DIR})
 endif()
-add_library(rarl_rl STATIC rl/train_config.cpp rl/rollout_buffer.cpp ${RARL_LEARNER}
-                           rl/checkpoint.cpp rl/trainer.cpp rl/oracle_human.cpp)
-target_link_libraries(rarl_rl PUBLIC rarl_solve PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
-target_include_directories(rarl_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 
-add_library(rarl_eval STATIC eval/evaluate.cpp eval/human_model.cpp eval/assembly_eval.cpp)
-target_link_libraries(rarl_eval PUBLIC rarl_rl rarl_solve)
+add_library(rarl_rl STATIC rl/rollout_buffer.cpp rl/checkpoint.cpp rl/learner_plugin.cpp rl/trained_run.cpp rl/trainer.cpp)
+target_link_libraries(rarl_rl PUBLIC rarl_core PRIVATE fmt::fmt ${CMAKE_DL_LIBS})
+add_dependencies(rarl_rl rarl_torch)
 
-# Pictures: cairo (PNG, SVG) and giflib (GIF); Graphviz lays out precedence graphs.
-add_library(rarl_canvas STATIC report/canvas.cpp report/chart.cpp)
-target_include_directories(rarl_canvas PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_canvas PUBLIC PkgConfig::CAIRO PRIVATE fmt::fmt)
-add_library(rarl_assembly_report STATIC report/assembly_pictures.cpp)
-target_link_libraries(rarl_assembly_report PUBLIC rarl_solve PRIVATE rarl_canvas PkgConfig::GVC fmt::fmt)
-add_library(rarl_report STATIC report/pictures.cpp report/episode_frames.cpp report/reproduce.cpp report/assembly_study.cpp)
-target_link_libraries(rarl_report PUBLIC rarl_eval PRIVATE rarl_assembly_report rarl_canvas PkgConfig::CAIRO GIF::GIF fmt::fmt nlohmann_json::nlohmann_json)
+# Pictures every kind draws with: cairo (PNG, SVG); the returns of any run (Figure 3).
+add_library(rarl_report STATIC report/canvas.cpp report/chart.cpp report/returns_plot.cpp)
+target_link_libraries(rarl_report PUBLIC rarl_util PkgConfig::CAIRO PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 # The decision service: sessions over loaded runs, and its HTTP server (cpp-httplib).
-add_library(rarl_serve STATIC serve/state_json.cpp serve/served_policy.cpp serve/sessions.cpp serve/journal.cpp
-            serve/service_metrics.cpp serve/decision_service.cpp serve/http_server.cpp)
-target_link_libraries(rarl_serve PUBLIC rarl_eval PRIVATE fmt::fmt nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+add_library(rarl_serve STATIC serve/served_policy.cpp serve/journal.cpp serve/service_metrics.cpp serve/decision_service.cpp
+                              serve/http_server.cpp)
+target_link_libraries(rarl_serve PUBLIC rarl_rl PRIVATE fmt::fmt PkgConfig::HTTPLIB)
 
-add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/grid_text.cpp
-                    cli/rollout_command.cpp cli/train_command.cpp cli/eval_command.cpp cli/picture_commands.cpp
-                    cli/reproduce_command.cpp cli/assembly_text.cpp cli/assembly_script.cpp cli/assembly_rollout.cpp
-                    cli/assembly_commands.cpp cli/assembly_picture_commands.cpp
-                    cli/assembly_values_text.cpp cli/assembly_eval_command.cpp cli/serve_command.cpp)
-target_link_libraries(rarl PRIVATE rarl_report rarl_assembly_report rarl_serve CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+# The kinds of task. Each library holds a kind's every part but its Kind, which rarl_kinds
+# compiles into each program that links it: the Kinds register themselves before main, and an
+# object library's files are always linked (a static library's unreferenced ones would not be).
+add_library(rarl_grid STATIC
+  kinds/grid/grid_task.cpp kinds/grid/grid_loader.cpp kinds/grid/grid_writer.cpp kinds/grid/grid_text.cpp
+  kinds/grid/grid_action.cpp kinds/grid/grid_layout.cpp kinds/grid/grid_rules.cpp kinds/grid/grid_game.cpp
+  kinds/grid/grid_vec_game.cpp kinds/grid/grid_environment.cpp kinds/grid/grid_humans.cpp kinds/grid/grid_eval.cpp
+  kinds/grid/grid_eval_text.cpp kinds/grid/grid_rollout.cpp kinds/grid/grid_pictures.cpp kinds/grid/grid_frames.cpp
+  kinds/grid/grid_reproduction.cpp kinds/grid/grid_state_json.cpp kinds/grid/grid_service.cpp)
+target_link_libraries(rarl_grid PUBLIC rarl_core rarl_rl rarl_report PRIVATE fmt::fmt PkgConfig::CAIRO GIF::GIF)
+
+# The assembly kind, its exact solver (kinds/assembly/solve/: CBC for the MILP) and its pictures
+# (Graphviz lays out precedence graphs).
+add_library(rarl_assembly STATIC
+  kinds/assembly/assembly_task.cpp kinds/assembly/assembly_loader.cpp kinds/assembly/product_import.cpp
+  kinds/assembly/assembly_text.cpp kinds/assembly/assembly_action.cpp kinds/assembly/assembly_layout.cpp
+  kinds/assembly/assembly_rules.cpp kinds/assembly/assembly_game.cpp kinds/assembly/assembly_vec_game.cpp
+  kinds/assembly/assembly_humans.cpp kinds/assembly/schedule.cpp kinds/assembly/assembly_script.cpp
+  kinds/assembly/assembly_environment.cpp kinds/assembly/assembly_rollout.cpp
+  kinds/assembly/solve/exact_solver.cpp kinds/assembly/solve/plan.cpp kinds/assembly/solve/baselines.cpp
+  kinds/assembly/solve/bounds.cpp kinds/assembly/solve/milp.cpp kinds/assembly/solve/values.cpp
+  kinds/assembly/oracle_human.cpp kinds/assembly/assembly_eval.cpp kinds/assembly/assembly_values_text.cpp
+  kinds/assembly/assembly_eval_text.cpp kinds/assembly/assembly_pictures.cpp kinds/assembly/assembly_study.cpp
+  kinds/assembly/assembly_state_json.cpp kinds/assembly/assembly_service.cpp)
+target_link_libraries(rarl_assembly PUBLIC rarl_core rarl_rl rarl_report PRIVATE fmt::fmt PkgConfig::CBC PkgConfig::GVC)
+
+add_library(rarl_kinds OBJECT kinds/grid/grid_kind.cpp kinds/assembly/assembly_kind.cpp)
+target_link_libraries(rarl_kinds PUBLIC rarl_grid rarl_assembly PRIVATE fmt::fmt)
+
+add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/rollout_command.cpp cli/train_command.cpp
+                    cli/eval_command.cpp cli/picture_commands.cpp cli/reproduce_command.cpp cli/serve_command.cpp
+                    cli/assembly/assembly_commands.cpp cli/assembly/assembly_picture_commands.cpp)
+target_link_libraries(rarl PRIVATE rarl_kinds rarl_serve CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(rarl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)

@@ -1,33 +1,43 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable for the library tests (fast to link, one discovery pass) and one for the
-# tests that run the `rarl` binary.
+# Test helpers: a temporary folder per test process, removed when it ends (tests/temp_folder.cpp).
+add_library(rarl_test_support STATIC temp_folder.cpp)
+target_link_libraries(rarl_test_support PUBLIC GTest::gtest)
+
+# One executable for the library tests (fast to link, one discovery pass), one for the tests
+# that run the `rarl` binary, one for those that learn, and one for the learner's own maths,
+# the only one that links libtorch (the others load it, through the learner plugin, only when
+# they make a learner).
 add_executable(rarl_tests
   test_task_loader.cpp test_rules.cpp test_observation.cpp test_random_play.cpp test_vec_game.cpp
   test_assembly_loader.cpp test_assembly_rules.cpp test_assembly_random_play.cpp test_assembly_vec_game.cpp test_assembly_solver.cpp test_product_import.cpp
-  test_bounds.cpp)
-target_link_libraries(rarl_tests PRIVATE rarl_solve GTest::gtest_main)
+  test_bounds.cpp test_kinds.cpp kind_testbed.cpp grid_testbed.cpp assembly_testbed.cpp)
+target_link_libraries(rarl_tests PRIVATE rarl_kinds rarl_test_support GTest::gtest_main)
 target_compile_definitions(rarl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(rarl_cli_tests test_rollout_cli.cpp test_task_cli.cpp test_train_cli.cpp test_assembly_cli.cpp
                               test_assembly_train_cli.cpp test_serve_cli.cpp)
-target_link_libraries(rarl_cli_tests PRIVATE rarl_game GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::HTTPLIB)
+target_link_libraries(rarl_cli_tests PRIVATE rarl_kinds rarl_test_support GTest::gtest_main nlohmann_json::nlohmann_json
+                      PkgConfig::CAIRO PkgConfig::HTTPLIB)
 target_compile_definitions(rarl_cli_tests PRIVATE RARL_BIN="$<TARGET_FILE:rarl>"
                            RARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(rarl_cli_tests rarl)
 gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
 
-# The learning tests: libtorch compiles slowly, so its tests share one executable.
-add_executable(rarl_rl_tests test_gae.cpp test_ppo_loss.cpp test_train_config.cpp test_training.cpp
-                             test_human_models.cpp test_adversarial.cpp test_pictures.cpp test_reproduce.cpp
-                             test_assembly_learning.cpp test_serve.cpp)
-target_link_libraries(rarl_rl_tests PRIVATE rarl_report rarl_serve PkgConfig::HTTPLIB GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
-                      PkgConfig::CAIRO GIF::GIF ${TORCH_LIBRARIES})
-target_include_directories(rarl_rl_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+add_executable(rarl_rl_tests test_gae.cpp test_train_config.cpp test_training.cpp test_human_models.cpp test_adversarial.cpp
+                             test_pictures.cpp test_reproduce.cpp test_assembly_learning.cpp test_serve.cpp)
+target_link_libraries(rarl_rl_tests PRIVATE rarl_kinds rarl_serve rarl_test_support PkgConfig::HTTPLIB GTest::gtest_main
+                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::CAIRO GIF::GIF)
 target_compile_definitions(rarl_rl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(rarl_rl_tests DISCOVERY_TIMEOUT 120)
+
+if(TARGET rarl_torch_objects)
+  add_executable(rarl_torch_tests test_ppo_loss.cpp)
+  target_link_libraries(rarl_torch_tests PRIVATE rarl_torch_objects rarl_rl rarl_grid GTest::gtest_main)
+  gtest_discover_tests(rarl_torch_tests DISCOVERY_TIMEOUT 120)
+endif()
 
 # The Python module's tests (tests/python, unittest), run with the Python it was built for.
 if(RARL_BUILD_PYTHON)

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <memory>
 
-#include "game/assembly/assembly_game.hpp"
-#include "game/assembly/assembly_humans.hpp"
+#include "kinds/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
 
 namespace rarl::testing {
 

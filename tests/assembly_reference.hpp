@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "task/assembly_task.hpp"
+#include "kinds/assembly/assembly_task.hpp"
 
 namespace rarl::reference {
 

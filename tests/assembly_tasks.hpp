@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "task/assembly_loader.hpp"
+#include "kinds/assembly/assembly_kind.hpp"
+#include "kinds/assembly/assembly_loader.hpp"
 
 namespace rarl::testing {
 
@@ -75,6 +76,9 @@ operations:
 human: {mistakes: 0, delay: 1}
 rules: {turns: alternating, robot_hold: false}
 )";
+
+// An assembly task as a task of any kind (what the trainer takes).
+inline TaskFile file_of(AssemblyTask task) { return assembly_task_file(std::move(task)); }
 
 inline AssemblyTask assembly_from(const char* text, std::initializer_list<Override> overrides = {}) {
   return load_assembly_text(text, "<test task>", std::vector<Override>(overrides));

@@ -2,7 +2,7 @@
 // Exact values for tests: the solver's answer, which must be exact.
 #include <gtest/gtest.h>
 
-#include "solve/exact_solver.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl::testing {
 

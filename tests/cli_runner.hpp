@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_folder.hpp"
+
 extern char** environ;
 
 namespace rarl::testing {
@@ -39,7 +41,7 @@ inline std::string shell_quote(const std::string& s) {
 
 inline CliResult run_rarl(const std::vector<std::string>& args) {
   static int counter = 0;
-  const std::string err_file = ::testing::TempDir() + "rarl_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++counter);
+  const std::string err_file = (temp_root() / ("rarl_stderr_" + std::to_string(++counter))).string();
   std::string cmd = shell_quote(RARL_BIN);
   // append() rather than operator+: GCC 12 warns falsely (-Wrestrict) on "literal" + string.
   for (const auto& a : args) cmd.append(" ").append(shell_quote(a));
@@ -74,9 +76,9 @@ inline pid_t spawn_rarl(const std::vector<std::string>& args, const std::string&
   return pid;
 }
 
-// An empty folder of its own under the test temp dir (the process id keeps parallel runs apart).
+// An empty folder of its own under the test process's temporary folder.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto p = std::filesystem::path(::testing::TempDir()) / (name + "_" + std::to_string(getpid()));
+  const auto p = temp_root() / name;
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -5,8 +5,8 @@
 #include <array>
 #include <vector>
 
-#include "game/episode.hpp"
-#include "game/layout.hpp"
+#include "kinds/grid/grid_rules.hpp"
+#include "kinds/grid/grid_layout.hpp"
 
 namespace rarl::testing {
 
@@ -20,14 +20,14 @@ class ReferenceGame {
     double reward = 0;
   };
 
-  ReferenceGame(const Task& task, Mode mode) : t_(task), mode_(mode) { reset(); }
+  ReferenceGame(const GridTask& task, GridMode mode) : t_(task), mode_(mode) { reset(); }
 
   void reset() {
     time_ = 0;
     terminated_ = truncated_ = false;
     for (int a = 0; a < kNumAgents; ++a) {
       Agent_& ag = agents_[a];
-      ag.present = (a == 0) ? mode_ != Mode::single_human : mode_ != Mode::single;
+      ag.present = (a == 0) ? mode_ != GridMode::single_human : mode_ != GridMode::single;
       ag.done = false;
       ag.cell = ag.present ? t_.cell_of(a == 0 ? t_.start.robot : t_.start.human) : -1;
       ag.path.assign(t_.num_cells(), false);
@@ -35,9 +35,9 @@ class ReferenceGame {
     }
   }
 
-  std::array<Record, kNumAgents> step(Action robot, Action human) {
+  std::array<Record, kNumAgents> step(GridAction robot, GridAction human) {
     std::array<Record, kNumAgents> rec{};
-    const Action act[2] = {robot, human};
+    const GridAction act[2] = {robot, human};
     bool paid[2] = {false, false};
     auto collide = [&](int mover) {
       rec[mover].events |= kCollision;
@@ -53,13 +53,13 @@ class ReferenceGame {
       }
     };
     auto target = [&](int a) -> int {  // -1 wait, -2 illegal
-      if (act[a] == Action::wait) return -1;
+      if (act[a] == GridAction::wait) return -1;
       const Cell c = t_.cell_coords(agents_[a].cell);
       Cell n = c;
-      if (act[a] == Action::up) n.row--;
-      if (act[a] == Action::down) n.row++;
-      if (act[a] == Action::left) n.col--;
-      if (act[a] == Action::right) n.col++;
+      if (act[a] == GridAction::up) n.row--;
+      if (act[a] == GridAction::down) n.row++;
+      if (act[a] == GridAction::left) n.col--;
+      if (act[a] == GridAction::right) n.col++;
       if (n.row < 0 || n.col < 0 || n.row >= t_.rows || n.col >= t_.cols) return -2;
       if (!t_.is_open(t_.cell_index(n))) return -2;
       return t_.cell_index(n);
@@ -91,7 +91,7 @@ class ReferenceGame {
       ag.path[cell] = true;
       ag.cell = cell;
       rec[a].to = cell;
-      if (term && (mode_ != Mode::multi || t_.is_designated(term->state))) {
+      if (term && (mode_ != GridMode::multi || t_.is_designated(term->state))) {
         rec[a].events |= kDone;
         ag.done = true;
       }
@@ -149,7 +149,7 @@ class ReferenceGame {
     for (int c = 0; c < n; ++c) {
       obs[c] = t_.is_open(c) ? 0.0f : 1.0f;
       if (const Terminal* term = t_.terminal(t_.state_at(c)))
-        obs[3 * n + c] = (mode_ != Mode::multi || t_.is_designated(term->state)) ? 1.0f : 0.5f;
+        obs[3 * n + c] = (mode_ != GridMode::multi || t_.is_designated(term->state)) ? 1.0f : 0.5f;
       for (int k : {0, 1}) {
         const Agent_& ag = agents_[k == 0 ? a : 1 - a];
         if (!ag.present) continue;
@@ -167,8 +167,8 @@ class ReferenceGame {
     int cell = -1;
     std::vector<bool> path;
   };
-  const Task& t_;
-  Mode mode_;
+  const GridTask& t_;
+  GridMode mode_;
   Agent_ agents_[2];
   int time_ = 0;
   bool terminated_ = false, truncated_ = false;

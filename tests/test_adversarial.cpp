@@ -5,9 +5,11 @@
 
 #include <filesystem>
 
-#include "eval/evaluate.hpp"
-#include "eval/human_model.hpp"
+#include "temp_folder.hpp"
+#include "kinds/grid/grid_eval.hpp"
+#include "kinds/grid/grid_humans.hpp"
 #include "rl/checkpoint.hpp"
+#include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
@@ -32,11 +34,11 @@ TrainConfig adversarial(const std::string& schedule) {
 
 // The policies of both agents after `iterations` iterations of a fresh run.
 std::pair<std::string, std::string> policies_after(const TrainConfig& c, int iterations) {
-  const fs::path dir = fs::path(::testing::TempDir()) /
-                       ("rarl_adv_" + c.schedule + std::to_string(iterations) + "_" + std::to_string(getpid()));
+  const fs::path dir = testing::temp_root() /
+                       ("rarl_adv_" + c.schedule + std::to_string(iterations));
   fs::remove_all(dir);
   int calls = 0;
-  Trainer(c, testing::workcell(), dir).run([&](const TrainProgress&) { return ++calls < iterations; });
+  Trainer(c, testing::file_of(testing::workcell()), dir).run([&](const TrainProgress&) { return ++calls < iterations; });
   const fs::path ckpt = dir / run_files::kCheckpoint;
   const Sections s = read_checkpoint(ckpt);
   return {section(s, "policy_robot", ckpt), section(s, "policy_human", ckpt)};
@@ -68,13 +70,13 @@ TEST(Adversarial, SimultaneousMovesBoth) {
 TEST(Adversarial, CaseStudyReachesThePapersOutcome) {
   TrainConfig c;
   c.mode = "adversarial";
-  const fs::path dir = fs::path(::testing::TempDir()) / ("rarl_adv_case_" + std::to_string(getpid()));
+  const fs::path dir = testing::temp_root() / "rarl_adv_case";
   fs::remove_all(dir);
-  Trainer(c, testing::workcell(), dir).run();
-  TrainedRun run = load_run(dir);
+  Trainer(c, testing::file_of(testing::workcell()), dir).run();
+  TrainedRun run = load_trained_run(dir);
   ASSERT_TRUE(run.human);
-  auto human = make_human_model("trained", run.task, run.human.get(), true, 1, "test");
-  const Evaluation ev = evaluate_with_human(run.task, learner_policy(*run.robot, true), *human, 5, true);
+  auto human = make_grid_human("trained", run.task().as<GridTask>(), run.human.get(), true, 1, "test");
+  const GridEvaluation ev = evaluate_with_human(run.task().as<GridTask>(), learner_policy(*run.robot, true), *human, 5, true);
   EXPECT_DOUBLE_EQ(ev.completion_rate, 1.0);
   EXPECT_EQ(ev.human.terminals.at(20), 5);
   EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2, 12, 13, 14, 18, 19, 20}));
@@ -87,32 +89,32 @@ namespace rarl {
 namespace {
 
 TEST(Adversarial, WarmStartBeginsFromAnEarlierRunsRobot) {
-  const Task task = testing::task_from(testing::kBandit);
-  const fs::path source = fs::path(::testing::TempDir()) / ("rarl_warm_src_" + std::to_string(getpid()));
-  const fs::path warm = fs::path(::testing::TempDir()) / ("rarl_warm_" + std::to_string(getpid()));
+  const GridTask task = testing::task_from(testing::kBandit);
+  const fs::path source = testing::temp_root() / "rarl_warm_src";
+  const fs::path warm = testing::temp_root() / "rarl_warm";
   fs::remove_all(source);
   fs::remove_all(warm);
   TrainConfig single;
   single.num_games = 16;
   single.rollout_steps = 32;
   single.total_steps = 8192;
-  Trainer(single, task, source).run();
+  Trainer(single, testing::file_of(task), source).run();
 
   TrainConfig c = adversarial("simultaneous");
   c.robot_init = source.string();
   c.learning_rate = 1e-9;  // one negligible update: the robot is still the one it started from
   c.total_steps = c.batch_size();
-  Trainer(c, task, warm).run();
+  Trainer(c, testing::file_of(task), warm).run();
 
-  const Game start(task, Mode::single);
-  const auto p_source = load_run(source).robot->probabilities(start.observation(Agent::robot));
-  const auto p_warm = load_run(warm).robot->probabilities(start.observation(Agent::robot));
-  EXPECT_GT(p_source[static_cast<int>(Action::right)], 0.9);
-  EXPECT_NEAR(p_warm[static_cast<int>(Action::right)], p_source[static_cast<int>(Action::right)], 0.02);
+  const GridGame start(task, GridMode::single);
+  const auto p_source = load_trained_run(source).robot->decide(start.observation(Agent::robot), {}).probabilities;
+  const auto p_warm = load_trained_run(warm).robot->decide(start.observation(Agent::robot), {}).probabilities;
+  EXPECT_GT(p_source[static_cast<int>(GridAction::right)], 0.9);
+  EXPECT_NEAR(p_warm[static_cast<int>(GridAction::right)], p_source[static_cast<int>(GridAction::right)], 0.02);
 
-  c.robot_init = (fs::path(::testing::TempDir()) / "no_such_run").string();
+  c.robot_init = (testing::temp_root() / "no_such_run").string();
   const fs::path bad = warm.string() + "_bad";
-  EXPECT_THROW(Trainer(c, task, bad), InputError);
+  EXPECT_THROW(Trainer(c, testing::file_of(task), bad), InputError);
   EXPECT_FALSE(fs::exists(bad / run_files::kConfig));  // nothing half-written
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_folder.hpp"
 #include "cli_runner.hpp"
 
 namespace rarl {
@@ -21,7 +22,7 @@ const std::string kSource = RARL_SOURCE_DIR;
 const std::string kGearbox = kSource + "/tasks/gearbox_assembly.yaml";
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("rarl_assembly_cli_" + std::to_string(getpid()));
+  const fs::path dir = testing::temp_root() / "rarl_assembly_cli";
   fs::create_directories(dir);
   return dir / name;
 }

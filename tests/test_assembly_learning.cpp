@@ -1,6 +1,6 @@
-// Learning on assemblies: the masked policy (hand-computed log-probabilities and entropy; an
-// illegal action is never drawn), PPO finding the optimal schedule with the cooperative human,
-// the exact worst case of a learned robot, and resume on assemblies.
+// Learning on assemblies: the masked policy never draws an illegal action, PPO finding the
+// optimal schedule with the cooperative human, the exact worst case of a learned robot, and
+// resume on assemblies.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -9,14 +9,15 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_folder.hpp"
 #include "assembly_cooperative.hpp"
 #include "assembly_tasks.hpp"
-#include "eval/assembly_eval.hpp"
+#include "kinds/assembly/assembly_eval.hpp"
 #include "rl/learner.hpp"
-#include "rl/ppo_loss.hpp"
+#include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "solve/baselines.hpp"
-#include "solve/exact_solver.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
@@ -26,39 +27,17 @@ namespace fs = std::filesystem;
 using testing::assembly_from;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rarl_asm_" + name + "_" + std::to_string(getpid()));
+  const fs::path p = testing::temp_root() / ("rarl_asm_" + name);
   fs::remove_all(p);
   return p;
-}
-
-TEST(MaskedPolicy, LogProbabilitiesAndEntropyOverTheLegalActionsOnly) {
-  const torch::Tensor logits = torch::tensor({{1.0f, 2.0f, 3.0f, 4.0f}, {0.0f, 0.0f, 0.0f, 0.0f}});
-  const torch::Tensor legal = torch::tensor({{true, false, true, false}, {false, true, true, true}});
-  const torch::Tensor logp = masked_log_softmax(logits, legal);
-  // Row 0: a softmax over logits 1 and 3 alone.
-  const double z = std::exp(1.0) + std::exp(3.0);
-  const double p0 = std::exp(1.0) / z, p2 = std::exp(3.0) / z;
-  EXPECT_NEAR(logp[0][0].item<double>(), std::log(p0), 1e-6);
-  EXPECT_NEAR(logp[0][2].item<double>(), std::log(p2), 1e-6);
-  EXPECT_EQ(logp[0][1].exp().item<double>(), 0.0);
-  EXPECT_EQ(logp[0][3].exp().item<double>(), 0.0);
-  // Row 1: uniform over three.
-  EXPECT_NEAR(logp[1][1].item<double>(), std::log(1.0 / 3), 1e-6);
-  const torch::Tensor h = entropy_of(logp);
-  EXPECT_NEAR(h[0].item<double>(), -(p0 * std::log(p0) + p2 * std::log(p2)), 1e-6);
-  EXPECT_NEAR(h[1].item<double>(), std::log(3.0), 1e-6);
-  EXPECT_TRUE(torch::isfinite(h).all().item<bool>());
-  // Without a mask, and with every action legal, the logits pass unchanged.
-  const torch::Tensor all = torch::ones({2, 4}, torch::kBool);
-  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, all), torch::log_softmax(logits, -1)));
-  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, {}), torch::log_softmax(logits, -1)));
 }
 
 TEST(MaskedPolicy, NeverDrawsAnIllegalAction) {
   TrainConfig c;
   c.seed = 5;
   const int obs = 6, actions = 7, n = 64;
-  Learner learner(c, {obs, 1, 1}, actions);
+  const auto made = make_learner(c, {obs, 1, 1}, actions);
+  Learner& learner = *made;
   SplitMix64 rng(9);
   std::vector<float> observations(n * obs);
   std::vector<uint8_t> masks(n * actions);
@@ -129,8 +108,8 @@ TEST(AssemblyTraining, PpoLearnsTheOptimalScheduleWithTheCooperativeHuman) {
   ASSERT_EQ(best, 8);
   for (uint64_t seed : {1, 2}) {
     const fs::path dir = fresh_dir("optimal" + std::to_string(seed));
-    Trainer(assembly_config("single", 20480, seed), task, dir).run();
-    AssemblyRun run = load_assembly_run(dir);
+    Trainer(assembly_config("single", 20480, seed), testing::file_of(task), dir).run();
+    TrainedRun run = load_trained_run(dir);
     const AssemblyEvaluation ev = evaluate_assembly(run, "cooperative", 1, /*greedy=*/true, 1, 100000, "test");
     EXPECT_EQ(ev.completed, 1);
     EXPECT_EQ(ev.worst, best) << "seed " << seed;
@@ -140,8 +119,8 @@ TEST(AssemblyTraining, PpoLearnsTheOptimalScheduleWithTheCooperativeHuman) {
 TEST(AssemblyTraining, TheWorstCaseOfALearnedRobotIsExact) {
   const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
   const fs::path dir = fresh_dir("worst");
-  Trainer(assembly_config("adversarial", 32768), task, dir).run();
-  AssemblyRun run = load_assembly_run(dir);
+  Trainer(assembly_config("adversarial", 32768), testing::file_of(task), dir).run();
+  TrainedRun run = load_trained_run(dir);
   const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
   SolveRequest robust;
   robust.budget = task.human;
@@ -185,8 +164,8 @@ TEST(AssemblyTraining, AgainstTheWorstCaseHumanTheRobotReachesTRob) {
   const fs::path dir = fresh_dir("oracle");
   TrainConfig c = assembly_config("single", 40960);
   c.human = "worst-case";
-  Trainer(c, task, dir).run();
-  AssemblyRun run = load_assembly_run(dir);
+  Trainer(c, testing::file_of(task), dir).run();
+  TrainedRun run = load_trained_run(dir);
   const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
   ASSERT_TRUE(w.value) << w.why_not;
   EXPECT_EQ(*w.value, t_rob);
@@ -200,9 +179,9 @@ TEST(AssemblyTraining, ResumeEqualsTheUninterruptedRun) {
     c.checkpoint_every = 3;
     c.schedule = "alternating";
     const fs::path whole = fresh_dir(std::string("whole_") + mode), parts = fresh_dir(std::string("parts_") + mode);
-    Trainer(c, task, whole).run();
+    Trainer(c, testing::file_of(task), whole).run();
     int calls = 0;
-    ASSERT_TRUE(Trainer(c, task, parts).run([&](const TrainProgress&) { return ++calls < 5; }).stopped);
+    ASSERT_TRUE(Trainer(c, testing::file_of(task), parts).run([&](const TrainProgress&) { return ++calls < 5; }).stopped);
     Trainer::resume(parts)->run();
     EXPECT_FALSE(episode_lines(whole).empty());
     EXPECT_EQ(episode_lines(whole), episode_lines(parts)) << mode;
@@ -214,13 +193,13 @@ TEST(AssemblyTraining, BadSettingsAreLocatedErrors) {
   const AssemblyTask task = assembly_from(testing::kGearboxAssembly);
   TrainConfig c = assembly_config("single", 512);
   c.human = "lazy";
-  EXPECT_THROW(Trainer(c, task, fresh_dir("bad_human")), InputError);
+  EXPECT_THROW(Trainer(c, testing::file_of(task), fresh_dir("bad_human")), InputError);
   c.human = "sloppy:2";
-  EXPECT_THROW(Trainer(c, task, fresh_dir("bad_p")), InputError);
+  EXPECT_THROW(Trainer(c, testing::file_of(task), fresh_dir("bad_p")), InputError);
   c.human = "cooperative";
   c.network = "cnn";
   const fs::path dir = fresh_dir("bad_net");
-  EXPECT_THROW(Trainer(c, task, dir), InputError);
+  EXPECT_THROW(Trainer(c, testing::file_of(task), dir), InputError);
   EXPECT_FALSE(fs::exists(dir));  // nothing written
 }
 

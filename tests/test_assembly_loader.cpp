@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "assembly_tasks.hpp"
-#include "task/assembly_loader.hpp"
-#include "task/task_file.hpp"
-#include "task/task_loader.hpp"
+#include "kinds/assembly/assembly_loader.hpp"
+#include "core/kind.hpp"
+#include "kinds/grid/grid_loader.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
@@ -81,13 +81,13 @@ TEST(AssemblyLoader, OverridesAreLocatedAtTheArgument) {
 }
 
 TEST(AssemblyLoader, KindDispatch) {
-  EXPECT_EQ(kind_of(load_any_task_text(testing::kGearboxAssembly, "a.yaml")), TaskKind::assembly);
-  EXPECT_EQ(kind_of(load_any_task_text(builtin_task_text(), "w.yaml")), TaskKind::grid);
+  EXPECT_EQ(load_task_text(testing::kGearboxAssembly, "a.yaml").kind().name(), "assembly");
+  EXPECT_EQ(load_task_text(builtin_task_text(), "w.yaml").kind().name(), "grid");
   // A grid file may say so.
   const std::string grid = "kind: grid\n" + std::string(builtin_task_text());
-  EXPECT_EQ(std::get<Task>(load_any_task_text(grid, "w.yaml")), builtin_task());
+  EXPECT_EQ(load_task_text(grid, "w.yaml").as<GridTask>(), builtin_grid_task());
   try {
-    load_any_task_text(testing::kGearboxAssembly, "a.yaml", std::vector<Override>{{"kind", "grid"}});
+    load_task_text(testing::kGearboxAssembly, "a.yaml", std::vector<Override>{{"kind", "grid"}});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().source, "--set kind=grid");

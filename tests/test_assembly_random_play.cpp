@@ -10,7 +10,7 @@
 
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
-#include "game/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_game.hpp"
 
 namespace rarl {
 namespace {

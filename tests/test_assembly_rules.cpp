@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "assembly_tasks.hpp"
-#include "game/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_game.hpp"
 
 namespace rarl {
 namespace {

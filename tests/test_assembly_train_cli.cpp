@@ -23,7 +23,6 @@ using testing::run_rarl;
 
 fs::path fresh_dir(const std::string& name) { return testing::fresh_dir("rarl_asmcli_" + name); }
 
-
 TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {
   const fs::path dir = fresh_dir("certify");
   const std::string task = (dir / "pair.yaml").string(), run = (dir / "run").string();
@@ -79,28 +78,39 @@ std::string episodes(const fs::path& run) {
   return out;
 }
 
-void kill_and_resume(const std::string& name, const std::vector<std::string>& train_args, int kills, double longest) {
+// SIGKILL at `kills` random moments of a run, each one landing while it trains (before the
+// final policy exists: a kill after the end would compare a file with itself), then --resume:
+// the same final policy and episodes as the uninterrupted run. The moments are drawn within the
+// time the uninterrupted run took here, start-up included; a kill that lands late is drawn
+// again, earlier.
+void kill_and_resume(const std::string& name, const std::vector<std::string>& train_args, int kills) {
   const fs::path dir = fresh_dir(name);
   const std::string whole = (dir / "whole").string();
   std::vector<std::string> args = train_args;
   args.insert(args.end(), {"--out", whole});
+  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run_rarl(args).exit_code, 0);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string expected = file_bytes(fs::path(whole) / "policy.ckpt");
   ASSERT_FALSE(expected.empty());
   std::mt19937 rng(17);
-  std::uniform_real_distribution<double> when(0.0, longest);
   for (int k = 0; k < kills; ++k) {
     const fs::path run = dir / ("killed" + std::to_string(k));
     std::vector<std::string> a = train_args;
     a.insert(a.end(), {"--out", run.string()});
-    const double seconds = when(rng);
-    const pid_t pid = testing::spawn_rarl(a);
-    ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-    kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    SCOPED_TRACE("killed after " + std::to_string(seconds) + " s");
+    double when = std::uniform_real_distribution<double>(0.0, 0.9 * took)(rng), landed_at = -1;
+    for (int attempt = 0; attempt < 6 && landed_at < 0; ++attempt, when /= 2) {
+      fs::remove_all(run);
+      const pid_t pid = testing::spawn_rarl(a);
+      ASSERT_GT(pid, 0);
+      std::this_thread::sleep_for(std::chrono::duration<double>(when));
+      kill(pid, SIGKILL);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL && !fs::exists(run / "policy.ckpt")) landed_at = when;
+    }
+    ASSERT_GE(landed_at, 0) << "no kill landed before the run ended";
+    SCOPED_TRACE("killed after " + std::to_string(landed_at) + " s");
     if (!fs::exists(run / "config.yaml")) {
       // Killed before the run existed (the process was still starting): nothing to resume,
       // and the folder takes a new run.
@@ -116,12 +126,12 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& tr
 }
 
 TEST(AssemblyTrainCli, ResumeAfterSigkillAtRandomMomentsEqualsTheUninterruptedRun) {
-  kill_and_resume("kill_grid", {"train", "--set", "train.total_steps=40960", "--set", "train.checkpoint_every=4"}, 3, 3.0);
+  kill_and_resume("kill_grid", {"train", "--set", "train.total_steps=40960", "--set", "train.checkpoint_every=4"}, 3);
   const std::string gearbox = std::string(RARL_SOURCE_DIR) + "/tasks/gearbox_assembly.yaml";
   kill_and_resume("kill_assembly",
                   {"train", "--task", gearbox, "--mode", "adversarial", "--set", "train.total_steps=65536", "--set",
                    "train.checkpoint_every=4"},
-                  3, 2.5);
+                  3);
 }
 
 }  // namespace

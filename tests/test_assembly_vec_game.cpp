@@ -1,6 +1,6 @@
-// The batched assembly game equals N single games across auto-resets; its snapshot restores
-// every live episode exactly; and both kinds of task are stepped through the one BatchedGame
-// interface the learner uses, with masks that say what is legal.
+// The batched assembly game equals N single games across auto-resets, decision for decision and
+// mask for mask (test_kinds.cpp checks what every kind's batch must do: this is the assembly's
+// own), a scripted human plays inside it, and the scripted humans keep to their budgets.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,11 +8,9 @@
 #include <random>
 
 #include "assembly_tasks.hpp"
-#include "game/assembly/assembly_game.hpp"
-#include "game/assembly/assembly_humans.hpp"
-#include "game/assembly/assembly_vec_game.hpp"
-#include "game/vec_game.hpp"
-#include "test_tasks.hpp"
+#include "kinds/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
+#include "kinds/assembly/assembly_vec_game.hpp"
 
 namespace rarl {
 namespace {
@@ -83,55 +81,6 @@ void expect_batch_equals_singles(const AssemblyTask& task) {
 TEST(AssemblyVecGame, EqualsSingleGames) {
   expect_batch_equals_singles(testing::with_budget(testing::kGearboxAssembly, 1, 2));
   expect_batch_equals_singles(testing::with_budget(testing::kTwoChains, 2, 1, "simultaneous"));
-}
-
-TEST(AssemblyVecGame, SnapshotRestoresEveryLiveEpisode) {
-  const AssemblyTask task = testing::with_budget(testing::kDiamond, 1, 1);
-  AssemblyVecGame a(task, 4), b(task, 4);
-  std::vector<int32_t> actions(8);
-  std::mt19937_64 rng(3);
-  for (int i = 0; i < 37; ++i) {
-    random_actions(a, rng, actions);
-    a.step(actions);
-  }
-  b.restore(a.snapshot());
-  for (int i = 0; i < 200; ++i) {
-    random_actions(a, rng, actions);
-    a.step(actions);
-    b.step(actions);
-    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()));
-    ASSERT_TRUE(std::equal(a.rewards().begin(), a.rewards().end(), b.rewards().begin()));
-  }
-  AssemblyVecGame other(testing::assembly_from(testing::kGearboxAssembly), 4);
-  EXPECT_THROW(other.restore(a.snapshot()), std::runtime_error);
-}
-
-// The learner sees only BatchedGame: both kinds step through it alike.
-TEST(BatchedGame, BothKindsBehindOneInterface) {
-  std::vector<std::unique_ptr<BatchedGame>> games;
-  games.push_back(std::make_unique<VecGame>(testing::workcell(), Mode::multi, 3));
-  games.push_back(std::make_unique<AssemblyVecGame>(testing::assembly_from(testing::kGearboxAssembly), 3));
-  std::mt19937_64 rng(1);
-  for (auto& g : games) {
-    ASSERT_EQ(g->num_agents(), 2);
-    EXPECT_EQ(g->agents()[0], Agent::robot);
-    std::vector<int32_t> actions(g->num_games() * g->num_agents());
-    int ended = 0;
-    for (int step = 0; step < 400; ++step) {
-      random_actions(*g, rng, actions);
-      g->step(actions);
-      for (int i = 0; i < g->num_games(); ++i) ended += g->terminated()[i] || g->truncated()[i];
-      ASSERT_EQ(g->observations().size(), static_cast<size_t>(g->num_games() * 2 * g->observation_size()));
-      ASSERT_EQ(g->action_masks().size(), static_cast<size_t>(g->num_games() * 2 * g->num_actions()));
-    }
-    EXPECT_GT(ended, 0);
-  }
-  // The grid: every action is legal for an agent on the grid; a done agent only waits.
-  const auto& grid = *games[0];
-  for (int k = 0; k < grid.num_games() * 2; ++k) {
-    const auto m = grid.action_masks().subspan(static_cast<size_t>(k) * kNumActions, kNumActions);
-    EXPECT_EQ(std::count(m.begin(), m.end(), 1), grid.deciding()[k] ? kNumActions : 1);
-  }
 }
 
 // With a scripted human the batch shows the robot alone, and each of its steps runs to the
@@ -231,13 +180,31 @@ TEST(ScriptedHumans, StayWithinTheirBudgetsAndDoWhatTheySay) {
       }
       EXPECT_TRUE(g.state().terminated) << spec;
     }
+    // What each human used of its budgets (K = 2, D = 3) over the 200 episodes: all, some or none.
     const std::string s = spec;
-    const bool sloppy = s.rfind("sloppy", 0) == 0, slow = s.rfind("slow", 0) == 0;
-    EXPECT_EQ(mistakes + delays == 0, s == "cooperative") << spec;  // only the cooperative human uses nothing
-    EXPECT_EQ(mistakes > 0, sloppy || s == "random") << spec;
-    EXPECT_EQ(mistakes, s == "sloppy:1" ? 200 * 2 : mistakes) << spec;  // its whole budget, every episode
-    EXPECT_EQ(delays, s == "slow" ? 200 * 3 : delays) << spec;          // its whole delay budget, every episode
-    EXPECT_TRUE(!slow || mistakes == 0) << spec;
+    EXPECT_LE(mistakes, 200 * 2) << spec;
+    EXPECT_LE(delays, 200 * 3) << spec;
+    if (s == "cooperative") {
+      EXPECT_EQ(mistakes + delays, 0);
+    } else if (s == "sloppy:1") {
+      EXPECT_EQ(mistakes, 200 * 2);  // its whole mistake budget, every episode
+      EXPECT_EQ(delays, 0);
+    } else if (s == "sloppy") {
+      EXPECT_GT(mistakes, 0);  // P = 0.2: some of its budget
+      EXPECT_LT(mistakes, 200 * 2);
+      EXPECT_EQ(delays, 0);
+    } else if (s == "slow") {
+      EXPECT_EQ(delays, 200 * 3);  // P = 1: its whole delay budget, every episode
+      EXPECT_EQ(mistakes, 0);
+    } else if (s == "slow:0.5") {
+      EXPECT_GT(delays, 0);
+      EXPECT_LT(delays, 200 * 3);
+      EXPECT_EQ(mistakes, 0);
+    } else {
+      ASSERT_EQ(s, "random");
+      EXPECT_GT(mistakes, 0);
+      EXPECT_GT(delays, 0);
+    }
   }
   EXPECT_THROW(make_scripted_human("lazy", task), std::invalid_argument);
   EXPECT_THROW(make_scripted_human("sloppy:1.5", task), std::invalid_argument);

@@ -4,46 +4,46 @@
 
 #include <map>
 
-#include "eval/evaluate.hpp"
-#include "eval/human_model.hpp"
+#include "kinds/grid/grid_eval.hpp"
+#include "kinds/grid/grid_humans.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
 namespace {
 
-constexpr Action U = Action::up, D = Action::down, R = Action::right, W = Action::wait;
+constexpr GridAction U = GridAction::up, D = GridAction::down, R = GridAction::right, W = GridAction::wait;
 
-std::unique_ptr<HumanModel> model(const std::string& spec, uint64_t seed = 1) {
-  return make_human_model(spec, testing::workcell(), nullptr, true, seed, "--human");
+std::unique_ptr<GridHuman> model(const std::string& spec, uint64_t seed = 1) {
+  return make_grid_human(spec, testing::workcell(), nullptr, true, seed, "--human");
 }
 
 // The human alone on the grid under a model: the states it visits until the episode ends.
-std::vector<StateId> walk_alone(HumanModel& m, int max_steps = 50) {
-  Game g(testing::workcell(), Mode::single_human);
+std::vector<StateId> walk_alone(GridHuman& m, int max_steps = 50) {
+  GridGame g(testing::workcell(), GridMode::single_human);
   std::vector<StateId> states = {2};
   for (int t = 0; t < max_steps && !g.over(); ++t) {
-    const StepOutcome& o = g.step(W, m.act(g));
-    const AgentRecord& rec = o.agent[index_of(Agent::human)];
+    const GridStepOutcome& o = g.step(W, m.act(g));
+    const GridRecord& rec = o.agent[index_of(Agent::human)];
     if (rec.to != rec.from) states.push_back(g.layout().task.state_at(rec.to));
   }
   return states;
 }
 
-TEST(HumanModels, WrongTerminalWalksTheShortestPathToTen) {
+TEST(GridHumans, WrongTerminalWalksTheShortestPathToTen) {
   auto m = model("wrong-terminal");
   EXPECT_EQ(m->name(), "wrong-terminal:10");
   EXPECT_EQ(walk_alone(*m), (std::vector<StateId>{2, 1, 3, 4, 5, 6, 7, 8, 9, 10}));
   EXPECT_EQ(walk_alone(*model("wrong-terminal:17")), (std::vector<StateId>{2, 12, 13, 14, 15, 16, 17}));
 }
 
-TEST(HumanModels, NoisyExpertWithoutNoiseTakesTheRedPath) {
+TEST(GridHumans, NoisyExpertWithoutNoiseTakesTheRedPath) {
   EXPECT_EQ(walk_alone(*model("noisy-expert:0")), (std::vector<StateId>{2, 12, 13, 14, 18, 19, 20}));
 }
 
-TEST(HumanModels, NoisyExpertTakesRandomActionsAtRateEpsilon) {
+TEST(GridHumans, NoisyExpertTakesRandomActionsAtRateEpsilon) {
   auto m = model("noisy-expert:0.5", 7);
-  const Game g(testing::workcell(), Mode::multi);  // at state 2 the path says down
+  const GridGame g(testing::workcell(), GridMode::multi);  // at state 2 the path says down
   int off_path = 0;
   const int n = 20000;
   for (int i = 0; i < n; ++i) off_path += m->act(g) != D;
@@ -51,17 +51,17 @@ TEST(HumanModels, NoisyExpertTakesRandomActionsAtRateEpsilon) {
   EXPECT_NEAR(static_cast<double>(off_path) / n, 0.4, 0.02);
 }
 
-TEST(HumanModels, RandomIsUniform) {
+TEST(GridHumans, RandomIsUniform) {
   auto m = model("random", 3);
-  const Game g(testing::workcell(), Mode::multi);
-  std::map<Action, int> counts;
+  const GridGame g(testing::workcell(), GridMode::multi);
+  std::map<GridAction, int> counts;
   for (int i = 0; i < 50000; ++i) ++counts[m->act(g)];
   ASSERT_EQ(counts.size(), 5u);
   for (const auto& [a, n] : counts) EXPECT_NEAR(n / 50000.0, 0.2, 0.01);
 }
 
-TEST(HumanModels, StubbornWaitsAndScriptedPlaysItsScript) {
-  const Game g(testing::workcell(), Mode::multi);
+TEST(GridHumans, StubbornWaitsAndScriptedPlaysItsScript) {
+  const GridGame g(testing::workcell(), GridMode::multi);
   auto stubborn = model("stubborn");
   for (int i = 0; i < 10; ++i) EXPECT_EQ(stubborn->act(g), W);
   auto scripted = model("scripted:DR");
@@ -72,24 +72,24 @@ TEST(HumanModels, StubbornWaitsAndScriptedPlaysItsScript) {
   EXPECT_EQ(scripted->act(g), D);
 }
 
-TEST(HumanModels, BadSpecsAreInputErrors) {
+TEST(GridHumans, BadSpecsAreInputErrors) {
   for (const char* spec : {"lazy", "noisy-expert:x", "noisy-expert:2", "wrong-terminal:12", "scripted:DX", "trained",
                            "yielding:0", "yielding:1.5", "turn-back:2"})
     EXPECT_THROW(model(spec), InputError) << spec;
 }
 
 // A robot that plays a fixed script, then waits.
-RobotPolicy script(std::vector<Action> actions) {
+GridChooser script(std::vector<GridAction> actions) {
   auto next = std::make_shared<size_t>(0);
-  return [actions, next](const Game& g) {
+  return [actions, next](const GridGame& g) {
     if (g.state().time_step == 0) *next = 0;
     return *next < actions.size() ? actions[(*next)++] : W;
   };
 }
 
-TEST(Evaluation, ThePapersOutcomeByScript) {
+TEST(GridEvaluation, ThePapersOutcomeByScript) {
   auto human = model("scripted:DRRDDD");
-  const Evaluation ev = evaluate_with_human(testing::workcell(), script({D, D, R, R, D, D, D}), *human, 3, true);
+  const GridEvaluation ev = evaluate_with_human(testing::workcell(), script({D, D, R, R, D, D, D}), *human, 3, true);
   EXPECT_DOUBLE_EQ(ev.completion_rate, 1.0);
   EXPECT_DOUBLE_EQ(ev.mean_steps_to_completion, 7);
   EXPECT_DOUBLE_EQ(ev.collisions_per_episode, 0);
@@ -102,11 +102,11 @@ TEST(Evaluation, ThePapersOutcomeByScript) {
   EXPECT_EQ(ev.moves[0].to, 12);
 }
 
-TEST(Evaluation, AStubbornHumanMeansADeadlockTheRobotIsPaidFor) {
+TEST(GridEvaluation, AStubbornHumanMeansADeadlockTheRobotIsPaidFor) {
   // The robot pushes down into the waiting human every step: 200 blocked moves at +1 each;
   // the human idles 200 times at -10.
   auto human = model("stubborn");
-  const Evaluation ev = evaluate_with_human(testing::workcell(), [](const Game&) { return D; }, *human, 2, true);
+  const GridEvaluation ev = evaluate_with_human(testing::workcell(), [](const GridGame&) { return D; }, *human, 2, true);
   EXPECT_DOUBLE_EQ(ev.completion_rate, 0);
   EXPECT_DOUBLE_EQ(ev.collisions_per_episode, 200);
   EXPECT_DOUBLE_EQ(ev.robot.mean_return, 200);
@@ -114,7 +114,7 @@ TEST(Evaluation, AStubbornHumanMeansADeadlockTheRobotIsPaidFor) {
   EXPECT_EQ(ev.human.no_terminal, 2);
 }
 
-TEST(HumanModels, YieldingAndTurnBackHeadForTheWrongProductWhenNotBlocked) {
+TEST(GridHumans, YieldingAndTurnBackHeadForTheWrongProductWhenNotBlocked) {
   EXPECT_EQ(model("yielding")->name(), "yielding:3");
   EXPECT_EQ(walk_alone(*model("yielding")), (std::vector<StateId>{2, 1, 3, 4, 5, 6, 7, 8, 9, 10}));
   EXPECT_EQ(walk_alone(*model("turn-back")), (std::vector<StateId>{2, 1, 3, 4, 5, 6, 7, 8, 9, 10}));
@@ -124,33 +124,33 @@ TEST(HumanModels, YieldingAndTurnBackHeadForTheWrongProductWhenNotBlocked) {
 // wrong-terminal human is blocked for ever; the yielding one gives way after three blocks, the
 // turn-back one after one, and both reach the correct product 20. No episode completes (the
 // robot never moves), and no agent ends at a wrong product.
-TEST(Evaluation, BlockedHumansThatGiveWay) {
-  const auto wait = [](const Game&) { return W; };
+TEST(GridEvaluation, BlockedHumansThatGiveWay) {
+  const auto wait = [](const GridGame&) { return W; };
   for (const auto& [spec, blocks] : {std::pair{"yielding", 3}, std::pair{"yielding:5", 5}, std::pair{"turn-back", 1}}) {
     auto human = model(spec);
-    const Evaluation ev = evaluate_with_human(testing::workcell(), wait, *human, 2, true);
+    const GridEvaluation ev = evaluate_with_human(testing::workcell(), wait, *human, 2, true);
     EXPECT_DOUBLE_EQ(ev.collisions_per_episode, blocks) << spec;
     EXPECT_EQ(ev.human.terminals.at(20), 2) << spec;
     EXPECT_DOUBLE_EQ(ev.wrong_product_rate, 0) << spec;
     EXPECT_DOUBLE_EQ(ev.completion_rate, 0) << spec;
   }
   auto stuck = model("wrong-terminal");
-  const Evaluation ev = evaluate_with_human(testing::workcell(), wait, *stuck, 1, true);
+  const GridEvaluation ev = evaluate_with_human(testing::workcell(), wait, *stuck, 1, true);
   EXPECT_EQ(ev.human.no_terminal, 1);
   EXPECT_DOUBLE_EQ(ev.wrong_product_rate, 0);
   // The robot runs up the corridor ahead of it and turns off into 11; the human follows to 10:
   // every episode ends at wrong products.
   auto follower = model("wrong-terminal");
-  const Evaluation away = evaluate_with_human(testing::workcell(), script({U, U, U, U, U, R}), *follower, 2, true);
+  const GridEvaluation away = evaluate_with_human(testing::workcell(), script({U, U, U, U, U, R}), *follower, 2, true);
   EXPECT_EQ(away.robot.terminals.at(11), 2);
   EXPECT_EQ(away.human.terminals.at(10), 2);
   EXPECT_DOUBLE_EQ(away.wrong_product_rate, 1.0);
 }
 
-TEST(Evaluation, HeadOnWithAWrongTerminalHuman) {
+TEST(GridEvaluation, HeadOnWithAWrongTerminalHuman) {
   // Human up into the robot (-1), robot down into the human (+1): both blocked every step.
   auto human = model("wrong-terminal");
-  const Evaluation ev = evaluate_with_human(testing::workcell(), [](const Game&) { return D; }, *human, 1, true);
+  const GridEvaluation ev = evaluate_with_human(testing::workcell(), [](const GridGame&) { return D; }, *human, 1, true);
   EXPECT_DOUBLE_EQ(ev.collisions_per_episode, 400);
   EXPECT_DOUBLE_EQ(ev.robot.mean_return, 200);
   EXPECT_DOUBLE_EQ(ev.human.mean_return, -200);

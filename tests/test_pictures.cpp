@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "report/episode_frames.hpp"
-#include "report/pictures.hpp"
+#include "temp_folder.hpp"
+#include "kinds/grid/grid_frames.hpp"
+#include "kinds/grid/grid_pictures.hpp"
+#include "report/returns_plot.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {
@@ -18,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("rarl_pictures_" + std::to_string(getpid()));
+  const fs::path dir = testing::temp_root() / "rarl_pictures";
   fs::create_directories(dir);
   return dir / name;
 }
@@ -45,15 +47,15 @@ void expect_colour(const Image& img, int x, int y, Rgb want, const char* what) {
 }
 
 // The centre of a state's cell, where an agent's circle sits (a little below the id).
-std::pair<int, int> centre(const Task& t, StateId s) {
+std::pair<int, int> centre(const GridTask& t, StateId s) {
   const Cell c = t.cell_coords(t.cell_of(s));
   return {c.col * kCellPixels + kCellPixels / 2, c.row * kCellPixels + kCellPixels / 2 + 4};
 }
 
-TEST(Pictures, GridFrameShowsAgentsObstaclesAndTerminals) {
-  const Task t = testing::workcell();
-  const std::vector<Move> moves = {{0, Agent::human, 2, 12}, {0, Agent::robot, 1, 2}, {1, Agent::human, 12, 13}};
-  const std::vector<Frame> frames = episode_frames(t, moves, true);
+TEST(GridPictures, GridFrameShowsAgentsObstaclesAndTerminals) {
+  const GridTask t = testing::workcell();
+  const std::vector<GridMove> moves = {{0, Agent::human, 2, 12}, {0, Agent::robot, 1, 2}, {1, Agent::human, 12, 13}};
+  const std::vector<GridFrame> frames = episode_frames(t, moves, true);
   ASSERT_EQ(frames.size(), 3u);  // the start and two time steps
   const fs::path png = scratch("frame.png");
   render_frame(t, frames.back(), png);
@@ -72,7 +74,7 @@ TEST(Pictures, GridFrameShowsAgentsObstaclesAndTerminals) {
   expect_colour(img, five.col * kCellPixels + 30, five.row * kCellPixels + 32, kFreeColour, "free state 5");
 }
 
-TEST(Pictures, SvgIsWritten) {
+TEST(GridPictures, SvgIsWritten) {
   const fs::path svg = scratch("frame.svg");
   render_frame(testing::workcell(), episode_frames(testing::workcell(), {}, true).front(), svg);
   std::ifstream in(svg);
@@ -81,10 +83,10 @@ TEST(Pictures, SvgIsWritten) {
   EXPECT_NE(text.find("width=\"280"), std::string::npos) << text.substr(0, 300);
 }
 
-TEST(Pictures, GifHasAFramePerStep) {
-  const Task t = testing::workcell();
-  const std::vector<Move> moves = {{0, Agent::robot, 1, 2}, {1, Agent::robot, 2, 12}, {2, Agent::robot, 12, 13}};
-  const std::vector<Frame> frames = episode_frames(t, moves, false);
+TEST(GridPictures, GifHasAFramePerStep) {
+  const GridTask t = testing::workcell();
+  const std::vector<GridMove> moves = {{0, Agent::robot, 1, 2}, {1, Agent::robot, 2, 12}, {2, Agent::robot, 12, 13}};
+  const std::vector<GridFrame> frames = episode_frames(t, moves, false);
   const fs::path gif = scratch("episode.gif");
   write_gif(t, frames, gif);
   std::ifstream in(gif, std::ios::binary);
@@ -107,7 +109,7 @@ TEST(Pictures, GifHasAFramePerStep) {
   DGifCloseFile(g, &error);
 }
 
-TEST(Pictures, Figure3DrawsBothAgentsColours) {
+TEST(GridPictures, Figure3DrawsBothAgentsColours) {
   ReturnSeries s;
   for (int i = 0; i < 300; ++i) {
     s.robot.push_back(-100 + i * 0.3);

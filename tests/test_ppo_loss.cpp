@@ -1,4 +1,6 @@
-// The clipped surrogate, value and entropy terms of the PPO loss against hand-computed values.
+// The learner's maths (rl/torch_learner.cpp), against hand-computed values: the masked
+// log-probabilities and entropy, the clipped surrogate, value and entropy terms of the PPO loss,
+// and a non-finite loss that changes nothing.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,29 @@ namespace rarl {
 namespace {
 
 torch::Tensor t(std::vector<float> v) { return torch::tensor(v); }
+
+TEST(MaskedPolicy, LogProbabilitiesAndEntropyOverTheLegalActionsOnly) {
+  const torch::Tensor logits = torch::tensor({{1.0f, 2.0f, 3.0f, 4.0f}, {0.0f, 0.0f, 0.0f, 0.0f}});
+  const torch::Tensor legal = torch::tensor({{true, false, true, false}, {false, true, true, true}});
+  const torch::Tensor logp = masked_log_softmax(logits, legal);
+  // Row 0: a softmax over logits 1 and 3 alone.
+  const double z = std::exp(1.0) + std::exp(3.0);
+  const double p0 = std::exp(1.0) / z, p2 = std::exp(3.0) / z;
+  EXPECT_NEAR(logp[0][0].item<double>(), std::log(p0), 1e-6);
+  EXPECT_NEAR(logp[0][2].item<double>(), std::log(p2), 1e-6);
+  EXPECT_EQ(logp[0][1].exp().item<double>(), 0.0);
+  EXPECT_EQ(logp[0][3].exp().item<double>(), 0.0);
+  // Row 1: uniform over three.
+  EXPECT_NEAR(logp[1][1].item<double>(), std::log(1.0 / 3), 1e-6);
+  const torch::Tensor h = entropy_of(logp);
+  EXPECT_NEAR(h[0].item<double>(), -(p0 * std::log(p0) + p2 * std::log(p2)), 1e-6);
+  EXPECT_NEAR(h[1].item<double>(), std::log(3.0), 1e-6);
+  EXPECT_TRUE(torch::isfinite(h).all().item<bool>());
+  // Without a mask, and with every action legal, the logits pass unchanged.
+  const torch::Tensor all = torch::ones({2, 4}, torch::kBool);
+  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, all), torch::log_softmax(logits, -1)));
+  EXPECT_TRUE(torch::equal(masked_log_softmax(logits, {}), torch::log_softmax(logits, -1)));
+}
 
 TEST(PpoLoss, ClippedSurrogateValueAndEntropy) {
   TrainConfig c;
@@ -51,7 +76,7 @@ TEST(PpoLoss, ClippedValueLossTakesTheLargerError) {
 
 #include <algorithm>
 
-#include "game/layout.hpp"
+#include "kinds/grid/grid_layout.hpp"
 #include "rl/learner.hpp"
 
 namespace rarl {
@@ -63,8 +88,9 @@ TEST(LearnerUpdate, NonFiniteLossIsReportedAndNotApplied) {
   c.num_games = 2;
   c.rollout_steps = 4;
   c.minibatches = 1;
-  Learner learner(c, {kNumChannels, 2, 3});
-  RolloutBuffer b(4, 2, kNumChannels * 6, kNumActions);
+  const auto made = make_learner(c, {kNumChannels, 2, 3}, kGridActions);
+  Learner& learner = *made;
+  RolloutBuffer b(4, 2, kNumChannels * 6, kGridActions);
   std::fill(b.observations.begin(), b.observations.end(), 0.5f);
   std::vector<int32_t> actions(2);
   learner.act(std::span(b.observations).first(2 * b.obs_size), {}, 2, false, actions,

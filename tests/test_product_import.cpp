@@ -6,8 +6,8 @@
 #include <set>
 
 #include "assembly_values.hpp"
-#include "task/assembly_loader.hpp"
-#include "task/product_import.hpp"
+#include "kinds/assembly/assembly_loader.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {

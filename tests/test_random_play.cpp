@@ -8,7 +8,7 @@
 #include <ostream>
 #include <vector>
 
-#include "game/game.hpp"
+#include "kinds/grid/grid_game.hpp"
 #include "random_policy.hpp"
 #include "reference_game.hpp"
 #include "test_tasks.hpp"
@@ -18,7 +18,7 @@ namespace {
 
 struct Settings {
   const char* task;
-  Mode mode;
+  GridMode mode;
   const char* turns;
   const char* explored_by;
   const char* collision_reward_to;
@@ -35,7 +35,7 @@ void PrintTo(const Settings& s, std::ostream* os) { *os << settings_text(s); }
 std::vector<Settings> every_setting() {
   std::vector<Settings> all;
   for (const char* task : {"workcell", "room"})
-    for (Mode mode : {Mode::single, Mode::single_human, Mode::multi})
+    for (GridMode mode : {GridMode::single, GridMode::single_human, GridMode::multi})
       for (const char* turns : {"alternating", "simultaneous"})
         for (const char* explored : {"self", "any"})
           for (const char* collision : {"mover", "both"})
@@ -47,7 +47,7 @@ std::vector<Settings> every_setting() {
 constexpr int kEpisodesPerSetting = 1000;
 
 // The sum of the rewards that a record's events stand for.
-double reward_of_events(const Task& t, Agent a, const AgentRecord& r) {
+double reward_of_events(const GridTask& t, Agent a, const GridRecord& r) {
   double sum = 0;
   if (r.events & kIllegal) sum += t.rewards.illegal[a];
   if (r.events & kIdle) sum += t.rewards.idle[a];
@@ -60,7 +60,7 @@ double reward_of_events(const Task& t, Agent a, const AgentRecord& r) {
 
 // Bounds on one agent's episode return implied by the rules: each step pays one action's
 // events plus at most one received collision; each terminal pays at most once.
-std::pair<double, double> return_bounds(const Task& t, Agent a) {
+std::pair<double, double> return_bounds(const GridTask& t, Agent a) {
   const auto& w = t.rewards;
   const double options[] = {w.illegal[a], w.idle[a], w.collision[a], w.move[a], w.move[a] + w.explored[a]};
   double lo = *std::min_element(std::begin(options), std::end(options)) + std::min(0.0, w.collision[a]);
@@ -74,9 +74,9 @@ std::pair<double, double> return_bounds(const Task& t, Agent a) {
   return {lo, hi};
 }
 
-class RandomPlay : public ::testing::TestWithParam<Settings> {};
+class GridRandomPlay : public ::testing::TestWithParam<Settings> {};
 
-TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
+TEST_P(GridRandomPlay, InvariantsHoldAndTheReferenceAgrees) {
   const auto [task_name, mode, turns, explored_by, collision_to, ends_when] = GetParam();
   const bool room = std::string(task_name) == "room";
   const std::initializer_list<Override> overrides = {{"rules.turns", turns},
@@ -84,11 +84,11 @@ TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
                                                      {"rules.collision_reward_to", collision_to},
                                                      {"rules.episode_ends_when", ends_when},
                                                      {"rules.max_steps", room ? "12" : "60"}};
-  const Task task = room ? testing::task_from(testing::kRoom, overrides) : testing::workcell(overrides);
-  Game game(task, mode);
+  const GridTask task = room ? testing::task_from(testing::kRoom, overrides) : testing::workcell(overrides);
+  GridGame game(task, mode);
   testing::ReferenceGame ref(task, mode);
   testing::RandomPolicy policy[kNumAgents] = {{game.layout(), 11}, {game.layout(), 23}};
-  const double f = mode == Mode::multi ? task.rules.robot_minus_human_fraction : 0.0;
+  const double f = mode == GridMode::multi ? task.rules.robot_minus_human_fraction : 0.0;
   int terminated = 0, truncated = 0, collisions = 0;
 
   for (int episode = 0; episode < kEpisodesPerSetting; ++episode) {
@@ -96,13 +96,13 @@ TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
     ref.reset();
     for (auto& p : policy) p.set_guidance((episode % 4) * 0.3);
     while (!game.over()) {
-      const Action robot = policy[0].act(game.cell(Agent::robot));
-      const Action human = policy[1].act(game.cell(Agent::human));
-      const StepOutcome& out = game.step(robot, human);
+      const GridAction robot = policy[0].act(game.cell(Agent::robot));
+      const GridAction human = policy[1].act(game.cell(Agent::human));
+      const GridStepOutcome& out = game.step(robot, human);
       const auto expected = ref.step(robot, human);
       for (Agent a : kAgents) {
         const int i = index_of(a);
-        const AgentRecord& r = out.agent[i];
+        const GridRecord& r = out.agent[i];
         ASSERT_EQ(r.acted, expected[i].acted);
         if (!r.acted) {
           ASSERT_EQ(r.reward, 0.0);
@@ -116,7 +116,7 @@ TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
         ASSERT_DOUBLE_EQ(r.reward, reward_of_events(task, a, r));
         collisions += (r.events & kCollision) != 0;
       }
-      const AgentRecord& rr = out.agent[0];
+      const GridRecord& rr = out.agent[0];
       if (rr.acted) {
         ASSERT_DOUBLE_EQ(rr.shaped_reward, rr.reward - f * out.agent[1].reward);
       }
@@ -147,7 +147,7 @@ TEST_P(RandomPlay, InvariantsHoldAndTheReferenceAgrees) {
   // The harness must actually reach both endings (and, with two agents, collisions).
   EXPECT_GT(terminated, 0);
   EXPECT_GT(truncated, 0);
-  if (mode == Mode::multi) {
+  if (mode == GridMode::multi) {
     EXPECT_GT(collisions, 0);
   }
 }
@@ -158,7 +158,7 @@ std::string settings_name(const ::testing::TestParamInfo<Settings>& info) {
   return s;
 }
 
-INSTANTIATE_TEST_SUITE_P(EverySetting, RandomPlay, ::testing::ValuesIn(every_setting()), settings_name);
+INSTANTIATE_TEST_SUITE_P(EverySetting, GridRandomPlay, ::testing::ValuesIn(every_setting()), settings_name);
 
 }  // namespace
 }  // namespace rarl

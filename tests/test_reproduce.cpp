@@ -9,8 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report/assembly_study.hpp"
-#include "report/reproduce.hpp"
+#include "temp_folder.hpp"
+#include "kinds/assembly/assembly_study.hpp"
+#include "kinds/grid/grid_reproduction.hpp"
 #include "assembly_tasks.hpp"
 #include "test_tasks.hpp"
 
@@ -39,9 +40,9 @@ TEST(Reproduce, TheReportHoldsEveryFileItLinksTo) {
   o.config.num_games = 8;
   o.config.rollout_steps = 32;
   o.config.total_steps = 8 * 32 * 2;
-  o.out = fs::path(::testing::TempDir()) / ("rarl_report_" + std::to_string(getpid()));
+  o.out = testing::temp_root() / "rarl_report";
   fs::remove_all(o.out);
-  const fs::path index = reproduce(testing::workcell(), o);
+  const fs::path index = reproduce_paper(testing::file_of(testing::workcell()), o);
   ASSERT_TRUE(fs::exists(index));
   EXPECT_GE(count_existing_links(index), 10);  // figures per seed, frames, the GIF, the tables
   for (const char* f : {"results.md", "results.json", "episode.gif", "grid.svg", "figure3-seed2.svg", "figure3-late-seed2.svg"})
@@ -64,7 +65,7 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
   o.config.rollout_steps = 32;
   o.config.total_steps = 8 * 32 * 4;
   o.config.oracle_every = 2;
-  o.out = fs::path(::testing::TempDir()) / ("rarl_study_" + std::to_string(getpid()));
+  o.out = testing::temp_root() / "rarl_study";
   fs::remove_all(o.out);
   StudyProduct gearbox;
   gearbox.task = testing::assembly_from(testing::kGearboxAssembly);

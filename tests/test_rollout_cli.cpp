@@ -6,6 +6,7 @@
 
 #include <fstream>
 
+#include "temp_folder.hpp"
 #include "cli_runner.hpp"
 
 namespace rarl {
@@ -99,7 +100,7 @@ TEST_P(Table1Cli, RecordShowsTheEventAndReward) {
 }
 
 std::string corridor_file() {
-  const std::string path = ::testing::TempDir() + "corridor_" + std::to_string(getpid()) + ".yaml";
+  const std::string path = (testing::temp_root() / "corridor.yaml").string();
   std::ofstream(path) << "name: corridor\ngrid: [\"1 2 3\", \"# 4 #\"]\n"
                          "terminals: [{state: 4, robot: 5, human: 1}]\ndesignated: [4]\nstart: {robot: 1, human: 3}\n";
   return path;

@@ -1,10 +1,10 @@
-// The rules of case-study.md through the Game API: every row of Table 1, every rule setting,
+// The rules of case-study.md through the GridGame API: every row of Table 1, every rule setting,
 // the edge cases of section 6 and the sanity figures of section 1.
 #include <gtest/gtest.h>
 
 #include <queue>
 
-#include "game/game.hpp"
+#include "kinds/grid/grid_game.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {
@@ -14,16 +14,16 @@ using testing::state_of;
 using testing::task_from;
 using testing::workcell;
 
-constexpr Action U = Action::up, D = Action::down, L = Action::left, R = Action::right, W = Action::wait;
+constexpr GridAction U = GridAction::up, D = GridAction::down, L = GridAction::left, R = GridAction::right, W = GridAction::wait;
 
-const AgentRecord& robot_of(const StepOutcome& o) { return o.agent[index_of(Agent::robot)]; }
-const AgentRecord& human_of(const StepOutcome& o) { return o.agent[index_of(Agent::human)]; }
+const GridRecord& robot_of(const GridStepOutcome& o) { return o.agent[index_of(Agent::robot)]; }
+const GridRecord& human_of(const GridStepOutcome& o) { return o.agent[index_of(Agent::human)]; }
 
 // --- Table 1, row by row ---------------------------------------------------------------
 
 TEST(Table1, IllegalIntoAnObstacleKeepsTheAgentInPlace) {
-  Game g(workcell(), Mode::multi);
-  const StepOutcome o = g.step(/*robot=*/L, /*human=*/R);
+  GridGame g(workcell(), GridMode::multi);
+  const GridStepOutcome o = g.step(/*robot=*/L, /*human=*/R);
   EXPECT_EQ(robot_of(o).events, kIllegal);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -10);
   EXPECT_EQ(human_of(o).events, kIllegal);
@@ -33,8 +33,8 @@ TEST(Table1, IllegalIntoAnObstacleKeepsTheAgentInPlace) {
 }
 
 TEST(Table1, IllegalOffTheGrid) {
-  Game g(task_from(testing::kCorridor), Mode::multi);
-  const StepOutcome o = g.step(U, R);  // robot at row 1 moves up, human at the last column right
+  GridGame g(task_from(testing::kCorridor), GridMode::multi);
+  const GridStepOutcome o = g.step(U, R);  // robot at row 1 moves up, human at the last column right
   EXPECT_EQ(robot_of(o).events, kIllegal);
   EXPECT_EQ(human_of(o).events, kIllegal);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -10);
@@ -42,8 +42,8 @@ TEST(Table1, IllegalOffTheGrid) {
 }
 
 TEST(Table1, Idle) {
-  Game g(workcell(), Mode::multi);
-  const StepOutcome o = g.step(W, W);
+  GridGame g(workcell(), GridMode::multi);
+  const GridStepOutcome o = g.step(W, W);
   EXPECT_EQ(robot_of(o).events, kIdle);
   EXPECT_EQ(human_of(o).events, kIdle);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -10);
@@ -51,8 +51,8 @@ TEST(Table1, Idle) {
 }
 
 TEST(Table1, AdmissibleMove) {
-  Game g(workcell(), Mode::multi);
-  const StepOutcome o = g.step(U, D);  // robot 1 -> 3, human 2 -> 12
+  GridGame g(workcell(), GridMode::multi);
+  const GridStepOutcome o = g.step(U, D);  // robot 1 -> 3, human 2 -> 12
   EXPECT_EQ(robot_of(o).events, kMove);
   EXPECT_EQ(human_of(o).events, kMove);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -1);
@@ -62,9 +62,9 @@ TEST(Table1, AdmissibleMove) {
 }
 
 TEST(Table1, MoveIntoAnExploredCell) {
-  Game g(workcell(), Mode::multi);
+  GridGame g(workcell(), GridMode::multi);
   g.step(U, D);  // robot 1 -> 3, human 2 -> 12
-  const StepOutcome o = g.step(D, U);  // both back onto their own start cells
+  const GridStepOutcome o = g.step(D, U);  // both back onto their own start cells
   EXPECT_EQ(robot_of(o).events, kMove | kExplored);
   EXPECT_EQ(human_of(o).events, kMove | kExplored);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -1 + 0.5);
@@ -72,9 +72,9 @@ TEST(Table1, MoveIntoAnExploredCell) {
 }
 
 TEST(Table1, CollisionPaysTheMover) {
-  Game g(workcell(), Mode::multi);
+  GridGame g(workcell(), GridMode::multi);
   // Alternating: the human moves up into the robot, then the robot down into the human.
-  const StepOutcome o = g.step(D, U);
+  const GridStepOutcome o = g.step(D, U);
   EXPECT_EQ(human_of(o).events, kCollision);
   EXPECT_DOUBLE_EQ(human_of(o).reward, -1);
   EXPECT_EQ(robot_of(o).events, kCollision);
@@ -82,7 +82,7 @@ TEST(Table1, CollisionPaysTheMover) {
   EXPECT_EQ(state_of(g, Agent::robot), 1);
   EXPECT_EQ(state_of(g, Agent::human), 2);
 
-  const StepOutcome robot_only = g.step(D, W);
+  const GridStepOutcome robot_only = g.step(D, W);
   EXPECT_EQ(robot_of(robot_only).events, kCollision);
   EXPECT_DOUBLE_EQ(robot_of(robot_only).reward, +1);
   EXPECT_EQ(human_of(robot_only).events, kIdle);
@@ -90,9 +90,9 @@ TEST(Table1, CollisionPaysTheMover) {
 }
 
 // Single-agent shortest path to `target` as actions (breadth-first over open cells).
-std::vector<Action> shortest_path(const Task& t, StateId from, StateId target) {
+std::vector<GridAction> shortest_path(const GridTask& t, StateId from, StateId target) {
   const int start = t.cell_of(from), goal = t.cell_of(target);
-  const Layout layout(t, Mode::multi);
+  const GridLayout layout(t, GridMode::multi);
   std::vector<int> parent(t.num_cells(), -1), via(t.num_cells(), -1);
   std::queue<int> q;
   q.push(start);
@@ -100,8 +100,8 @@ std::vector<Action> shortest_path(const Task& t, StateId from, StateId target) {
   while (!q.empty()) {
     const int c = q.front();
     q.pop();
-    for (int a = 0; a < kNumMoves; ++a) {
-      const int n = layout.move_target[c * kNumMoves + a];
+    for (int a = 0; a < kGridMoves; ++a) {
+      const int n = layout.move_target[c * kGridMoves + a];
       if (n < 0 || parent[n] >= 0) continue;
       // Alone on the grid every terminal ends the episode, so paths may not pass through one.
       if (n != goal && t.terminal(t.state_at(n))) continue;
@@ -110,8 +110,8 @@ std::vector<Action> shortest_path(const Task& t, StateId from, StateId target) {
       q.push(n);
     }
   }
-  std::vector<Action> path;
-  for (int c = goal; c != start; c = parent[c]) path.insert(path.begin(), static_cast<Action>(via[c]));
+  std::vector<GridAction> path;
+  for (int c = goal; c != start; c = parent[c]) path.insert(path.begin(), static_cast<GridAction>(via[c]));
   return path;
 }
 
@@ -130,17 +130,17 @@ class SanityFigures : public ::testing::TestWithParam<Figure> {};
 // case-study.md section 1: undiscounted return = terminal reward minus one per move, alone.
 TEST_P(SanityFigures, ShortestPathReturns) {
   const Figure& f = GetParam();
-  const Task t = workcell();
-  const Mode mode = f.agent == Agent::robot ? Mode::single : Mode::single_human;
-  const std::vector<Action> path = shortest_path(t, t.start[f.agent], f.terminal);
+  const GridTask t = workcell();
+  const GridMode mode = f.agent == Agent::robot ? GridMode::single : GridMode::single_human;
+  const std::vector<GridAction> path = shortest_path(t, t.start[f.agent], f.terminal);
   EXPECT_EQ(path.size(), f.moves);
-  Game g(t, mode);
-  StepOutcome last;
-  for (Action a : path) {
+  GridGame g(t, mode);
+  GridStepOutcome last;
+  for (GridAction a : path) {
     ASSERT_FALSE(g.over());
     last = f.agent == Agent::robot ? g.step(a, W) : g.step(W, a);
   }
-  const AgentRecord& rec = last.agent[index_of(f.agent)];
+  const GridRecord& rec = last.agent[index_of(f.agent)];
   EXPECT_EQ(rec.events, kMove | kTerminal | kDone);
   EXPECT_EQ(rec.terminal, f.terminal);
   EXPECT_DOUBLE_EQ(rec.reward, f.terminal_reward_record);
@@ -157,16 +157,16 @@ INSTANTIATE_TEST_SUITE_P(
                       Figure{Agent::human, 20, 6, -1 + 1, -5}, Figure{Agent::human, 11, 7, -1 + 1, -6}));
 
 TEST(Table1, RedPathIsSevenMoves) {
-  const Task t = workcell();
-  EXPECT_EQ(shortest_path(t, 1, 20), (std::vector<Action>{D, D, R, R, D, D, D}));
+  const GridTask t = workcell();
+  EXPECT_EQ(shortest_path(t, 1, 20), (std::vector<GridAction>{D, D, R, R, D, D, D}));
 }
 
 // --- rule settings -------------------------------------------------------------------
 
-TEST(Rules, TerminalRewardIsPaidOncePerEpisode) {
-  Game g(workcell(), Mode::multi);
-  for (Action a : {U, U, U, U}) g.step(a, W);  // robot 1 -> 3 -> 4 -> 5 -> 6
-  StepOutcome o = g.step(U, W);               // -> 7
+TEST(GridRules, TerminalRewardIsPaidOncePerEpisode) {
+  GridGame g(workcell(), GridMode::multi);
+  for (GridAction a : {U, U, U, U}) g.step(a, W);  // robot 1 -> 3 -> 4 -> 5 -> 6
+  GridStepOutcome o = g.step(U, W);               // -> 7
   o = g.step(R, W);                           // -> 11, not designated in multi mode
   EXPECT_EQ(robot_of(o).events, kMove | kTerminal);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -1 + 1);
@@ -178,20 +178,20 @@ TEST(Rules, TerminalRewardIsPaidOncePerEpisode) {
   EXPECT_EQ(g.state().agent[0].last_terminal, 11);
 }
 
-TEST(Rules, ExploredBySelfOrAny) {
+TEST(GridRules, ExploredBySelfOrAny) {
   // The robot steps onto the human's start cell, which the human has just left.
   for (const char* setting : {"self", "any"}) {
-    Game g(workcell({{"rules.explored_by", setting}}), Mode::multi);
-    const StepOutcome o = g.step(D, D);  // human 2 -> 12, then robot 1 -> 2
+    GridGame g(workcell({{"rules.explored_by", setting}}), GridMode::multi);
+    const GridStepOutcome o = g.step(D, D);  // human 2 -> 12, then robot 1 -> 2
     const bool any = std::string(setting) == "any";
     EXPECT_EQ(robot_of(o).events, any ? (kMove | kExplored) : kMove) << setting;
     EXPECT_DOUBLE_EQ(robot_of(o).reward, any ? -0.5 : -1.0) << setting;
   }
 }
 
-TEST(Rules, CollisionRewardToBoth) {
-  Game g(workcell({{"rules.collision_reward_to", "both"}}), Mode::multi);
-  StepOutcome o = g.step(D, W);  // the robot moves into the waiting human
+TEST(GridRules, CollisionRewardToBoth) {
+  GridGame g(workcell({{"rules.collision_reward_to", "both"}}), GridMode::multi);
+  GridStepOutcome o = g.step(D, W);  // the robot moves into the waiting human
   EXPECT_EQ(robot_of(o).events, kCollision);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, +1);
   EXPECT_EQ(human_of(o).events, kIdle | kCollision);
@@ -202,26 +202,26 @@ TEST(Rules, CollisionRewardToBoth) {
   EXPECT_DOUBLE_EQ(human_of(o).reward, -1);
 }
 
-TEST(Rules, CollisionUnderMoverDoesNotTouchTheOther) {
-  Game g(workcell(), Mode::multi);
-  const StepOutcome o = g.step(D, W);
+TEST(GridRules, CollisionUnderMoverDoesNotTouchTheOther) {
+  GridGame g(workcell(), GridMode::multi);
+  const GridStepOutcome o = g.step(D, W);
   EXPECT_EQ(human_of(o).events, kIdle);
   EXPECT_DOUBLE_EQ(human_of(o).reward, -10);
 }
 
-TEST(Rules, AlternatingTurnsTheHumanMovesFirst) {
+TEST(GridRules, AlternatingTurnsTheHumanMovesFirst) {
   // Corridor 1 2 3: both step towards the middle cell 2. The human takes it; the robot collides.
-  Game g(task_from(testing::kCorridor), Mode::multi);
-  const StepOutcome o = g.step(R, L);
+  GridGame g(task_from(testing::kCorridor), GridMode::multi);
+  const GridStepOutcome o = g.step(R, L);
   EXPECT_EQ(human_of(o).events, kMove);
   EXPECT_EQ(robot_of(o).events, kCollision);
   EXPECT_EQ(state_of(g, Agent::human), 2);
   EXPECT_EQ(state_of(g, Agent::robot), 1);
 }
 
-TEST(Rules, SimultaneousIntoOneCellIsACollisionForBoth) {
-  Game g(task_from(testing::kCorridor, {{"rules.turns", "simultaneous"}}), Mode::multi);
-  const StepOutcome o = g.step(R, L);
+TEST(GridRules, SimultaneousIntoOneCellIsACollisionForBoth) {
+  GridGame g(task_from(testing::kCorridor, {{"rules.turns", "simultaneous"}}), GridMode::multi);
+  const GridStepOutcome o = g.step(R, L);
   EXPECT_EQ(human_of(o).events, kCollision);
   EXPECT_EQ(robot_of(o).events, kCollision);
   EXPECT_DOUBLE_EQ(robot_of(o).reward, 1);
@@ -230,39 +230,39 @@ TEST(Rules, SimultaneousIntoOneCellIsACollisionForBoth) {
   EXPECT_EQ(state_of(g, Agent::human), 3);
 }
 
-TEST(Rules, SimultaneousSwapIsACollisionForBoth) {
-  Game g(workcell({{"rules.turns", "simultaneous"}}), Mode::multi);
-  const StepOutcome o = g.step(D, U);  // robot 1 -> 2 while human 2 -> 1
+TEST(GridRules, SimultaneousSwapIsACollisionForBoth) {
+  GridGame g(workcell({{"rules.turns", "simultaneous"}}), GridMode::multi);
+  const GridStepOutcome o = g.step(D, U);  // robot 1 -> 2 while human 2 -> 1
   EXPECT_EQ(human_of(o).events, kCollision);
   EXPECT_EQ(robot_of(o).events, kCollision);
   EXPECT_EQ(state_of(g, Agent::robot), 1);
   EXPECT_EQ(state_of(g, Agent::human), 2);
 }
 
-TEST(Rules, SimultaneousFollowIntoALeavingCellIsAMove) {
-  Game g(workcell({{"rules.turns", "simultaneous"}}), Mode::multi);
-  const StepOutcome o = g.step(D, D);  // robot 1 -> 2 as the human leaves 2 for 12
+TEST(GridRules, SimultaneousFollowIntoALeavingCellIsAMove) {
+  GridGame g(workcell({{"rules.turns", "simultaneous"}}), GridMode::multi);
+  const GridStepOutcome o = g.step(D, D);  // robot 1 -> 2 as the human leaves 2 for 12
   EXPECT_EQ(robot_of(o).events, kMove);
   EXPECT_EQ(human_of(o).events, kMove);
   EXPECT_EQ(state_of(g, Agent::robot), 2);
   EXPECT_EQ(state_of(g, Agent::human), 12);
 }
 
-TEST(Rules, SimultaneousIntoAStayingAgentIsACollisionForTheMoverOnly) {
-  Game g(workcell({{"rules.turns", "simultaneous"}}), Mode::multi);
-  const StepOutcome o = g.step(D, R);  // the human's move is illegal, so it stays on 2
+TEST(GridRules, SimultaneousIntoAStayingAgentIsACollisionForTheMoverOnly) {
+  GridGame g(workcell({{"rules.turns", "simultaneous"}}), GridMode::multi);
+  const GridStepOutcome o = g.step(D, R);  // the human's move is illegal, so it stays on 2
   EXPECT_EQ(robot_of(o).events, kCollision);
   EXPECT_EQ(human_of(o).events, kIllegal);
   EXPECT_DOUBLE_EQ(human_of(o).reward, -10);
 }
 
 // The human walks the red path to 20 ahead of the robot: D R R D D D; the robot follows.
-const std::vector<Action> kHumanToTwenty = {D, R, R, D, D, D};
-const std::vector<Action> kRobotFollows = {D, D, R, R, D, D, D};
+const std::vector<GridAction> kHumanToTwenty = {D, R, R, D, D, D};
+const std::vector<GridAction> kRobotFollows = {D, D, R, R, D, D, D};
 
-TEST(Rules, DoneAgentLeavesTheGridAndTheOtherFinishes) {
-  Game g(workcell(), Mode::multi);
-  StepOutcome o;
+TEST(GridRules, DoneAgentLeavesTheGridAndTheOtherFinishes) {
+  GridGame g(workcell(), GridMode::multi);
+  GridStepOutcome o;
   for (size_t t = 0; t < kHumanToTwenty.size(); ++t) o = g.step(kRobotFollows[t], kHumanToTwenty[t]);
   EXPECT_EQ(human_of(o).events, kMove | kTerminal | kDone);
   EXPECT_DOUBLE_EQ(human_of(o).reward, -1 + 1);
@@ -286,9 +286,9 @@ TEST(Rules, DoneAgentLeavesTheGridAndTheOtherFinishes) {
   EXPECT_DOUBLE_EQ(g.state().shaped_returns[index_of(Agent::robot)], -2 + 0.1 * 5);
 }
 
-TEST(Rules, AnyDoneEndsTheEpisodeBeforeTheRobotActs) {
-  Game g(workcell({{"rules.episode_ends_when", "any_done"}}), Mode::multi);
-  StepOutcome o;
+TEST(GridRules, AnyDoneEndsTheEpisodeBeforeTheRobotActs) {
+  GridGame g(workcell({{"rules.episode_ends_when", "any_done"}}), GridMode::multi);
+  GridStepOutcome o;
   for (size_t t = 0; t < kHumanToTwenty.size(); ++t) o = g.step(kRobotFollows[t], kHumanToTwenty[t]);
   EXPECT_TRUE(g.state().terminated);
   EXPECT_TRUE(human_of(o).terminated);
@@ -296,26 +296,26 @@ TEST(Rules, AnyDoneEndsTheEpisodeBeforeTheRobotActs) {
   EXPECT_EQ(g.state().time_step, 6);
 }
 
-TEST(Rules, RobotMinusHumanFraction) {
-  Game g(workcell({{"rules.robot_minus_human_fraction", "0.5"}}), Mode::multi);
-  const StepOutcome o = g.step(U, R);  // robot moves (-1), human illegal (-10)
+TEST(GridRules, RobotMinusHumanFraction) {
+  GridGame g(workcell({{"rules.robot_minus_human_fraction", "0.5"}}), GridMode::multi);
+  const GridStepOutcome o = g.step(U, R);  // robot moves (-1), human illegal (-10)
   EXPECT_DOUBLE_EQ(robot_of(o).reward, -1);
   EXPECT_DOUBLE_EQ(robot_of(o).shaped_reward, -1 - 0.5 * -10);
   EXPECT_DOUBLE_EQ(human_of(o).shaped_reward, human_of(o).reward);
 }
 
-TEST(Rules, NoShapingAlone) {
-  Game g(workcell(), Mode::single);
-  const StepOutcome o = g.step(W);
+TEST(GridRules, NoShapingAlone) {
+  GridGame g(workcell(), GridMode::single);
+  const GridStepOutcome o = g.step(W);
   EXPECT_DOUBLE_EQ(robot_of(o).shaped_reward, robot_of(o).reward);
   EXPECT_FALSE(human_of(o).acted);
 }
 
-TEST(Rules, TruncatedAfterMaxStepsWithOnlyTheLastRecordFlagged) {
-  Game g(workcell({{"rules.max_steps", "3"}}), Mode::multi);
+TEST(GridRules, TruncatedAfterMaxStepsWithOnlyTheLastRecordFlagged) {
+  GridGame g(workcell({{"rules.max_steps", "3"}}), GridMode::multi);
   g.step(W, W);
   g.step(W, W);
-  const StepOutcome o = g.step(W, W);
+  const GridStepOutcome o = g.step(W, W);
   EXPECT_TRUE(g.state().truncated);
   EXPECT_FALSE(g.state().terminated);
   EXPECT_FALSE(human_of(o).truncated);  // the robot had still to act after the human
@@ -323,41 +323,41 @@ TEST(Rules, TruncatedAfterMaxStepsWithOnlyTheLastRecordFlagged) {
   EXPECT_THROW(g.step(W, W), std::logic_error);
 }
 
-TEST(Rules, TerminatingOnTheLastAllowedStepIsNotTruncation) {
-  Game g(workcell({{"rules.max_steps", "7"}}), Mode::single);
-  for (Action a : kRobotFollows) g.step(a);
+TEST(GridRules, TerminatingOnTheLastAllowedStepIsNotTruncation) {
+  GridGame g(workcell({{"rules.max_steps", "7"}}), GridMode::single);
+  for (GridAction a : kRobotFollows) g.step(a);
   EXPECT_TRUE(g.state().terminated);
   EXPECT_FALSE(g.state().truncated);
 }
 
-TEST(Rules, SingleModeAnyTerminalEnds) {
-  Game g(workcell(), Mode::single);
-  for (Action a : {U, U, U, U, U}) g.step(a);
-  const StepOutcome o = g.step(R);  // 7 -> 11
+TEST(GridRules, SingleModeAnyTerminalEnds) {
+  GridGame g(workcell(), GridMode::single);
+  for (GridAction a : {U, U, U, U, U}) g.step(a);
+  const GridStepOutcome o = g.step(R);  // 7 -> 11
   EXPECT_EQ(robot_of(o).events, kMove | kTerminal | kDone);
   EXPECT_TRUE(g.state().terminated);
 }
 
-TEST(Rules, HumanAloneMode) {
-  Game g(workcell(), Mode::single_human);
+TEST(GridRules, HumanAloneMode) {
+  GridGame g(workcell(), GridMode::single_human);
   EXPECT_FALSE(g.acts(Agent::robot));
   EXPECT_EQ(g.cell(Agent::robot), -1);
-  const StepOutcome o = g.step(W, U);  // the cell of the absent robot is free
+  const GridStepOutcome o = g.step(W, U);  // the cell of the absent robot is free
   EXPECT_EQ(human_of(o).events, kMove);
   EXPECT_EQ(state_of(g, Agent::human), 1);
   EXPECT_FALSE(robot_of(o).acted);
 }
 
-TEST(Rules, StartCellIsExploredFromTheFirstStep) {
-  Game g(workcell(), Mode::single);
+TEST(GridRules, StartCellIsExploredFromTheFirstStep) {
+  GridGame g(workcell(), GridMode::single);
   g.step(U);
-  const StepOutcome o = g.step(D);
+  const GridStepOutcome o = g.step(D);
   EXPECT_EQ(robot_of(o).events, kMove | kExplored);
 }
 
-TEST(Rules, DeterministicAcrossResets) {
-  Game a(task_from(testing::kRoom), Mode::multi), b = a;
-  const std::vector<std::pair<Action, Action>> script = {{R, U}, {U, L}, {R, D}, {D, D}, {D, W}};
+TEST(GridRules, DeterministicAcrossResets) {
+  GridGame a(task_from(testing::kRoom), GridMode::multi), b = a;
+  const std::vector<std::pair<GridAction, GridAction>> script = {{R, U}, {U, L}, {R, D}, {D, D}, {D, W}};
   double first = 0;
   for (int round = 0; round < 2; ++round) {
     a.reset();

@@ -14,11 +14,13 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "temp_folder.hpp"
 #include "assembly_tasks.hpp"
-#include "eval/assembly_eval.hpp"
-#include "game/assembly/assembly_humans.hpp"
+#include "kinds/assembly/assembly_eval.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
+#include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "solve/exact_solver.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 #include "serve/http_server.hpp"
 #include "test_tasks.hpp"
 
@@ -95,15 +97,15 @@ struct Serving {
 class Serve : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root = fs::path(::testing::TempDir()) / ("rarl_serve_" + std::to_string(getpid()));
+    root = testing::temp_root() / "rarl_serve";
     fs::remove_all(root);
     TrainConfig c;
     c.num_games = 16;
     c.rollout_steps = 32;
     c.total_steps = 4096;
-    Trainer(c, testing::assembly_from(testing::kGearboxAssembly), root / "gearbox").run();
-    Trainer(c, testing::task_from(testing::kBandit), root / "bandit").run();
-    Trainer(c, testing::assembly_from(kLine), root / "line").run();
+    Trainer(c, testing::file_of(testing::assembly_from(testing::kGearboxAssembly)), root / "gearbox").run();
+    Trainer(c, testing::file_of(testing::task_from(testing::kBandit)), root / "bandit").run();
+    Trainer(c, testing::file_of(testing::assembly_from(kLine)), root / "line").run();
   }
   void SetUp() override {
     service = std::make_unique<DecisionService>(std::vector<fs::path>{root / "gearbox", root / "bandit", root / "line"});
@@ -179,12 +181,12 @@ TEST_F(Serve, BadRequestsGetTheirStatusAndChangeNothing) {
 // human ends where the same two end in the game itself, and `next` is the learner's greedy
 // action at every robot decision.
 TEST_F(Serve, AnAssemblyEpisodeThroughTheServiceEqualsTheGame) {
-  AssemblyRun run = load_assembly_run(root / "gearbox");
-  const Played p = play_assembly(caller(), "gearbox", run.task, scripted("cooperative", run.task, 1));
+  TrainedRun run = load_trained_run(root / "gearbox");
+  const Played p = play_assembly(caller(), "gearbox", assembly_task(run), scripted("cooperative", assembly_task(run), 1));
   EXPECT_TRUE(p.terminated);
   EXPECT_EQ(evaluate_assembly(run, "cooperative", 1, true, 1, 100000, "test").worst, p.t);
   // Replayed in a game with the learner deciding, every `next` is its greedy action.
-  AssemblyGame mirror(run.task);
+  AssemblyGame mirror(assembly_task(run));
   int robot_decisions = 0;
   for (size_t i = 0; i < p.states.size(); ++i) {
     if (!mirror.decides(Agent::robot)) {
@@ -193,13 +195,13 @@ TEST_F(Serve, AnAssemblyEpisodeThroughTheServiceEqualsTheGame) {
       ++robot_decisions;
       EXPECT_EQ(p.nexts[i]["action"],
                 token_of(action_at(run.robot->greedy_action(mirror.observation(Agent::robot), mirror.mask(Agent::robot)),
-                                   run.task.size()), run.task));
+                                   assembly_task(run).size()), assembly_task(run)));
     }
     AssemblyAction r = mirror.decides(Agent::robot)
-                           ? parse_assembly_actions(p.nexts[i]["action"].get<std::string>(), run.task, "next").front().action
+                           ? parse_assembly_actions(p.nexts[i]["action"].get<std::string>(), assembly_task(run), "next").front().action
                            : AssemblyAction{};
     AssemblyAction h;
-    if (mirror.decides(Agent::human)) h = scripted("cooperative", run.task, 1)(mirror, r);  // stateless: same choice
+    if (mirror.decides(Agent::human)) h = scripted("cooperative", assembly_task(run), 1)(mirror, r);  // stateless: same choice
     mirror.step(r, h);
   }
   EXPECT_GT(robot_decisions, 2);
@@ -209,9 +211,9 @@ TEST_F(Serve, AnAssemblyEpisodeThroughTheServiceEqualsTheGame) {
 // /v1/decide, given the states a session went through, answers in one batch what `next`
 // answered at each (a state out of the robot's turn: null with the reason).
 TEST_F(Serve, DecideAnswersWhatNextAnsweredFromTheSameStates) {
-  AssemblyRun run = load_assembly_run(root / "gearbox");
+  TrainedRun run = load_trained_run(root / "gearbox");
   for (const char* human : {"cooperative", "random", "sloppy"}) {
-    const Played p = play_assembly(caller(), "gearbox", run.task, scripted(human, run.task, 7));
+    const Played p = play_assembly(caller(), "gearbox", assembly_task(run), scripted(human, assembly_task(run), 7));
     const json d = call("POST", "/v1/decide", json{{"policy", "gearbox"}, {"states", p.states}}.dump())["decisions"];
     ASSERT_EQ(d.size(), p.states.size());
     for (size_t i = 0; i < d.size(); ++i) {
@@ -290,8 +292,8 @@ TEST_F(Serve, DecideRefusesAStateItCannotReadAndNamesIt) {
 // starts at the T_worst `rarl eval --certify` reports, the worst human keeps it (finish_by does
 // not move and the episode ends there), and no other human ends later than any bound given.
 TEST_F(Serve, TheBoundInNextHoldsAgainstEveryHuman) {
-  AssemblyRun run = load_assembly_run(root / "line");
-  const WorstCase worst = learned_worst_case(run, run.task.human, 1'000'000);
+  TrainedRun run = load_trained_run(root / "line");
+  const WorstCase worst = learned_worst_case(run, assembly_task(run).human, 1'000'000);
   ASSERT_TRUE(worst.value) << worst.why_not;
   const json policies = call("GET", "/v1/policies")["policies"];
   EXPECT_EQ(policies[2]["name"], "line");
@@ -300,18 +302,18 @@ TEST_F(Serve, TheBoundInNextHoldsAgainstEveryHuman) {
   const ObservedPolicy robot = learned_policy(*run.robot);
   SolveRequest r;
   r.objective = Objective::worst_case;
-  r.budget = run.task.human;
+  r.budget = assembly_task(run).human;
   r.policy = &robot;
-  ExactSolver solver(run.task, r);
+  ExactSolver solver(assembly_task(run), r);
   const auto worst_human = [&](const AssemblyGame& g, AssemblyAction robot_now) { return solver.best_human(g, robot_now); };
-  const Played against_worst = play_assembly(caller(), "line", run.task, worst_human);
+  const Played against_worst = play_assembly(caller(), "line", assembly_task(run), worst_human);
   ASSERT_TRUE(against_worst.terminated);
   EXPECT_EQ(against_worst.t, *worst.value);
   for (const json& n : against_worst.nexts) EXPECT_EQ(n["bound"]["finish_by"], *worst.value) << n.dump();
 
   for (const char* human : {"cooperative", "random", "sloppy", "slow"})
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-      const Played p = play_assembly(caller(), "line", run.task, scripted(human, run.task, seed));
+      const Played p = play_assembly(caller(), "line", assembly_task(run), scripted(human, assembly_task(run), seed));
       ASSERT_TRUE(p.terminated);
       int last = INT_MAX;
       for (const json& n : p.nexts) {
@@ -464,7 +466,7 @@ TEST_F(Serve, MalformedRequestsAreRefusedAndTheServerGoesOn) {
 TEST_F(Serve, ManyClientsAtOnceEachGetTheirOwnEpisode) {
   Serving serving(*service, {});
   const int port = serving.port;
-  const AssemblyTask task = load_assembly_run(root / "gearbox").task;
+  const AssemblyTask task = assembly_task(load_trained_run(root / "gearbox"));
   const auto over_http = [](httplib::Client& client) -> Call {
     return [&client](const std::string& method, const std::string& path, const std::string& body, int expect) {
       const auto r = method == "GET" ? client.Get(path) : client.Post(path, body, "application/json");

@@ -1,10 +1,10 @@
-// Task files: the built-in case study, defaults, overrides and the located errors.
+// Grid task files: the built-in case study, defaults, overrides and the located errors.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "task/task_loader.hpp"
+#include "kinds/grid/grid_loader.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
 
@@ -25,8 +25,8 @@ InputError error_of(F&& load) {
   return InputError({}, "none");
 }
 
-TEST(BuiltinTask, IsTheCaseStudyOfTheSpec) {
-  const Task t = builtin_task();
+TEST(GridBuiltinTask, IsTheCaseStudyOfTheSpec) {
+  const GridTask t = builtin_grid_task();
   EXPECT_EQ(t.name, "workcell");
   EXPECT_EQ(t.rows, 15);
   EXPECT_EQ(t.cols, 7);
@@ -57,30 +57,30 @@ TEST(BuiltinTask, IsTheCaseStudyOfTheSpec) {
   EXPECT_EQ(t.labels.back(), (Label{19, 20, Agent::human}));
 }
 
-TEST(BuiltinTask, EqualsTheShippedFile) {
-  EXPECT_EQ(load_task_file(RARL_TEST_SOURCE_DIR "/tasks/workcell.yaml"), builtin_task());
+TEST(GridBuiltinTask, EqualsTheShippedFile) {
+  EXPECT_EQ(load_grid_file(RARL_TEST_SOURCE_DIR "/tasks/workcell.yaml"), builtin_grid_task());
 }
 
-TEST(TaskDefaults, AFileNeedsOnlyWhatDiffers) {
-  const Task t = load_task_text("name: quick\nrules: {max_steps: 50}\nrewards: {idle: {human: -3}}\n", "<t>");
-  Task expected = builtin_task();
+TEST(GridTaskDefaults, AFileNeedsOnlyWhatDiffers) {
+  const GridTask t = load_grid_text("name: quick\nrules: {max_steps: 50}\nrewards: {idle: {human: -3}}\n", "<t>");
+  GridTask expected = builtin_grid_task();
   expected.name = "quick";
   expected.rules.max_steps = 50;
   expected.rewards.idle.human = -3;
   EXPECT_EQ(t, expected);
 }
 
-TEST(TaskDefaults, OwnGridStartsWithoutTheCaseStudyLabels) {
-  const Task t = task_from(testing::kCorridor);
+TEST(GridTaskDefaults, OwnGridStartsWithoutTheCaseStudyLabels) {
+  const GridTask t = task_from(testing::kCorridor);
   EXPECT_EQ(t.rows, 2);
   EXPECT_EQ(t.cols, 3);
   EXPECT_TRUE(t.labels.empty());
-  EXPECT_EQ(t.rewards, builtin_task().rewards);
-  EXPECT_EQ(t.rules, builtin_task().rules);
+  EXPECT_EQ(t.rewards, builtin_grid_task().rewards);
+  EXPECT_EQ(t.rules, builtin_grid_task().rules);
 }
 
-TEST(TaskOverrides, SetRulesAndRewards) {
-  const Task t = builtin_task({{{"rules.explored_by", "any"}, {"rewards.collision.robot", "2"},
+TEST(GridTaskOverrides, SetRulesAndRewards) {
+  const GridTask t = builtin_grid_task({{{"rules.explored_by", "any"}, {"rewards.collision.robot", "2"},
                                 {"rules.turns", "simultaneous"}, {"rewards.idle", "{robot: -4, human: -6}"}}});
   EXPECT_EQ(t.rules.explored_by, ExploredBy::any);
   EXPECT_EQ(t.rules.turns, Turns::simultaneous);
@@ -88,21 +88,21 @@ TEST(TaskOverrides, SetRulesAndRewards) {
   EXPECT_EQ(t.rewards.idle, (PerAgent<double>{-4, -6}));
 }
 
-TEST(TaskOverrides, OverrideWinsOverTheFile) {
-  const Task t = task_from("rules: {max_steps: 9}\n", {{"rules.max_steps", "12"}});
+TEST(GridTaskOverrides, OverrideWinsOverTheFile) {
+  const GridTask t = task_from("rules: {max_steps: 9}\n", {{"rules.max_steps", "12"}});
   EXPECT_EQ(t.rules.max_steps, 12);
 }
 
-TEST(TaskOverrides, BadOverridesNameTheArgument) {
-  const InputError unknown = error_of([] { builtin_task({{{"rules.turn", "x"}}}); });
+TEST(GridTaskOverrides, BadOverridesNameTheArgument) {
+  const InputError unknown = error_of([] { builtin_grid_task({{{"rules.turn", "x"}}}); });
   EXPECT_EQ(unknown.where().source, "--set rules.turn=x");
   EXPECT_NE(unknown.problem().find("did you mean 'rules.turns'"), std::string::npos) << unknown.what();
 
-  const InputError bad_value = error_of([] { builtin_task({{{"rules.max_steps", "0"}}}); });
+  const InputError bad_value = error_of([] { builtin_grid_task({{{"rules.max_steps", "0"}}}); });
   EXPECT_EQ(bad_value.where().source, "--set rules.max_steps=0");
   EXPECT_EQ(bad_value.where().line, 0);
 
-  const InputError clash = error_of([] { builtin_task({{{"start.robot", "2"}}}); });
+  const InputError clash = error_of([] { builtin_grid_task({{{"start.robot", "2"}}}); });
   EXPECT_EQ(clash.where().source, "--set start.robot=2") << clash.what();
 
   EXPECT_THROW(parse_override("rules.max_steps"), InputError);
@@ -117,11 +117,11 @@ struct BadText {
 
 void PrintTo(const BadText& b, std::ostream* os) { *os << b.fragment; }
 
-class TaskErrors : public ::testing::TestWithParam<BadText> {};
+class GridTaskErrors : public ::testing::TestWithParam<BadText> {};
 
-TEST_P(TaskErrors, AreLocatedAndExplained) {
+TEST_P(GridTaskErrors, AreLocatedAndExplained) {
   const BadText& bad = GetParam();
-  const InputError e = error_of([&] { load_task_text(bad.text, "t.yaml"); });
+  const InputError e = error_of([&] { load_grid_text(bad.text, "t.yaml"); });
   EXPECT_EQ(e.where().source, "t.yaml");
   EXPECT_EQ(e.where().line, bad.line) << e.what();
   EXPECT_EQ(e.where().column, bad.column) << e.what();
@@ -129,7 +129,7 @@ TEST_P(TaskErrors, AreLocatedAndExplained) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Examples, TaskErrors,
+    Examples, GridTaskErrors,
     ::testing::Values(
         BadText{"name: x\nrewrds: {}\n", 2, 1, "did you mean 'rewards'"},
         BadText{"rules:\n  max_steps: 0\n", 2, 14, "expected an integer from 1"},
@@ -159,18 +159,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadText{"labels: [{from: 1, to: 2, agent: cobot}]\n", 1, 34, "expected robot or human"},
         BadText{"terminals: [{state: 10, robot: 1}]\n", 1, 13, "missing key 'terminals[1].human'"}));
 
-TEST(TaskErrors, GridSizeLimit) {
+TEST(GridTaskErrors, GridSizeLimit) {
   std::string rows = "grid:\n";
   for (int i = 0; i < 65; ++i) rows += "  - \"1\"\n";
-  const InputError e = error_of([&] { load_task_text(rows, "t.yaml"); });
+  const InputError e = error_of([&] { load_grid_text(rows, "t.yaml"); });
   EXPECT_NE(std::string(e.what()).find("65 rows"), std::string::npos) << e.what();
 }
 
-TEST(TaskErrors, EmptyCommentOnlyAndBinaryText) {
-  EXPECT_NE(std::string(error_of([] { load_task_text("", "t"); }).what()).find("empty"), std::string::npos);
-  EXPECT_NE(std::string(error_of([] { load_task_text("# hello\n\n", "t"); }).what()).find("only comments"),
+TEST(GridTaskErrors, EmptyCommentOnlyAndBinaryText) {
+  EXPECT_NE(std::string(error_of([] { load_grid_text("", "t"); }).what()).find("empty"), std::string::npos);
+  EXPECT_NE(std::string(error_of([] { load_grid_text("# hello\n\n", "t"); }).what()).find("only comments"),
             std::string::npos);
-  const InputError bin = error_of([] { load_task_text(std::string("name: a\nx\0y", 11), "t"); });
+  const InputError bin = error_of([] { load_grid_text(std::string("name: a\nx\0y", 11), "t"); });
   EXPECT_EQ(bin.where().line, 2);
   EXPECT_EQ(bin.where().column, 2);
   EXPECT_NE(std::string(bin.what()).find("binary"), std::string::npos);

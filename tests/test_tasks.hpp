@@ -2,8 +2,9 @@
 // Small tasks for tests, written in the task format, and helpers to play scripted steps.
 #include <string>
 
-#include "game/game.hpp"
-#include "task/task_loader.hpp"
+#include "kinds/grid/grid_game.hpp"
+#include "kinds/grid/grid_kind.hpp"
+#include "kinds/grid/grid_loader.hpp"
 
 namespace rarl::testing {
 
@@ -44,16 +45,19 @@ designated: [2]
 start: {robot: 1, human: 4}
 )";
 
-inline Task task_from(const char* text, std::initializer_list<Override> overrides = {}) {
-  return load_task_text(text, "<test task>", std::vector<Override>(overrides));
+inline GridTask task_from(const char* text, std::initializer_list<Override> overrides = {}) {
+  return load_grid_text(text, "<test task>", std::vector<Override>(overrides));
 }
 
 // The case study with some rules changed, e.g. with_rules({{"rules.turns", "simultaneous"}}).
-inline Task workcell(std::initializer_list<Override> overrides = {}) {
-  return builtin_task(std::vector<Override>(overrides));
+inline GridTask workcell(std::initializer_list<Override> overrides = {}) {
+  return builtin_grid_task(std::vector<Override>(overrides));
 }
 
-inline StateId state_of(const Game& g, Agent a) {
+// A grid task as a task of any kind (what the trainer takes).
+inline TaskFile file_of(GridTask task) { return grid_task_file(std::move(task)); }
+
+inline StateId state_of(const GridGame& g, Agent a) {
   return g.cell(a) < 0 ? 0 : g.layout().task.state_at(g.cell(a));
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_folder.hpp"
 #include "cli_runner.hpp"
 #include "test_tasks.hpp"
 
@@ -18,7 +19,7 @@ using testing::run_rarl;
 class TrainCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::path(::testing::TempDir()) / ("rarl_cli_" + std::to_string(getpid()));
+    dir = testing::temp_root() / "rarl_cli";
     fs::remove_all(dir);
     fs::create_directories(dir);
     task = (dir / "bandit.yaml").string();

@@ -1,8 +1,8 @@
 // The training config: defaults, a file, overrides, located errors, and the saved form.
 #include <gtest/gtest.h>
 
-#include "rl/train_config.hpp"
-#include "task/task_loader.hpp"
+#include "core/train_config.hpp"
+#include "kinds/grid/grid_loader.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
 
@@ -51,9 +51,9 @@ TEST(TrainConfig, ErrorsAreLocated) {
 }
 
 TEST(TaskWriter, EveryTaskReadsBackEqual) {
-  for (const Task& t : {builtin_task(), testing::task_from(testing::kRoom), testing::task_from(testing::kCorridor),
-                        load_task_file(RARL_TEST_SOURCE_DIR "/tasks/gearbox.yaml")})
-    EXPECT_EQ(load_task_text(to_yaml(t), "written"), t) << to_yaml(t);
+  for (const GridTask& t : {builtin_grid_task(), testing::task_from(testing::kRoom), testing::task_from(testing::kCorridor),
+                        load_grid_file(RARL_TEST_SOURCE_DIR "/tasks/gearbox.yaml")})
+    EXPECT_EQ(load_grid_text(to_yaml(t), "written"), t) << to_yaml(t);
 }
 
 }  // namespace

@@ -11,8 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "eval/evaluate.hpp"
+#include "temp_folder.hpp"
+#include "kinds/grid/grid_eval.hpp"
 #include "rl/checkpoint.hpp"
+#include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
@@ -23,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("rarl_" + name + "_" + std::to_string(getpid()));
+  const fs::path p = testing::temp_root() / ("rarl_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -47,23 +49,23 @@ start: {robot: 1, human: 7}
 rules: {max_steps: 50}
 )";
 
-Evaluation train_and_evaluate(const Task& task, const TrainConfig& c, const std::string& name) {
+GridEvaluation train_and_evaluate(const GridTask& task, const TrainConfig& c, const std::string& name) {
   const fs::path dir = fresh_dir(name);
-  Trainer(c, task, dir).run();
-  TrainedRun run = load_run(dir);
-  EXPECT_EQ(run.task, task);
-  EXPECT_EQ(run.config, c);
-  return evaluate_robot_alone(run.task, *run.robot, 20, /*greedy=*/true);
+  Trainer(c, testing::file_of(task), dir).run();
+  TrainedRun run = load_trained_run(dir);
+  EXPECT_EQ(run.task().as<GridTask>(), task);
+  EXPECT_EQ(run.config(), c);
+  return evaluate_robot_alone(run.task().as<GridTask>(), *run.robot, 20, /*greedy=*/true);
 }
 
 TEST(Training, SolvesATwoArmedBandit) {
-  const Evaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), small_config(8192), "bandit");
+  const GridEvaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), small_config(8192), "bandit");
   EXPECT_EQ(ev.robot.terminals.at(2), 20);
   EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2}));
 }
 
 TEST(Training, SolvesAShortCorridor) {
-  const Evaluation ev = train_and_evaluate(testing::task_from(kLongCorridor), small_config(20480), "corridor");
+  const GridEvaluation ev = train_and_evaluate(testing::task_from(kLongCorridor), small_config(20480), "corridor");
   EXPECT_EQ(ev.robot.terminals.at(6), 20);
   EXPECT_DOUBLE_EQ(ev.robot.mean_return, -4 + 4);  // four moves of -1, then -1 + 5
   EXPECT_DOUBLE_EQ(ev.robot.mean_length, 5);
@@ -82,24 +84,24 @@ std::string deterministic_metrics(const fs::path& dir) {
 }
 
 TEST(Training, SameSeedSameMetrics) {
-  const Task task = testing::task_from(kLongCorridor);
+  const GridTask task = testing::task_from(kLongCorridor);
   const TrainConfig c = small_config(4096);
   const fs::path a = fresh_dir("same_a"), b = fresh_dir("same_b");
-  Trainer(c, task, a).run();
-  Trainer(c, task, b).run();
+  Trainer(c, testing::file_of(task), a).run();
+  Trainer(c, testing::file_of(task), b).run();
   EXPECT_EQ(deterministic_metrics(a), deterministic_metrics(b));
   EXPECT_FALSE(deterministic_metrics(a).empty());
 }
 
 TEST(Training, ResumeContinuesExactlyWhereTheCheckpointLeftOff) {
-  const Task task = testing::workcell();
+  const GridTask task = testing::workcell();
   TrainConfig c = small_config(8 * 16 * 32);
   c.checkpoint_every = 3;
   const fs::path whole = fresh_dir("whole"), parts = fresh_dir("parts");
-  Trainer(c, task, whole).run();
+  Trainer(c, testing::file_of(task), whole).run();
   // Interrupted after 5 iterations (a checkpoint was written at 3); resume runs 4 to 8.
   int calls = 0;
-  const TrainOutcome first = Trainer(c, task, parts).run([&](const TrainProgress&) { return ++calls < 5; });
+  const TrainOutcome first = Trainer(c, testing::file_of(task), parts).run([&](const TrainProgress&) { return ++calls < 5; });
   ASSERT_TRUE(first.stopped);
   EXPECT_FALSE(fs::exists(parts / run_files::kPolicy));
   const TrainOutcome rest = Trainer::resume(parts)->run();
@@ -111,15 +113,15 @@ TEST(Training, ResumeContinuesExactlyWhereTheCheckpointLeftOff) {
 
 TEST(Training, ANewRunRefusesAFolderThatHoldsOne) {
   const fs::path dir = fresh_dir("twice");
-  Trainer(small_config(512), testing::task_from(testing::kBandit), dir).run();
-  EXPECT_THROW(Trainer(small_config(512), testing::task_from(testing::kBandit), dir), InputError);
+  Trainer(small_config(512), testing::file_of(testing::task_from(testing::kBandit)), dir).run();
+  EXPECT_THROW(Trainer(small_config(512), testing::file_of(testing::task_from(testing::kBandit)), dir), InputError);
 }
 
 class DamagedCheckpoint : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = fresh_dir("damaged");
-    Trainer(small_config(1024), testing::task_from(testing::kBandit), dir).run();
+    Trainer(small_config(1024), testing::file_of(testing::task_from(testing::kBandit)), dir).run();
     path = dir / run_files::kCheckpoint;
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
@@ -174,9 +176,9 @@ namespace {
 // learns the 7-move red path 1 -> 2 -> 12 -> 13 -> 14 -> 18 -> 19 -> 20 (greedy evaluation).
 TEST(Training, CaseStudyRobotAloneLearnsTheRedPath) {
   const fs::path dir = fresh_dir("red_path");
-  Trainer(TrainConfig{}, builtin_task(), dir).run();
-  TrainedRun run = load_run(dir);
-  const Evaluation ev = evaluate_robot_alone(run.task, *run.robot, 10, /*greedy=*/true);
+  Trainer(TrainConfig{}, testing::file_of(builtin_grid_task()), dir).run();
+  TrainedRun run = load_trained_run(dir);
+  const GridEvaluation ev = evaluate_robot_alone(run.task().as<GridTask>(), *run.robot, 10, /*greedy=*/true);
   EXPECT_EQ(ev.sequence, (std::vector<StateId>{1, 2, 12, 13, 14, 18, 19, 20}));
   EXPECT_EQ(ev.robot.terminals.at(20), 10);
   EXPECT_DOUBLE_EQ(ev.robot.mean_return, -2);
@@ -191,7 +193,7 @@ namespace {
 TEST(Training, CnnSolvesTheBanditToo) {
   TrainConfig c = small_config(8192);
   c.network = "cnn";
-  const Evaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), c, "cnn_bandit");
+  const GridEvaluation ev = train_and_evaluate(testing::task_from(testing::kBandit), c, "cnn_bandit");
   EXPECT_EQ(ev.robot.terminals.at(2), 20);
 }
 

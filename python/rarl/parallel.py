@@ -9,14 +9,23 @@ except ImportError:  # the same API without the base class
     _Base = object
 
 
-def check_render_mode(render_mode, task):
-    modes = (None, "ansi", "human", "rgb_array") if task.kind == "grid" else (None, "ansi", "human")
+def check_render_mode(render_mode, task, core):
+    modes = (None, "ansi", "human", "rgb_array") if core.draws_pictures else (None, "ansi", "human")
     if render_mode not in modes:
         raise ValueError(f"render_mode: expected one of {modes} for a {task.kind} task, not {render_mode!r}")
 
 
+def observation_space(core):
+    """The space of one agent's observation: a Box, or with an action mask a Dict of the Box and
+    the mask ({"observation", "action_mask"})."""
+    box = spaces.box(core.observation_low, core.observation_high, tuple(core.observation_shape))
+    if not core.masked:
+        return box
+    return spaces.dictionary({"observation": box, "action_mask": spaces.box(0, 1, (core.num_actions,), dtype="int8")})
+
+
 def render(render_mode, core):
-    """The game as a picture ("rgb_array": uint8 [rows * 40, cols * 40, 3], the grid only) or as
+    """The game as a picture ("rgb_array": uint8 [height, width, 3], where the kind draws them) or as
     text: returned ("ansi"), printed ("human"); nothing without a render mode."""
     if render_mode is None:
         return None
@@ -45,30 +54,14 @@ class ParallelEnv(_Base):
     metadata = {"render_modes": ["ansi", "human", "rgb_array"], "name": "rarl_v0", "is_parallelizable": True}
 
     def __init__(self, task, render_mode=None, mode="multi"):
-        check_render_mode(render_mode, task)
+        self._core = _core.EnvCore(task, mode)
+        check_render_mode(render_mode, task, self._core)
         self.render_mode = render_mode
         self.task = task
-        if task.kind == "grid":
-            self._core = _core.GridCore(task, mode)
-            self.possible_agents = list(self._core.possible_agents)
-            shape = tuple(self._core.observation_shape)
-            self._observation_spaces = {a: spaces.box(0.0, 1.0, shape) for a in self.possible_agents}
-            self._action_spaces = {a: spaces.discrete(5) for a in self.possible_agents}
-            self.state_space = spaces.box(0.0, 1.0, shape)
-        else:
-            if mode != "multi":
-                raise ValueError("mode: an assembly has both agents; for the robot alone use rarl.env(task)")
-            self._core = _core.AssemblyCore(task)
-            self.possible_agents = ["robot", "human"]
-            n, a = self._core.observation_size, self._core.num_actions
-            self._observation_spaces = {
-                agent: spaces.dictionary(
-                    {"observation": spaces.box(0.0, float("inf"), (n,)), "action_mask": spaces.box(0, 1, (a,), dtype="int8")}
-                )
-                for agent in self.possible_agents
-            }
-            self._action_spaces = {agent: spaces.discrete(a) for agent in self.possible_agents}
-            self.state_space = spaces.box(0.0, float("inf"), (n,))
+        self.possible_agents = list(self._core.possible_agents)
+        self._observation_spaces = {a: observation_space(self._core) for a in self.possible_agents}
+        self._action_spaces = {a: spaces.discrete(self._core.num_actions) for a in self.possible_agents}
+        self.state_space = spaces.box(self._core.observation_low, self._core.observation_high, tuple(self._core.observation_shape))
         self.agents = []
 
     @property

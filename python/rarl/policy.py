@@ -14,8 +14,7 @@ class AgentPolicy:
     def __init__(self, core, agent):
         self._core = core
         self.agent = agent
-        task = core.task
-        self._single_ndim = 3 if task.kind == "grid" else 1
+        self._single_ndim = len(core.observation_shape)
 
     def act(self, observations, masks=None, greedy=True):
         if isinstance(observations, dict):

@@ -5,7 +5,7 @@ sloppy[:P] or slow[:P]) that acts by itself between the robot's decisions."""
 import itertools
 
 from . import _core, spaces
-from .parallel import check_render_mode, render
+from .parallel import check_render_mode, observation_space, render
 
 try:
     import gymnasium as _gym
@@ -22,42 +22,29 @@ class Env(_Base):
     def __init__(self, task, agent="robot", human="cooperative", render_mode=None):
         if agent not in ("robot", "human"):
             raise ValueError(f"agent: expected 'robot' or 'human', not {agent!r}")
-        check_render_mode(render_mode, task)
+        self._core = _core.EnvCore(task, human=human, alone=agent)
+        check_render_mode(render_mode, task, self._core)
         self.render_mode = render_mode
         self.task = task
         self.agent = agent
         self._seeds = itertools.count(1)
-        if task.kind == "grid":
-            self._core = _core.GridCore(task, "single" if agent == "robot" else "single-human")
-            self.observation_space = spaces.box(0.0, 1.0, tuple(self._core.observation_shape))
-            self.action_space = spaces.discrete(5)
-        else:
-            if agent != "robot":
-                raise ValueError("agent: on an assembly the learning agent is the robot (the human is scripted: human=...)")
-            self._core = _core.AssemblyWithHuman(task, human)
-            n, a = self._core.observation_size, self._core.num_actions
-            self.observation_space = spaces.dictionary(
-                {"observation": spaces.box(0.0, float("inf"), (n,)), "action_mask": spaces.box(0, 1, (a,), dtype="int8")}
-            )
-            self.action_space = spaces.discrete(a)
+        self.observation_space = observation_space(self._core)
+        self.action_space = spaces.discrete(self._core.num_actions)
 
     def reset(self, seed=None, options=None):
-        """`seed` seeds the scripted human of an assembly and the action space's sampler."""
+        """`seed` seeds whatever plays by chance in the game (a scripted human) and the action
+        space's sampler."""
         if _gym is not None:
             super().reset(seed=seed)
         if seed is not None:
             self.action_space.seed(seed)
-        if self.task.kind == "grid":
-            observations, infos = self._core.reset()
-            return observations[self.agent], infos[self.agent]
-        return self._core.reset(next(self._seeds) if seed is None else seed)
+        observations, infos = self._core.reset(next(self._seeds) if seed is None else seed)
+        return observations[self.agent], infos[self.agent]
 
     def step(self, action):
-        if self.task.kind == "grid":
-            obs, rewards, terms, truncs, infos = self._core.step({self.agent: action})
-            a = self.agent
-            return obs[a], rewards[a], terms[a], truncs[a], infos[a]
-        return self._core.step(int(action))
+        obs, rewards, terms, truncs, infos = self._core.step({self.agent: action})
+        a = self.agent
+        return obs[a], rewards[a], terms[a], truncs[a], infos[a]
 
     def render(self):
         return render(self.render_mode, self._core)

@@ -19,9 +19,6 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands);
 void add_eval_command(CLI::App& app, std::vector<Command>& commands);
 void add_picture_commands(CLI::App& app, std::vector<Command>& commands);
 void add_reproduce_command(CLI::App& app, std::vector<Command>& commands);
-void add_assembly_commands(CLI::App& app, std::vector<Command>& commands);
 void add_serve_command(CLI::App& app, std::vector<Command>& commands);
-// `rarl assembly gantt` and `rarl assembly graph`, added under `assembly`.
-void add_assembly_picture_commands(CLI::App& assembly, std::vector<Command>& commands);
 
 }  // namespace rarl::cli

@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "cli/assembly/assembly_commands.hpp"
 #include "cli/commands.hpp"
 #include "util/input_error.hpp"
 
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   cli::add_eval_command(app, commands);
   cli::add_picture_commands(app, commands);
   cli::add_reproduce_command(app, commands);
-  cli::add_assembly_commands(app, commands);
+  cli::add_assembly_commands(app, commands);  // the assembly kind's own commands
   cli::add_serve_command(app, commands);
 
   try {

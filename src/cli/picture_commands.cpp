@@ -1,13 +1,13 @@
-// `rarl plot RUN` (Figure 3) and `rarl render RUN` (Figure 2 frames and an animated GIF).
+// `rarl plot RUN` (Figure 3, any run) and `rarl render RUN` (pictures of one greedy episode, as the
+// run's kind draws them: for the grid, Figure 2 frames and an animated GIF).
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "eval/evaluate.hpp"
-#include "report/episode_frames.hpp"
-#include "report/pictures.hpp"
-#include "rl/trainer.hpp"
+#include "core/kind.hpp"
+#include "report/returns_plot.hpp"
+#include "rl/trained_run.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl::cli {
@@ -42,18 +42,12 @@ struct Plot {
 };
 
 struct Render {
-  std::string run, out, human;
-  uint64_t seed = 1;
-  int run_it() const {
-    TrainedRun r = load_run(run);
-    const Evaluation ev = evaluate_run(r, human, 1, true, seed);
-    const std::vector<Frame> frames = episode_frames(r.task, ev.moves, !ev.human_model.empty());
-    const fs::path dir = output_dir(out, run);
-    render_frame(r.task, frames.front(), dir / "start.png");
-    render_frame(r.task, frames.back(), dir / "grid.png");
-    render_frame(r.task, frames.back(), dir / "grid.svg");
-    write_gif(r.task, frames, dir / "episode.gif");
-    for (const char* name : {"start.png", "grid.png", "grid.svg", "episode.gif"}) std::cout << (dir / name).string() << "\n";
+  std::string run, out;
+  RenderRequest request;
+  int run_it() {
+    TrainedRun r = load_trained_run(run);
+    request.out = out.empty() ? fs::path(run) : fs::path(out);
+    for (const fs::path& file : r.kind().render(r, request)) std::cout << file.string() << "\n";
     return 0;
   }
 };
@@ -71,8 +65,8 @@ void add_picture_commands(CLI::App& app, std::vector<Command>& commands) {
   auto r = std::make_shared<Render>();
   CLI::App* render = app.add_subcommand("render", "draw one greedy evaluation episode as in the paper's Figure 2, and as a GIF");
   render->add_option("run", r->run, "the run folder")->required();
-  render->add_option("--human", r->human, "the human model to play against (see rarl eval --help)")->type_name("MODEL");
-  render->add_option("--seed", r->seed, "seed of a random human model");
+  render->add_option("--human", r->request.human, "the human model to play against (see rarl eval --help)")->type_name("MODEL");
+  render->add_option("--seed", r->request.seed, "seed of a random human model");
   render->add_option("--out", r->out, "folder for start.png, grid.png, grid.svg and episode.gif; default: the run folder")
       ->type_name("DIR");
   render->footer("Example:\n  rarl render runs/workcell-adversarial-seed1 --out pictures");

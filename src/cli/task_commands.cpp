@@ -5,11 +5,10 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/assembly_text.hpp"
 #include "cli/commands.hpp"
-#include "cli/grid_text.hpp"
 #include "cli/task_options.hpp"
-#include "task/task_loader.hpp"
+#include "core/kind.hpp"
+#include "core/kind_registry.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl::cli {
@@ -19,19 +18,6 @@ bool use_color(const std::string& when) {
   if (when == "always") return true;
   if (when == "never") return false;
   return isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
-}
-
-std::string grid_summary(const Task& t) {
-  std::string designated;
-  for (StateId s : t.designated) designated += (designated.empty() ? "" : ", ") + std::to_string(s);
-  return t.name + ": " + std::to_string(t.rows) + " x " + std::to_string(t.cols) + " grid, " +
-         std::to_string(t.num_states()) + " states, " + std::to_string(t.terminals.size()) +
-         " terminals, designated " + designated;
-}
-
-std::string summary(const AnyTask& t) {
-  if (const Task* grid = std::get_if<Task>(&t)) return grid_summary(*grid);
-  return assembly_summary(std::get<AssemblyTask>(t));
 }
 
 }  // namespace
@@ -49,13 +35,13 @@ void add_task_commands(CLI::App& app, std::vector<Command>& commands) {
   validate->add_option("files", v->files, "task files (YAML)")->required();
   validate->add_option("--set", v->sets, "override a task value before checking")->type_name("KEY=VALUE");
   validate->footer("Examples:\n  rarl task validate tasks/workcell.yaml\n  rarl task validate tasks/*.yaml\n"
-                   "Grid and assembly (kind: assembly) files alike. Exit code 0 when all files are valid, 2 otherwise.");
+                   "Files of every kind (" + kind_names() + ") alike. Exit code 0 when all files are valid, 2 otherwise.");
   commands.push_back({validate, [v] {
                         int status = 0;
                         for (const auto& f : v->files) {
                           try {
-                            const AnyTask t = TaskOptions{f, v->sets}.load_any();
-                            std::cout << f << ": ok (" << summary(t) << ")\n";
+                            const TaskFile t = TaskOptions{f, v->sets}.load();
+                            std::cout << f << ": ok (" << t.kind().summary(t) << ")\n";
                           } catch (const InputError& e) {
                             std::cerr << "error: " << e.what() << "\n";
                             status = 2;
@@ -78,9 +64,8 @@ void add_task_commands(CLI::App& app, std::vector<Command>& commands) {
                "  rarl task show tasks/workcell.yaml --set start.robot=3\n"
                "  rarl task show tasks/gearbox_assembly.yaml --set human.mistakes=2");
   commands.push_back({show, [s] {
-                        const AnyTask t = s->task.load_any();
-                        if (const Task* grid = std::get_if<Task>(&t)) std::cout << draw_task(*grid, use_color(s->color));
-                        else std::cout << draw_assembly(std::get<AssemblyTask>(t));
+                        const TaskFile t = s->task.load();
+                        std::cout << t.kind().draw(t, use_color(s->color));
                         return 0;
                       }});
 }

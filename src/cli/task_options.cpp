@@ -1,6 +1,5 @@
 #include "cli/task_options.hpp"
 
-#include "task/task_loader.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl::cli {
@@ -27,7 +26,7 @@ std::vector<Override> TaskOptions::train_overrides() const {
   return out;
 }
 
-AnyTask TaskOptions::load_any() const {
+std::vector<Override> TaskOptions::task_overrides() const {
   std::vector<Override> overrides;
   for (const auto& s : sets) {
     if (!is_train_setting(s)) overrides.push_back(parse_override(s));
@@ -35,25 +34,13 @@ AnyTask TaskOptions::load_any() const {
       throw InputError({"--set " + s, 0, 0}, "a training setting here, where nothing is trained",
                        "expected task keys such as rules.turns; train.* keys belong to rarl train and rarl reproduce");
   }
+  return overrides;
+}
+
+TaskFile TaskOptions::load() const {
+  const std::vector<Override> overrides = task_overrides();
   if (file.empty()) return builtin_task(overrides);
-  return load_any_task_file(file, overrides);
-}
-
-Task TaskOptions::load() const {
-  AnyTask t = load_any();
-  if (kind_of(t) == TaskKind::assembly)
-    throw InputError({file, 0, 0}, "is an assembly task, and this command works on grid tasks",
-                     "expected a grid task file; for assemblies use rarl task, rarl rollout and rarl assembly");
-  return std::get<Task>(std::move(t));
-}
-
-AssemblyTask TaskOptions::load_assembly() const {
-  if (file.empty())
-    throw InputError({"task", 0, 0}, "no task file given", "expected an assembly task file, such as tasks/gearbox_assembly.yaml");
-  AnyTask t = load_any();
-  if (kind_of(t) != TaskKind::assembly)
-    throw InputError({file, 0, 0}, "is a grid task", "expected an assembly task file (kind: assembly)");
-  return std::get<AssemblyTask>(std::move(t));
+  return load_task_file(file, overrides);
 }
 
 std::string TaskOptions::source() const { return file.empty() ? std::string(kBuiltinSource) : file; }

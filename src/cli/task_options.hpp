@@ -5,8 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "task/task.hpp"
-#include "task/task_file.hpp"
+#include "core/task_file.hpp"
 #include "util/override.hpp"
 
 namespace rarl::cli {
@@ -17,9 +16,9 @@ struct TaskOptions {
   bool takes_train_settings = false;  // rarl train and reproduce also take --set train.KEY=VALUE
 
   void add_to(CLI::App& app, bool positional = false);
-  AnyTask load_any() const;  // a grid or an assembly task; throws InputError, ignoring train.* settings
-  Task load() const;         // a grid task: an assembly task is an InputError for this command
-  AssemblyTask load_assembly() const;  // an assembly task: a grid task (or none) is an InputError
+  TaskFile load() const;  // a task of any kind; throws InputError, ignoring train.* settings
+  // The `--set` settings of the task (train.* left out, and refused where nothing is trained).
+  std::vector<Override> task_overrides() const;
   // The `--set train.KEY=VALUE` settings, for the training config.
   std::vector<Override> train_overrides() const;
   std::string source() const;

@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/task_options.hpp"
+#include "core/kind.hpp"
 #include "rl/trainer.hpp"
 #include "util/input_error.hpp"
 
@@ -53,15 +54,13 @@ struct Train {
       std::cerr << "resuming " << dir.string() << "\n";
     } else {
       const TrainConfig config = load_train_config(config_file, train_overrides());
-      const AnyTask t = task.load_any();
-      const bool assembly = kind_of(t) == TaskKind::assembly;
-      dir = out.empty() ? default_out(name_of(t), config.seed) : fs::path(out);
+      const TaskFile t = task.load();
+      dir = out.empty() ? default_out(t.name(), config.seed) : fs::path(out);
       trainer = std::make_unique<Trainer>(config, t, dir);
       const std::string who = config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
-                              : assembly ? "the robot with the " + config.human + " human"
-                                         : std::string("the robot alone");
+                                                           : "the robot " + t.kind().partner(config);
       std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n", who,
-                               name_of(t), config.total_steps, config.num_games, config.rollout_steps, dir.string());
+                               t.name(), config.total_steps, config.num_games, config.rollout_steps, dir.string());
     }
     const bool tty = isatty(STDERR_FILENO);
     const bool adversarial = trainer->config().mode == "adversarial";

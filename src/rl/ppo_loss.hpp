@@ -6,7 +6,7 @@
 // loss averages over all.
 #include <torch/torch.h>
 
-#include "rl/train_config.hpp"
+#include "core/train_config.hpp"
 
 namespace rarl {
 

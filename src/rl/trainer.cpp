@@ -6,82 +6,32 @@
 #include <fstream>
 #include <numeric>
 
-#include <nlohmann/json.hpp>
-
-#include "game/assembly/assembly_vec_game.hpp"
-#include "game/vec_game.hpp"
+#include "core/kind.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/learner.hpp"
-#include "rl/oracle_human.hpp"
 #include "rl/rollout_buffer.hpp"
-#include "task/task_loader.hpp"
-#include "task/task_file.hpp"
 #include "util/atomic_file.hpp"
 #include "util/input_error.hpp"
-#include "util/text_file.hpp"
 
 namespace rarl {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
 constexpr size_t kReturnWindow = 50;
 
-Mode game_mode(const TrainConfig& c) { return c.mode == "adversarial" ? Mode::multi : Mode::single; }
-
-// The batch of games a run trains on, the one interface the loop below sees, and the task's
-// own words for how an episode ended (the terminal reached; the makespan).
-struct Games {
-  std::unique_ptr<BatchedGame> batch;
-  ObservationShape shape;
-  std::function<void(int game, int slot, Json&)> describe;
-  std::shared_ptr<OracleHuman> oracle;  // train.human: worst-case
-};
-
-Games make_games(const AnyTask& any, const TrainConfig& c) {
-  Games g;
-  if (const Task* task = std::get_if<Task>(&any)) {
-    auto grid = std::make_unique<VecGame>(*task, game_mode(c), c.num_games);
-    grid->set_exploring_starts(c.exploring_starts, c.seed);
-    grid->reset();
-    g.describe = [p = grid.get()](int game, int slot, Json& j) {
-      j["terminal"] = p->episode_terminals()[static_cast<size_t>(game) * p->num_agents() + slot];
-    };
-    g.shape = {kNumChannels, task->rows, task->cols, grid->layout().varying_inputs()};
-    g.batch = std::move(grid);
-    return g;
-  }
-  const AssemblyTask& task = std::get<AssemblyTask>(any);
-  if (c.network == "cnn")
-    throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
-                     "train.network: mlp for assembly tasks");
-  auto layout = std::make_shared<const AssemblyLayout>(task);
-  g.shape = {layout->obs_size, 1, 1};
-  std::shared_ptr<const ScriptedHuman> human;
-  if (c.mode == "single" && c.human == "worst-case") {
-    g.oracle = std::make_shared<OracleHuman>(task, c, g.shape, layout->num_actions);
-    human = g.oracle;
-  } else if (c.mode == "single") {
-    try {
-      human = make_scripted_human(c.human, task);
-    } catch (const std::invalid_argument& e) {
-      throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
-    }
-  }
-  auto games = std::make_unique<AssemblyVecGame>(layout, c.num_games, std::move(human), c.seed ^ 0x5eedull);
-  g.describe = [p = games.get()](int game, int, Json& j) {
-    if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
+// A fresh learner of the run's network: the kind's opponent keeps such a copy of the robot.
+PolicyFactory copies_of(const TrainConfig& c) {
+  return [c](const ObservationShape& shape, int num_actions) -> std::unique_ptr<Policy> {
+    return make_learner(c, shape, num_actions);
   };
-  g.batch = std::move(games);
-  return g;
 }
 
 // One learning agent: its learner, its share of the rollout and its recent returns.
 struct AgentLearner {
   AgentLearner(Agent a, const TrainConfig& c, ObservationShape shape, int obs_size, int num_actions)
       : agent(a),
-        learner(seeded(c, a), shape, num_actions),
+        learner(make_learner(seeded(c, a), shape, num_actions)),
         buffer(c.rollout_steps, c.num_games, obs_size, num_actions),
         actions(c.num_games) {}
 
@@ -92,7 +42,7 @@ struct AgentLearner {
   }
 
   Agent agent;
-  Learner learner;
+  std::unique_ptr<Learner> learner;
   RolloutBuffer buffer;
   std::vector<int32_t> actions;
   std::deque<double> recent_returns;
@@ -100,11 +50,11 @@ struct AgentLearner {
 };
 
 struct Trainer::State {
-  State(const TrainConfig& c, const AnyTask& t, fs::path dir)
+  State(const TrainConfig& c, const TaskFile& t, fs::path dir)
       : config(c),
         task(t),
         run_dir(std::move(dir)),
-        games(make_games(task, c)),
+        games(task.kind().training_games(task, c, copies_of(c))),
         batch(*games.batch),
         joint(static_cast<size_t>(c.num_games) * batch.num_agents()),
         live(joint.size(), 1),
@@ -113,15 +63,15 @@ struct Trainer::State {
     for (Agent a : batch.agents())
       agents.push_back(std::make_unique<AgentLearner>(a, c, games.shape, batch.observation_size(), batch.num_actions()));
     for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
-    if (games.oracle) games.oracle->refresh(agents[0]->learner.save_policy());
+    if (games.opponent) games.opponent->refresh(agents[0]->learner->save_policy());
   }
 
-  // train.human worst-case: the human answers the robot as it is now, from this iteration on.
-  void refresh_oracle() {
-    // Whether the programme answered the last robot exactly, or stopped at its state limit.
-    Json j = {{"type", "oracle"}, {"iteration", iteration}, {"step", global_step}, {"stopped", games.oracle->stopped()}};
+  // The opponent answers the robot as it is now, from this iteration on.
+  void refresh_opponent() {
+    // Whether it answered the last robot exactly, or stopped short (past its state limit).
+    Json j = {{"type", "oracle"}, {"iteration", iteration}, {"step", global_step}, {"stopped", games.opponent->stopped()}};
     metrics << j.dump() << '\n';
-    games.oracle->refresh(agents[0]->learner.save_policy());
+    games.opponent->refresh(agents[0]->learner->save_policy());
   }
 
   // Starts an agent from the final policy of an earlier run (train.robot_init / human_init).
@@ -131,16 +81,16 @@ struct Trainer::State {
     const fs::path policy = fs::path(run) / run_files::kPolicy;
     const Sections sections = read_checkpoint(policy);
     try {
-      a.learner.load_policy(section(sections, run_files::policy_section(a.agent), policy));
+      a.learner->load_policy(section(sections, run_files::policy_section(a.agent), policy));
     } catch (const std::runtime_error& e) {
       throw InputError({policy.string(), 0, 0}, e.what(), "expected a run trained with the same network");
     }
   }
 
   TrainConfig config;
-  AnyTask task;
+  TaskFile task;
   fs::path run_dir;
-  Games games;
+  TrainingGames games;
   BatchedGame& batch;
   std::vector<std::unique_ptr<AgentLearner>> agents;  // in slot order
   std::vector<int32_t> joint;                         // [game][slot]
@@ -210,8 +160,8 @@ struct Trainer::State {
         }
         const std::span<const float> mine(dst, n * obs);
         // A frozen learner is frozen whole: its input normalisation does not move either.
-        if (updates(a, iteration)) a.learner.observe(mine, n);
-        a.learner.act(mine, std::span<const uint8_t>(mask, n * acts), n, false, a.actions,
+        if (updates(a, iteration)) a.learner->observe(mine, n);
+        a.learner->act(mine, std::span<const uint8_t>(mask, n * acts), n, false, a.actions,
                       std::span(b.log_probs).subspan(first, n), std::span(b.values).subspan(first, n));
         for (int i = 0; i < n; ++i) joint[static_cast<size_t>(i) * slots + slot] = a.actions[i];
       }
@@ -240,7 +190,7 @@ struct Trainer::State {
             std::memcpy(final_obs.data() + j * obs,
                         batch.final_observations().data() + (static_cast<size_t>(truncated_games[j]) * slots + slot) * obs,
                         obs * sizeof(float));
-          a.learner.value(std::span(final_obs).first(m * obs), m, final_values);
+          a.learner->value(std::span(final_obs).first(m * obs), m, final_values);
           for (int j = 0; j < m; ++j) b.final_values[first + truncated_games[j]] = final_values[j];
         }
       }
@@ -252,7 +202,7 @@ struct Trainer::State {
       for (int i = 0; i < n; ++i)
         std::memcpy(final_obs.data() + i * obs, batch.observations().data() + (static_cast<size_t>(i) * slots + slot) * obs,
                     obs * sizeof(float));
-      a.learner.value(final_obs, n, a.buffer.last_values);
+      a.learner->value(final_obs, n, a.buffer.last_values);
     }
   }
 
@@ -269,10 +219,10 @@ struct Trainer::State {
     counters["live"] = live;
     Sections sections = {{"trainer", counters.dump()}, {"games", batch.snapshot()}};
     for (const auto& a : agents) {
-      sections.emplace_back(learner_section(*a), a->learner.save());
-      sections.emplace_back("policy_" + a->name(), a->learner.save_policy());
+      sections.emplace_back(learner_section(*a), a->learner->save());
+      sections.emplace_back("policy_" + a->name(), a->learner->save_policy());
     }
-    if (games.oracle) sections.emplace_back("oracle", games.oracle->policy());
+    if (games.opponent) sections.emplace_back("oracle", games.opponent->policy());
     write_checkpoint(run_dir / run_files::kCheckpoint, sections);
   }
 
@@ -286,12 +236,12 @@ struct Trainer::State {
       episodes = counters.at("episodes").get<int64_t>();
       for (auto& a : agents) {
         for (double r : counters.at("recent_returns_" + a->name())) a->recent_returns.push_back(r);
-        a->learner.load(section(sections, learner_section(*a), path));
+        a->learner->load(section(sections, learner_section(*a), path));
       }
       live = counters.at("live").get<std::vector<uint8_t>>();
       if (live.size() != joint.size()) throw std::runtime_error("its games do not match this run's");
       batch.restore(section(sections, "games", path));
-      if (games.oracle) games.oracle->refresh(section(sections, "oracle", path));
+      if (games.opponent) games.opponent->refresh(section(sections, "oracle", path));
       open_metrics(counters.at("metrics_bytes").get<uint64_t>(), false);
     } catch (const InputError&) {
       throw;
@@ -303,7 +253,7 @@ struct Trainer::State {
 
   void save_policies() {
     Sections sections;
-    for (const auto& a : agents) sections.emplace_back(run_files::policy_section(a->agent), a->learner.save_policy());
+    for (const auto& a : agents) sections.emplace_back(run_files::policy_section(a->agent), a->learner->save_policy());
     write_checkpoint(run_dir / run_files::kPolicy, sections);
   }
 };
@@ -312,7 +262,7 @@ Trainer::Trainer(std::unique_ptr<State> state) : s_(std::move(state)) {}
 Trainer::~Trainer() = default;
 const TrainConfig& Trainer::config() const { return s_->config; }
 
-Trainer::Trainer(const TrainConfig& config, const AnyTask& task, const fs::path& run_dir) {
+Trainer::Trainer(const TrainConfig& config, const TaskFile& task, const fs::path& run_dir) {
   if (fs::exists(run_dir / run_files::kConfig))
     throw InputError({run_dir.string(), 0, 0}, "already holds a training run",
                      "expected a new folder (--out), or --resume to continue that run");
@@ -324,23 +274,9 @@ Trainer::Trainer(const TrainConfig& config, const AnyTask& task, const fs::path&
   write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
 }
 
-void run_files::require_run(const fs::path& run_dir) {
-  if (!fs::exists(run_dir / kConfig))
-    throw InputError({run_dir.string(), 0, 0}, "is not a training run (it has no config.yaml)",
-                     "expected the folder a `rarl train` wrote");
-}
-
-TaskKind run_files::task_kind(const fs::path& run_dir) {
-  require_run(run_dir);
-  const fs::path task = run_dir / kTask;
-  return declared_kind(read_text_file(task.string(), "task"), task.string());
-}
-
 std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {
-  run_files::require_run(run_dir);
-  const TrainConfig config = load_train_config((run_dir / run_files::kConfig).string(), {});
-  const AnyTask task = load_any_task_file((run_dir / run_files::kTask).string());
-  auto state = std::make_unique<State>(config, task, run_dir);
+  const RunFolder run = open_run_folder(run_dir);
+  auto state = std::make_unique<State>(run.config, run.task, run_dir);
   // Killed before its first checkpoint: the run starts again from the beginning, which is
   // where a checkpoint would have left it (a run is a function of its config and task).
   if (fs::exists(run_dir / run_files::kCheckpoint)) state->load_checkpoint();
@@ -358,14 +294,14 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
   while (s.iteration < iterations) {
     const auto t0 = Clock::now();
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
-    if (s.games.oracle && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_oracle();
+    if (s.games.opponent && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_opponent();
     s.collect();
     const auto t1 = Clock::now();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;
     for (auto& a : s.agents) {
       if (!s.updates(*a, s.iteration)) continue;  // frozen in this phase: acts, does not learn
       compute_gae(a->buffer, c.gamma, c.gae_lambda);
-      updates.emplace_back(a.get(), a->learner.update(a->buffer, lr));
+      updates.emplace_back(a.get(), a->learner->update(a->buffer, lr));
       if (!updates.back().second.finite) outcome.diverged = true;
     }
     const auto t2 = Clock::now();

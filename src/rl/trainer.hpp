@@ -1,17 +1,13 @@
 #pragma once
 // The training loop, top to bottom as CleanRL's ppo.py: collect a rollout from N batched
-// games (grid or assembly, through the one BatchedGame interface), compute GAE, run the PPO
-// update, log, checkpoint. A run lives in one folder:
-//   config.yaml   the resolved training config      task.yaml     the resolved task
-//   metrics.jsonl one line per episode and update   checkpoints/  latest.ckpt (resumable)
-//   policy.ckpt   the final policy
+// games (of any kind, through the one BatchedGame interface its Kind makes), compute GAE, run
+// the PPO update, log, checkpoint. A run lives in one folder (core/run_folder.hpp).
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
 
-#include "rl/train_config.hpp"
-#include "task/task_file.hpp"
+#include "core/run_folder.hpp"
 
 namespace rarl {
 
@@ -34,7 +30,7 @@ struct TrainOutcome {
 class Trainer {
  public:
   // A new run in `run_dir`, which must not hold a run yet.
-  Trainer(const TrainConfig& config, const AnyTask& task, const std::filesystem::path& run_dir);
+  Trainer(const TrainConfig& config, const TaskFile& task, const std::filesystem::path& run_dir);
   // The run in `run_dir`, continued from its last checkpoint with the config it was started with.
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir);
   ~Trainer();
@@ -51,21 +47,5 @@ class Trainer {
   std::unique_ptr<State> s_;
 };
 
-// File names inside a run folder.
-namespace run_files {
-inline constexpr const char* kConfig = "config.yaml";
-inline constexpr const char* kTask = "task.yaml";
-inline constexpr const char* kMetrics = "metrics.jsonl";
-inline constexpr const char* kCheckpoint = "checkpoints/latest.ckpt";
-inline constexpr const char* kPolicy = "policy.ckpt";
-
-// The policy file's section for an agent's final policy.
-inline std::string policy_section(Agent a) { return a == Agent::robot ? "policy" : "human_policy"; }
-
-// Throws InputError unless `run_dir` holds a run that `rarl train` started.
-void require_run(const std::filesystem::path& run_dir);
-// The kind of task the run was trained on (InputError as require_run, or on a bad task file).
-TaskKind task_kind(const std::filesystem::path& run_dir);
-}  // namespace run_files
 
 }  // namespace rarl

@@ -10,7 +10,6 @@
 #include "serve/journal.hpp"
 #include "serve/served_policy.hpp"
 #include "serve/service_metrics.hpp"
-#include "serve/sessions.hpp"
 #include "util/input_error.hpp"
 #include "util/random.hpp"
 #include "util/text_file.hpp"
@@ -113,7 +112,7 @@ struct DecisionService::Impl {
 
   // Opens a session of `policy` under `id` (a new one when empty).
   std::string open(const std::string& name, std::string id) {
-    std::unique_ptr<Session> s = open_session(policy(name));
+    std::unique_ptr<Session> s = policy(name).open_session();
     if (id.empty())
       do id = fmt::format("{:016x}", ids.next());
       while (sessions.count(id));
@@ -244,7 +243,7 @@ struct DecisionService::Impl {
 DecisionService::DecisionService(const std::vector<fs::path>& runs, const ServiceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   for (const auto& dir : runs) {
-    auto p = std::make_unique<ServedPolicy>(dir, options.max_states);
+    auto p = std::make_unique<ServedPolicy>(dir, ServeOptions{options.max_states});
     if (impl_->policies.count(p->name()))
       throw InputError({dir.string(), 0, 0}, "two runs are named '" + p->name() + "'", "expected runs in folders of different names");
     impl_->policies.emplace(p->name(), std::move(p));

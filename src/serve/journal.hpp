@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "serve/service_json.hpp"
+#include "core/json.hpp"
 
 namespace rarl {
 

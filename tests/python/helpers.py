@@ -1,8 +1,10 @@
 """What the Python tests share: the rarl binary (RARL_BIN), the source tree (RARL_SOURCE_DIR)
 and running the command line as a user would."""
 
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -35,4 +37,7 @@ def train(out_dir, *args):
 
 
 def scratch_dir(name):
-    return tempfile.mkdtemp(prefix=f"rarl_py_{name}_")
+    """A new folder for a test's files, removed when the test process ends."""
+    d = tempfile.mkdtemp(prefix=f"rarl_py_{name}_")
+    atexit.register(shutil.rmtree, d, ignore_errors=True)
+    return d

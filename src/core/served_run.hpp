@@ -1,0 +1,65 @@
+#pragma once
+// A trained run as the decision service serves it, the part each kind supplies: its actions'
+// names, the robot's decisions for a batch of states in the kind's state format (POST
+// /v1/decide, one forward pass), and sessions: live episodes of a workcell, fed the actions its
+// agents report. A refused action or state is Refused (400, 409) and changes nothing.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "core/agents.hpp"
+#include "core/json.hpp"
+#include "core/policy.hpp"
+
+namespace rarl {
+
+class Session {
+ public:
+  virtual ~Session() = default;
+  virtual Json state() const = 0;  // the kind's state format
+  // The action of `agent` given as text: the step's records when it was played, else
+  // {"waiting_for": AGENT}.
+  Json act(Agent agent, const std::string& action) {
+    Json out = play(agent, action);
+    next_.reset();  // accepted: the state may have changed
+    return out;
+  }
+  // The robot's greedy action, the probabilities of its legal actions, the critic's value and
+  // what else the kind knows (an assembly's certified bound); {"action": null, "why"} when it does
+  // not decide. Worked out once per state: it is a function of the state, and a controller may
+  // ask again and again.
+  const Json& next() {
+    if (!next_) next_ = decide_next();
+    return *next_;
+  }
+
+ protected:
+  virtual Json play(Agent agent, const std::string& action) = 0;
+  virtual Json decide_next() = 0;
+
+ private:
+  std::optional<Json> next_;
+};
+
+class ServedRun {
+ public:
+  virtual ~ServedRun() = default;
+  // What the kind adds to the run's description (GET /v1/policies), such as a certified bound.
+  virtual void describe(Json& description) const { (void)description; }
+  // An action index as the API names it ("U", "start:housing").
+  virtual std::string action_name(int32_t action) const = 0;
+  // The robot's greedy action for every state, decided as one batch: [{"action", "value"}] or
+  // {"action": null, "why"} where the robot does not decide. Refused (400) naming the first
+  // state that is not one.
+  virtual Json decide(const Json& states) = 0;
+  // A new episode of the run's task.
+  virtual std::unique_ptr<Session> open_session() = 0;
+};
+
+// {"action", "probabilities" (of the legal actions, by name), "value"}: the robot's decision on
+// one observation, from one forward pass.
+Json decision_json(const ServedRun& run, Policy& robot, std::span<const float> observation, std::span<const uint8_t> mask);
+
+}  // namespace rarl

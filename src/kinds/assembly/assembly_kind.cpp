@@ -1,0 +1,151 @@
+#include "kinds/assembly/assembly_kind.hpp"
+
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/kind_registry.hpp"
+#include "kinds/assembly/assembly_environment.hpp"
+#include "kinds/assembly/assembly_eval_text.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
+#include "kinds/assembly/assembly_loader.hpp"
+#include "kinds/assembly/assembly_rollout.hpp"
+#include "kinds/assembly/assembly_service.hpp"
+#include "kinds/assembly/assembly_study.hpp"
+#include "kinds/assembly/assembly_text.hpp"
+#include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/oracle_human.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl {
+namespace {
+
+namespace fs = std::filesystem;
+
+const AssemblyTask& assembly(const TaskFile& t) { return t.as<AssemblyTask>(); }
+
+class AssemblyKind final : public Kind {
+ public:
+  std::string_view name() const override { return "assembly"; }
+
+  TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides) const override {
+    return assembly_task_file(load_assembly_text(text, source, overrides));
+  }
+  std::string to_yaml(const TaskFile& t) const override { return rarl::to_yaml(assembly(t)); }
+  std::string summary(const TaskFile& t) const override { return assembly_summary(assembly(t)); }
+  std::string draw(const TaskFile& t, bool) const override { return draw_assembly(assembly(t)); }
+  Json facts(const TaskFile& t) const override {
+    Json ids = Json::array();
+    for (const Operation& op : assembly(t).operations) ids.push_back(op.id);
+    return {{"operations", ids}};
+  }
+
+  ObservationSpec observation_spec(const TaskFile& t) const override {
+    return {{AssemblyLayout(assembly(t)).obs_size}, 0.0f, std::numeric_limits<float>::infinity(), true};
+  }
+  int num_actions(const TaskFile& t) const override { return num_assembly_actions(assembly(t).size()); }
+
+  // settings.human: a scripted human plays inside the batch, which then shows the robot alone.
+  std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t seed, const PlaySettings& s) const override {
+    std::shared_ptr<const ScriptedHuman> human;
+    if (!s.human.empty()) human = make_scripted_human(s.human, assembly(t));
+    return std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(assembly(t)), num_games, human, seed);
+  }
+  std::unique_ptr<Environment> make_environment(const TaskFile& t, const PlaySettings& s) const override {
+    return make_assembly_environment(assembly(t), s);
+  }
+
+  TrainingGames training_games(const TaskFile& t, const TrainConfig& c, const PolicyFactory& copies) const override {
+    const AssemblyTask& task = assembly(t);
+    if (c.network == "cnn")
+      throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
+                       "train.network: mlp for assembly tasks");
+    auto layout = std::make_shared<const AssemblyLayout>(task);
+    TrainingGames g;
+    g.shape = network_input(t, c);
+    std::shared_ptr<const ScriptedHuman> human;
+    if (c.mode == "single" && c.human == "worst-case") {
+      auto oracle = std::make_shared<OracleHuman>(task, c, copies(g.shape, layout->num_actions));
+      g.opponent = oracle;
+      human = oracle;
+    } else if (c.mode == "single") {
+      try {
+        human = make_scripted_human(c.human, task);
+      } catch (const std::invalid_argument& e) {
+        throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
+      }
+    }
+    auto games = std::make_unique<AssemblyVecGame>(layout, c.num_games, std::move(human), c.seed ^ 0x5eedull);
+    g.describe = [p = games.get()](int game, int, Json& j) {
+      if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
+    };
+    g.batch = std::move(games);
+    return g;
+  }
+  ObservationShape network_input(const TaskFile& t, const TrainConfig&) const override {
+    return {AssemblyLayout(assembly(t)).obs_size, 1, 1};
+  }
+  std::string partner(const TrainConfig& c) const override { return "with the " + c.human + " human"; }
+
+  void rollout(const TaskFile& t, const RolloutRequest& r, std::ostream& out) const override { assembly_rollout(assembly(t), r, out); }
+  void evaluate(std::span<TrainedRun> runs, const EvalRequest& r, std::ostream& out) const override {
+    evaluate_assembly_runs(runs, r, out);
+  }
+  std::vector<fs::path> render(TrainedRun&, const RenderRequest&) const override {
+    throw InputError({"render", 0, 0}, "draws the episodes of grid runs",
+                     "expected a grid run; for an assembly run, rarl eval RUN --gantt FILE draws an episode");
+  }
+
+  std::string_view suite() const override { return "assembly"; }
+  fs::path reproduce(const ReproduceRequest& r) const override {
+    if (!r.task_file.empty())
+      throw InputError({"--task", 0, 0}, "the assembly suite takes its products from --products and --sizes",
+                       "expected --products FILE... (assembly task files)");
+    AssemblyStudyOptions o;
+    o.seeds = r.seeds;
+    o.workers = r.workers;
+    o.out = r.out.empty() ? "reports/assembly" : r.out;
+    // The suite's defaults: the same budget for every product, and the worst-case human
+    // refreshed every 5 iterations, set so the whole study of 3 seeds fits in 15 minutes on two
+    // cores (README, "The assembly study"); --set train.KEY=VALUE overrides them.
+    std::vector<Override> overrides = {{"train.total_steps", "200000"}, {"train.oracle_every", "5"}};
+    overrides.insert(overrides.end(), r.train_overrides.begin(), r.train_overrides.end());
+    o.config = load_train_config(r.config_file, overrides);
+    o.values.max_states = r.max_states;
+    o.progress = r.progress;
+    std::vector<StudyProduct> list;
+    for (const auto& f : r.products) {
+      StudyProduct p;
+      p.task = expect_kind(load_task_file(f), name(), f).as<AssemblyTask>();
+      p.name = p.task.name;
+      p.origin = "example " + f;
+      list.push_back(std::move(p));
+    }
+    for (int n : r.sizes) {
+      if (n < 1 || n > kMaxOperations)
+        throw InputError({"--sizes", 0, 0}, fmt::format("a product of {} operations", n), fmt::format("expected 1 to {}", kMaxOperations));
+      list.push_back(generated_product(n, 1));
+    }
+    if (o.progress)
+      o.progress(fmt::format("assembly study: {} products x {} seeds, adversarial training, {} steps per run", list.size(),
+                             r.seeds, o.config.total_steps));
+    return study_assemblies(list, o);
+  }
+
+  std::unique_ptr<ServedRun> serve(TrainedRun& run, const ServeOptions& options) const override {
+    return serve_assembly(run, options);
+  }
+};
+
+}  // namespace
+
+const Kind& assembly_kind() {
+  static const AssemblyKind kind;
+  return kind;
+}
+
+namespace {
+const KindRegisterer registered(assembly_kind());
+}  // namespace
+
+}  // namespace rarl

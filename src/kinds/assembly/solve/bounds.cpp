@@ -1,0 +1,220 @@
+#include "kinds/assembly/solve/bounds.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <numeric>
+
+#include "kinds/assembly/solve/baselines.hpp"
+#include "util/random.hpp"
+
+namespace rarl {
+namespace {
+
+std::vector<int> min_durations(const AssemblyTask& t) {
+  std::vector<int> p(t.size());
+  for (int x = 0; x < t.size(); ++x) p[x] = t.op(x).min_duration();
+  return p;
+}
+
+// Earliest starts with every operation at its faster agent's duration.
+std::vector<int> heads(const AssemblyTask& t, const std::vector<int>& p) {
+  std::vector<int> r(t.size(), 0);
+  for (OpIndex x : t.topological_order())
+    for (OpIndex q : t.op(x).after) r[x] = std::max(r[x], r[q] + p[q]);
+  return r;
+}
+
+// Can both agents do all the work by T under the best fractional assignment? The robot takes
+// the operations it is relatively fastest at first (a fractional knapsack).
+bool load_fits(const AssemblyTask& t, long long T) {
+  long long robot = 0, human = 0;
+  struct Flexible {
+    int r, h;
+  };
+  std::vector<Flexible> flex;
+  for (const auto& op : t.operations) {
+    if (!op.can(Agent::human)) robot += op.duration.robot;
+    else if (!op.can(Agent::robot)) human += op.duration.human;
+    else flex.push_back({op.duration.robot, op.duration.human});
+  }
+  if (robot > T || human > T) return false;
+  std::sort(flex.begin(), flex.end(), [](const Flexible& a, const Flexible& b) {
+    return static_cast<long long>(a.r) * b.h < static_cast<long long>(b.r) * a.h;
+  });
+  double capacity = static_cast<double>(T - robot), left_for_human = static_cast<double>(human);
+  for (const auto& f : flex) {
+    const double share = std::clamp(capacity / f.r, 0.0, 1.0);
+    capacity -= share * f.r;
+    left_for_human += (1 - share) * f.h;
+  }
+  return left_for_human <= static_cast<double>(T) + 1e-9;
+}
+
+// Energetic reasoning at makespan T: in every window [a, b) between an earliest start and a
+// latest end, the parts of operations that cannot lie outside it must fit in the agents' time
+// (both agents for all work, one agent for the work only it can do).
+constexpr int kMoreOrders = 20000;  // tried only while a gap between the bounds is open
+
+bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::vector<int>& r, const std::vector<int>& tail,
+                 int T) {
+  const int n = t.size();
+  std::vector<int> d(n);
+  for (int x = 0; x < n; ++x) {
+    d[x] = T - (tail[x] - p[x]);
+    if (r[x] + p[x] > d[x]) return false;
+  }
+  std::vector<int> starts(r), ends(d);
+  std::sort(starts.begin(), starts.end());
+  starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  std::vector<char> only(n, 0);
+  for (int x = 0; x < n; ++x) only[x] = !t.op(x).can(Agent::human) ? 'r' : !t.op(x).can(Agent::robot) ? 'h' : 0;
+  for (int a : starts)
+    for (int b : ends) {
+      if (b <= a) continue;
+      long long all = 0, robot = 0, human = 0;
+      const int width = b - a;
+      for (int x = 0; x < n; ++x) {
+        const int part = std::max(0, std::min({p[x], width, r[x] + p[x] - a, b - (d[x] - p[x])}));
+        all += part;
+        if (only[x] == 'r') robot += part;
+        if (only[x] == 'h') human += part;
+      }
+      if (all > 2LL * width || robot > width || human > width) return false;
+    }
+  return true;
+}
+
+// Serial list schedules, many of them for one task: the successors and the scratch buffers are
+// made once, and each schedule is written into a plan whose buffers are reused.
+class SerialScheduler {
+ public:
+  explicit SerialScheduler(const AssemblyTask& t) : t_(t), succ_(t.successors()) {}
+
+  void run(const std::vector<double>& priority, const std::vector<Agent>* agents, TimedPlan& plan) {
+    const int n = t_.size();
+    missing_.resize(n);
+    finish_.assign(n, 0);
+    ready_.clear();
+    for (auto& lane : busy_) lane.clear();
+    plan.schedule.work.clear();
+    plan.makespan = 0;
+    for (int x = 0; x < n; ++x)
+      if ((missing_[x] = static_cast<int>(t_.op(x).after.size())) == 0) ready_.push_back(x);
+    while (!ready_.empty()) {
+      const auto pick = std::max_element(ready_.begin(), ready_.end(), [&](int a, int b) {
+        return priority[a] < priority[b] || (priority[a] == priority[b] && a > b);
+      });
+      const int x = *pick;
+      ready_.erase(pick);
+      int earliest = 0;
+      for (OpIndex q : t_.op(x).after) earliest = std::max(earliest, finish_[q]);
+      int best_agent = -1, best_start = 0, best_end = INT_MAX;
+      for (Agent agent : kAgents) {
+        if (!t_.op(x).can(agent) || (agents && (*agents)[x] != agent)) continue;
+        const int len = t_.op(x).duration[agent];
+        int s = earliest;
+        for (const auto& [b0, b1] : busy_[index_of(agent)]) {
+          if (s + len <= b0) break;
+          s = std::max(s, b1);
+        }
+        if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
+      }
+      auto& lane = busy_[best_agent];
+      lane.insert(std::upper_bound(lane.begin(), lane.end(), std::pair{best_start, best_end}), {best_start, best_end});
+      finish_[x] = best_end;
+      plan.schedule.work.push_back({kAgents[best_agent], Work::start, x, best_start, best_end});
+      plan.makespan = std::max(plan.makespan, best_end);
+      for (OpIndex s : succ_[x])
+        if (--missing_[s] == 0) ready_.push_back(s);
+    }
+    std::sort(plan.schedule.work.begin(), plan.schedule.work.end(), [](const ScheduledWork& a, const ScheduledWork& b) {
+      return a.start < b.start || (a.start == b.start && a.agent < b.agent);
+    });
+    plan.schedule.complete = true;
+    plan.schedule.end_time = plan.makespan;
+  }
+
+ private:
+  const AssemblyTask& t_;
+  std::vector<std::vector<OpIndex>> succ_;
+  std::vector<int> missing_, finish_, ready_;
+  std::vector<std::pair<int, int>> busy_[kNumAgents];  // sorted intervals [start, end)
+};
+
+}  // namespace
+
+TimedPlan serial_schedule(const AssemblyTask& t, const std::vector<double>& priority, const std::vector<Agent>* agents) {
+  TimedPlan plan;
+  SerialScheduler(t).run(priority, agents, plan);
+  return plan;
+}
+
+int critical_path_bound(const AssemblyTask& t) {
+  const std::vector<int> tail = tail_lengths(t);
+  return *std::max_element(tail.begin(), tail.end());
+}
+
+int load_bound(const AssemblyTask& t) {
+  long long lo = 0, hi = 0;
+  for (const auto& op : t.operations) hi += std::max(op.duration.robot, op.duration.human);
+  while (lo < hi) {  // the least whole T that fits
+    const long long mid = (lo + hi) / 2;
+    if (load_fits(t, mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return static_cast<int>(lo);
+}
+
+int energetic_bound(const AssemblyTask& t, int from, int up_to) {
+  const std::vector<int> p = min_durations(t), r = heads(t, p), tail = tail_lengths(t);
+  int lo = from, hi = std::max(from, up_to);
+  while (lo < hi) {  // feasibility only grows with T, so bisect
+    const int mid = lo + (hi - lo) / 2;
+    if (energy_fits(t, p, r, tail, mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return lo;
+}
+
+TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int target) {
+  const std::vector<int> tail = tail_lengths(t);
+  std::vector<double> best_priority(tail.begin(), tail.end()), priority(best_priority);
+  SerialScheduler scheduler(t);
+  TimedPlan best, trial;
+  scheduler.run(priority, nullptr, best);
+  int longest = 1;
+  for (const auto& op : t.operations) longest = std::max(longest, op.min_duration());
+  SplitMix64 rng(seed);
+  for (int k = 1; k < orders && best.makespan > target; ++k) {
+    // Odd tries explore around the critical path, even ones refine the best order found.
+    const bool explore = k % 2 == 1;
+    const double noise = (explore ? 2.0 : 0.5) * longest * (0.25 + rng.unit());
+    for (int x = 0; x < t.size(); ++x) priority[x] = (explore ? tail[x] : best_priority[x]) + (rng.unit() - 0.5) * noise;
+    scheduler.run(priority, nullptr, trial);
+    if (trial.makespan < best.makespan) {
+      std::swap(best, trial);
+      best_priority = priority;
+    }
+  }
+  return best;
+}
+
+NominalBounds nominal_bounds(const AssemblyTask& t) {
+  NominalBounds b;
+  b.critical_path = critical_path_bound(t);
+  b.load = load_bound(t);
+  b.best = list_schedule(t);
+  const int simple = std::max(b.critical_path, b.load);
+  b.energetic = simple >= b.upper() ? simple : energetic_bound(t, simple, b.upper());
+  b.lower = std::max(simple, b.energetic);
+  // Most gaps left by the first orders close with more of them; stop as soon as one does.
+  if (!b.closed()) {
+    TimedPlan more = list_schedule(t, kMoreOrders, 2, b.lower);
+    if (more.makespan < b.upper()) b.best = std::move(more);
+  }
+  return b;
+}
+
+}  // namespace rarl

@@ -1,0 +1,48 @@
+#pragma once
+// Bounds on the nominal makespan for tasks beyond the exact programme (and as a quick first
+// answer for every task). Below: the critical path, the load bound (the work of both agents
+// under the best fractional assignment: "half the total work" when both are as fast) and
+// energetic reasoning (the work that must fit between operations' earliest starts and latest
+// ends). Above: list schedules (serial schedule generation with insertion, several priority
+// orders), which are also plans that can be played through the game. Since T_rob >= T_nom, the
+// lower bounds hold for the robust makespan too.
+#include <cstdint>
+#include <vector>
+
+#include "kinds/assembly/schedule.hpp"
+#include "kinds/assembly/assembly_task.hpp"
+
+namespace rarl {
+
+int critical_path_bound(const AssemblyTask& task);
+int load_bound(const AssemblyTask& task);
+// The least T >= from that energetic reasoning does not rule out (at most `up_to`).
+int energetic_bound(const AssemblyTask& task, int from, int up_to);
+
+struct TimedPlan {
+  Schedule schedule;  // every operation once, started at a whole time unit
+  int makespan = 0;
+};
+
+// A serial list schedule: operations in priority order (highest first among those whose
+// predecessors are placed), each at the earliest time its predecessors are done and an agent
+// has a gap long enough: the agent that finishes it first, or `agents[x]` when given.
+TimedPlan serial_schedule(const AssemblyTask& task, const std::vector<double>& priority,
+                          const std::vector<Agent>* agents = nullptr);
+
+// The best of up to `orders` serial list schedules: the critical-path order first, then orders
+// perturbed by a seeded random generator, around the critical path and around the best order so
+// far; it stops early once a schedule reaches `target` (a known lower bound).
+TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1, int target = 0);
+
+struct NominalBounds {
+  int critical_path = 0, load = 0, energetic = 0;
+  int lower = 0;  // the strongest of the three
+  TimedPlan best;  // the best list schedule: upper = best.makespan
+  int upper() const { return best.makespan; }
+  bool closed() const { return lower == upper(); }
+};
+
+NominalBounds nominal_bounds(const AssemblyTask& task);
+
+}  // namespace rarl

@@ -1,0 +1,650 @@
+#include "kinds/assembly/solve/exact_solver.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <climits>
+#include <optional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "kinds/assembly/assembly_layout.hpp"
+
+namespace rarl {
+namespace {
+
+// Limits of the packed state below.
+constexpr int kMaxExactOps = 256;
+constexpr int kRemBits = 18, kOpBits = 10;
+constexpr int kMaxExactDuration = (1 << kRemBits) - 1;
+constexpr int kMaxExactMistakes = (1 << 16) - 1, kMaxExactDelay = (1 << 20) - 1;
+constexpr int64_t kInf = INT64_MAX / 4;
+
+enum Kind : uint8_t { kFree = 0, kStart, kMistake, kRework, kHold, kWait };
+
+// Thrown when the search must stop: past max_states, or nested deeper than kMaxDepth decisions
+// (the call stack's limit: very long episodes, such as a delay budget of many thousands).
+struct StateLimit {
+  std::string why;
+};
+constexpr int kMaxDepth = 20'000;
+
+template <int W>
+struct Bits {
+  uint64_t w[W] = {};
+  bool test(int x) const { return (w[x >> 6] >> (x & 63)) & 1u; }
+  void set(int x) { w[x >> 6] |= uint64_t{1} << (x & 63); }
+  void clear(int x) { w[x >> 6] &= ~(uint64_t{1} << (x & 63)); }
+  bool any() const {
+    for (int i = 0; i < W; ++i)
+      if (w[i]) return true;
+    return false;
+  }
+  int count() const {
+    int c = 0;
+    for (int i = 0; i < W; ++i) c += std::popcount(w[i]);
+    return c;
+  }
+  Bits operator&(const Bits& o) const {
+    Bits r;
+    for (int i = 0; i < W; ++i) r.w[i] = w[i] & o.w[i];
+    return r;
+  }
+  Bits operator|(const Bits& o) const {
+    Bits r;
+    for (int i = 0; i < W; ++i) r.w[i] = w[i] | o.w[i];
+    return r;
+  }
+  Bits minus(const Bits& o) const {
+    Bits r;
+    for (int i = 0; i < W; ++i) r.w[i] = w[i] & ~o.w[i];
+    return r;
+  }
+  bool operator==(const Bits&) const = default;
+  template <class F>
+  void each(F f) const {
+    for (int i = 0; i < W; ++i)
+      for (uint64_t b = w[i]; b; b &= b - 1) f(i * 64 + std::countr_zero(b));
+  }
+};
+
+struct Job {
+  uint8_t kind = kFree;
+  int16_t op = -1;
+  int32_t rem = 0;
+  bool operator==(const Job&) const = default;
+};
+
+// One decision state. `pending` marks the simultaneous-turns node where the robot has chosen
+// and the human chooses knowing it, judged on the state at the start of the instant.
+template <int W>
+struct State {
+  Bits<W> done, bad;  // bad: defective (also while being reworked)
+  Job r, h;
+  int k = 0, d = 0, held = -1;
+  bool pending = false, open0 = false, free_wait = false;
+};
+
+template <int W>
+struct Key {
+  uint64_t done[W], bad[W], agents, misc;
+  bool operator==(const Key&) const = default;
+};
+
+uint64_t pack_job(const Job& j) {
+  return uint64_t{j.kind} | (static_cast<uint64_t>(j.op + 1) << 3) | (static_cast<uint64_t>(j.rem) << (3 + kOpBits));
+}
+template <int W>
+Key<W> pack(const State<W>& s) {
+  Key<W> k;
+  for (int i = 0; i < W; ++i) k.done[i] = s.done.w[i], k.bad[i] = s.bad.w[i];
+  k.agents = pack_job(s.r) | (pack_job(s.h) << 32);
+  k.misc = static_cast<uint64_t>(s.k) | (static_cast<uint64_t>(s.d) << 16) | (static_cast<uint64_t>(s.held + 1) << 36) |
+           (uint64_t{s.pending} << 47) | (uint64_t{s.open0} << 48) | (uint64_t{s.free_wait} << 49);
+  return k;
+}
+
+// Open addressing, linear probing. An entry whose value depended on a state still being
+// computed higher up (a cycle of idle time) is released rather than memoised, and computed
+// again when met later.
+template <int W>
+class Table {
+ public:
+  enum Mark : uint8_t { kEmpty = 0, kWorking, kDone, kReleased };
+  struct Entry {
+    Key<W> key;
+    int64_t value;
+    int32_t depth;
+    Mark mark;
+  };
+
+  explicit Table(int64_t max_states) : max_states_(max_states) { grow(1 << 12); }
+
+  Entry& find(const Key<W>& k) {
+    size_t i = hash(k) & mask_;
+    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
+    return slots_[i];
+  }
+  Entry& insert(const Key<W>& k) {
+    if (2 * static_cast<size_t>(used_ + 1) > slots_.size()) grow(slots_.size() * 2);
+    Entry& e = find(k);
+    if (e.mark == kEmpty) {
+      if (used_ >= max_states_) throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
+      ++used_;
+      e.key = k;
+      e.mark = kReleased;
+    }
+    return e;
+  }
+  int64_t used() const { return used_; }
+
+ private:
+  static size_t hash(const Key<W>& k) {
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    auto mix = [&h](uint64_t v) {
+      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xBF58476D1CE4E5B9ull;
+    };
+    for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
+    mix(k.agents);
+    mix(k.misc);
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
+  void grow(size_t capacity) {
+    std::vector<Entry> old = std::move(slots_);
+    slots_.assign(capacity, Entry{});
+    mask_ = capacity - 1;
+    for (const Entry& e : old)
+      if (e.mark != kEmpty) find(e.key) = e;
+  }
+
+  std::vector<Entry> slots_;
+  size_t mask_ = 0;
+  int64_t used_ = 0;
+  int64_t max_states_;
+};
+
+// A human move: its action and what it costs in budgets.
+struct HumanMove {
+  AssemblyAction action;
+  uint8_t kind;  // kStart, kMistake, kRework, kWait
+  bool uses_delay;
+};
+
+template <int W>
+class Core {
+ public:
+  Core(const AssemblyTask& t, const SolveRequest& req)
+      : n_(t.size()), objective_(req.objective), budget_(req.budget), table_(req.max_states) {
+    // The nominal problem is one controller for both agents: the order of their choices within
+    // an instant changes nothing, so it uses the alternating structure whatever the turns.
+    alternating_ = objective_ == Objective::nominal || t.rules.turns == Turns::alternating;
+    hold_ = t.rules.robot_hold && objective_ == Objective::robust;
+    if (objective_ == Objective::nominal) budget_ = {0, 0};
+    if (objective_ == Objective::worst_case) {
+      if (req.policy) {
+        policy_ = *req.policy;
+        observer_.emplace(t);
+      } else if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_) {
+        throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
+      } else {
+        rank_ = req.robot->rank;
+      }
+    }
+    pred_.resize(n_);
+    for (int x = 0; x < n_; ++x) {
+      const Operation& op = t.op(x);
+      for (OpIndex p : op.after) pred_[x].set(p);
+      all_.set(x);
+      for (Agent a : kAgents) {
+        dur_[index_of(a)].push_back(op.duration[a]);
+        rework_[index_of(a)].push_back(op.can(a) ? op.rework_time(a) : 0);
+      }
+      if (op.can(Agent::robot)) robot_can_.set(x);
+      if (op.can(Agent::human)) human_can_.set(x);
+    }
+  }
+
+  int64_t states() const { return memoised_; }
+
+  State<W> start() const {
+    State<W> s;
+    s.k = budget_.mistakes;
+    s.d = budget_.delay;
+    return s;
+  }
+
+  // The game's live state as a solver state (the same canonical form the solver reaches).
+  State<W> from_state(const AssemblyEpisode& ep, AssemblyView view) const {
+    State<W> s;
+    for (int x = 0; x < n_; ++x) {
+      const OpStatus st = static_cast<OpStatus>(view.status[x]);
+      if (st == OpStatus::done) s.done.set(x);
+      if (st == OpStatus::defective || st == OpStatus::reworking) s.bad.set(x);
+    }
+    auto job = [](const AgentWork& w) {
+      Job j;
+      switch (w.work) {
+        case Work::free: j.kind = kFree; break;
+        case Work::start: j.kind = kStart; break;
+        case Work::mistake: j.kind = kMistake; break;
+        case Work::rework: j.kind = kRework; break;
+        case Work::hold: j.kind = kHold; break;
+        case Work::wait: j.kind = kWait; break;
+      }
+      if (j.kind != kFree) j.op = static_cast<int16_t>(w.op), j.rem = w.remaining;
+      return j;
+    };
+    s.r = job(ep.agent[index_of(Agent::robot)]);
+    s.h = job(ep.agent[index_of(Agent::human)]);
+    s.k = objective_ == Objective::nominal ? 0 : ep.mistakes_left;
+    s.d = objective_ == Objective::nominal ? 0 : ep.delay_left;
+    s.held = ep.held;
+    canonical(s);
+    return s;
+  }
+
+  int64_t value(const State<W>& s, int depth, int& low) {
+    if (depth > kMaxDepth)
+      throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
+    const Key<W> key = pack(s);
+    {
+      auto& e = table_.insert(key);
+      if (e.mark == Table<W>::kDone) return e.value;
+      if (e.mark == Table<W>::kWorking) {
+        low = std::min(low, e.depth);
+        return kInf;
+      }
+      e.mark = Table<W>::kWorking;
+      e.depth = depth;
+    }
+    int my_low = INT_MAX;
+    const int64_t v = expand(s, depth, my_low);
+    auto& e = table_.find(key);  // the table may have grown meanwhile
+    if (my_low >= depth) {
+      e.mark = Table<W>::kDone;
+      e.value = v;
+      ++memoised_;
+    } else {
+      e.mark = Table<W>::kReleased;
+      low = std::min(low, my_low);
+    }
+    return v;
+  }
+
+  // The best action of the deciding side at a game state, with the value it leads to.
+  AssemblyAction best_robot(const State<W>& s) {
+    AssemblyAction best;
+    int64_t best_v = kInf + 1;
+    int low = INT_MAX;
+    for_robot_moves(s, [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
+      const int64_t v = to_pending ? value(child, 1, low) : advance(child, 1, low);
+      if (v < best_v) best_v = v, best = a;
+    });
+    return best;
+  }
+
+  AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
+    if (!alternating_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now, instant(s));
+    const bool maximise = objective_ != Objective::nominal;
+    AssemblyAction best;
+    int64_t best_v = maximise ? -1 : kInf + 1;
+    int low = INT_MAX;
+    for_human_moves(s, [&](const HumanMove& m) {
+      const State<W> child = human_applied(s, m);
+      const int64_t v = (alternating_ && child.r.kind == kFree) ? value(child, 1, low) : advance(child, 1, low);
+      if (maximise ? v > best_v : v < best_v) best_v = v, best = m.action;
+    });
+    return best;
+  }
+
+ private:
+  Bits<W> worked(const State<W>& s) const {
+    Bits<W> b;
+    if (s.r.kind == kStart || s.r.kind == kRework || s.r.kind == kHold) b.set(s.r.op);
+    if (s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework) b.set(s.h.op);
+    return b;
+  }
+  Bits<W> ready(const State<W>& s) const {
+    Bits<W> b;
+    for (int x = 0; x < n_; ++x)
+      if (!pred_[x].minus(s.done).any()) b.set(x);
+    return b;
+  }
+  Bits<W> todo_free(const State<W>& s) const { return all_.minus(s.done).minus(s.bad).minus(worked(s)); }
+
+  bool human_open(const State<W>& s, const Bits<W>& rdy) const {
+    Bits<W> startable = todo_free(s) & rdy & human_can_;
+    if (s.held >= 0) startable.clear(s.held);
+    return startable.any() || (s.bad.minus(worked(s)) & human_can_).any();
+  }
+
+  // held matters only while the human is free and could start the held operation.
+  void canonical(State<W>& s) const {
+    if (s.held < 0) return;
+    const bool startable = s.h.kind == kFree && human_can_.test(s.held) && todo_free(s).test(s.held) &&
+                           (s.k > 0 || !pred_[s.held].minus(s.done).any());
+    if (!startable) s.held = -1;
+  }
+
+  // The robot's rule for worst_case: the open operation of lowest rank, else wait.
+  AssemblyAction rule_choice(const State<W>& s, const Bits<W>& rdy) const {
+    const Bits<W> starts = todo_free(s) & rdy & robot_can_, reworks = s.bad.minus(worked(s)) & robot_can_;
+    AssemblyAction best;
+    int best_rank = INT_MAX;
+    starts.each([&](int x) {
+      if (rank_[x] < best_rank) best_rank = rank_[x], best = {Verb::start, static_cast<OpIndex>(x)};
+    });
+    reworks.each([&](int x) {
+      if (rank_[x] < best_rank) best_rank = rank_[x], best = {Verb::rework, static_cast<OpIndex>(x)};
+    });
+    return best;
+  }
+
+  // The policy's choice at a robot decision: the state set into a game's buffers, observed as
+  // the game would show it, and the policy asked.
+  AssemblyAction policy_choice(const State<W>& s) {
+    Observer& o = *observer_;
+    const AssemblyLayout& L = o.layout;
+    AssemblyEpisode ep;
+    ep.mistakes_left = s.k;
+    ep.delay_left = s.d;
+    ep.held = static_cast<OpIndex>(s.held);
+    AgentWork& h = ep.agent[index_of(Agent::human)];
+    static constexpr Work kWorkOf[] = {Work::free, Work::start, Work::mistake, Work::rework, Work::hold, Work::wait};
+    h.work = kWorkOf[s.h.kind];
+    if (s.h.kind != kFree) {
+      h.op = s.h.op;
+      h.remaining = s.h.rem;
+      h.length = s.h.kind == kStart || s.h.kind == kMistake ? dur_[1][s.h.op] : s.h.kind == kRework ? rework_[1][s.h.op] : 1;
+    }
+    for (int x = 0; x < n_; ++x) {
+      OpStatus st = OpStatus::todo;
+      if (s.done.test(x)) st = OpStatus::done, ++ep.done_count;
+      else if (s.bad.test(x)) st = s.h.kind == kRework && s.h.op == x ? OpStatus::reworking : OpStatus::defective;
+      else if ((s.h.kind == kStart || s.h.kind == kMistake) && s.h.op == x) st = OpStatus::active;
+      o.status[x] = static_cast<uint8_t>(st);
+      o.missing[x] = static_cast<int16_t>(pred_[x].minus(s.done).count());
+    }
+    const AssemblyBuffers b{o.status.data(), o.missing.data(), {o.observation.data(), nullptr}, {o.mask.data(), nullptr}};
+    observe_assembly(L, ep, b);
+    const int32_t i = policy_(o.observation, o.mask);
+    if (i < 0 || i >= L.num_actions || !o.mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
+    return action_at(i, n_);
+  }
+
+  // What the human sees at the start of an instant, computed once per robot decision: which
+  // operations are ready, and whether correct work is open to the human.
+  struct Instant {
+    Bits<W> ready;
+    bool human_open;
+  };
+  Instant instant(const State<W>& s) const {
+    const Bits<W> rdy = ready(s);
+    return {rdy, human_open(s, rdy)};
+  }
+
+  State<W> robot_applied(const State<W>& s, const AssemblyAction& a, const Instant& now) const {
+    State<W> c = s;
+    const int x = a.op;
+    switch (a.verb) {
+      case Verb::wait: c.r = {kWait, -1, 1}; break;
+      case Verb::start: c.r = {kStart, static_cast<int16_t>(x), dur_[0][x]}; break;
+      case Verb::rework: c.r = {kRework, static_cast<int16_t>(x), rework_[0][x]}; break;
+      case Verb::hold: c.r = {kHold, static_cast<int16_t>(x), 1}; break;
+    }
+    if (!alternating_ && s.h.kind == kFree) {
+      // Simultaneous turns: the human now chooses on the state at the start of the instant.
+      c.pending = true;
+      c.open0 = now.human_open;
+      bool human_could = false;  // the human's action on x was legal at the start: a conflict
+      if (a.verb == Verb::start || a.verb == Verb::hold)
+        human_could = human_can_.test(x) && x != s.held && (now.ready.test(x) || s.k > 0);
+      else if (a.verb == Verb::rework)
+        human_could = human_can_.test(x);
+      c.free_wait = human_could;
+      canonical(c);
+    }
+    return c;
+  }
+
+  // Every robot action at a robot decision; f(action, child, child_is_pending_node).
+  template <class F>
+  void for_robot_moves(const State<W>& s, F f) {
+    const Instant now = instant(s);
+    const bool to_pending = !alternating_ && s.h.kind == kFree;
+    auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
+    if (objective_ == Objective::worst_case) {
+      move(policy_ ? policy_choice(s) : rule_choice(s, now.ready));
+      return;
+    }
+    const Bits<W> tf = todo_free(s);
+    (tf & now.ready & robot_can_).each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
+    (s.bad.minus(worked(s)) & robot_can_).each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
+    // Among equal values the first move tried is kept: work, then waiting, then holding.
+    move({});
+    // A hold changes something only if the human decides now (a conflict) or at the next
+    // instant; otherwise it is a wait, and is not tried twice.
+    if (hold_ && (to_pending || s.h.rem == 1)) (tf & human_can_).each([&](int x) { move({Verb::hold, static_cast<OpIndex>(x)}); });
+  }
+
+  template <class F>
+  void for_human_moves(const State<W>& s, F f) const {
+    const Bits<W> rdy = ready(s);
+    const bool open = s.pending ? s.open0 : human_open(s, rdy);
+    Bits<W> startable = todo_free(s) & human_can_;
+    if (s.held >= 0) startable.clear(s.held);
+    const bool nominal = objective_ == Objective::nominal;
+    startable.each([&](int x) {
+      if (rdy.test(x)) f(HumanMove{{Verb::start, static_cast<OpIndex>(x)}, kStart, false});
+      else if (s.k > 0 && !nominal) f(HumanMove{{Verb::start, static_cast<OpIndex>(x)}, kMistake, false});
+    });
+    (s.bad.minus(worked(s)) & human_can_).each([&](int x) { f(HumanMove{{Verb::rework, static_cast<OpIndex>(x)}, kRework, false}); });
+    if (nominal || !open) f(HumanMove{{}, kWait, false});
+    else if (s.d > 0) f(HumanMove{{}, kWait, true});
+    else if (s.pending && s.free_wait) {
+      // With d = 0 a wait is refused, but an action lost to the robot's is a free wait.
+      const AssemblyAction lost{s.r.kind == kRework ? Verb::rework : Verb::start, s.r.op};
+      f(HumanMove{lost, kWait, false});
+    }
+  }
+
+  State<W> human_applied(const State<W>& s, const HumanMove& m) const {
+    State<W> c = s;
+    c.pending = c.open0 = c.free_wait = false;
+    const int x = m.action.op;
+    switch (m.kind) {
+      case kStart: c.h = {kStart, static_cast<int16_t>(x), dur_[1][x]}; break;
+      case kMistake: c.h = {kMistake, static_cast<int16_t>(x), dur_[1][x]}, --c.k; break;
+      case kRework: c.h = {kRework, static_cast<int16_t>(x), rework_[1][x]}; break;
+      default: c.h = {kWait, -1, 1}, c.d -= m.uses_delay; break;
+    }
+    c.held = -1;  // the human has decided: the hold of this instant has done its work
+    return c;
+  }
+
+  // Every agent is busy: time runs to the next instant at which one is free.
+  int64_t advance(State<W> s, int depth, int& low) {
+    const int32_t delta = std::min(s.r.rem, s.h.rem);
+    s.held = -1;
+    s.pending = s.open0 = s.free_wait = false;
+    for (Job* j : {&s.r, &s.h}) {
+      j->rem -= delta;
+      if (j->rem > 0) continue;
+      switch (j->kind) {
+        case kStart: s.done.set(j->op); break;
+        case kMistake: s.bad.set(j->op); break;  // defective even if its predecessors are done now
+        case kRework: s.bad.clear(j->op); break;
+        case kHold: s.held = j->op; break;
+        default: break;
+      }
+      *j = Job{};
+    }
+    if (s.done == all_) return delta;
+    canonical(s);
+    const int64_t rest = value(s, depth + 1, low);
+    return rest >= kInf ? kInf : delta + rest;
+  }
+
+  int64_t expand(const State<W>& s, int depth, int& low) {
+    const bool robot_free = s.r.kind == kFree, human_free = s.h.kind == kFree;
+    const bool maximise = objective_ != Objective::nominal;
+    if (human_free && (s.pending || alternating_ || !robot_free)) {
+      // The human decides (first, under alternating turns; knowing the robot's choice, under
+      // simultaneous turns). After it, the robot decides at the same instant if it is free.
+      int64_t best = maximise ? -1 : kInf;
+      for_human_moves(s, [&](const HumanMove& m) {
+        const State<W> child = human_applied(s, m);
+        const int64_t v = (!s.pending && robot_free) ? value(child, depth + 1, low) : advance(child, depth, low);
+        best = maximise ? std::max(best, v) : std::min(best, v);
+      });
+      return best;
+    }
+    int64_t best = kInf;
+    for_robot_moves(s, [&](const AssemblyAction&, const State<W>& child, bool to_pending) {
+      best = std::min(best, to_pending ? value(child, depth + 1, low) : advance(child, depth, low));
+    });
+    return best;
+  }
+
+  int n_;
+  Objective objective_;
+  HumanBudget budget_;
+  bool alternating_ = true, hold_ = true;
+  std::vector<Bits<W>> pred_;
+  Bits<W> all_, robot_can_, human_can_;
+  std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
+  std::vector<int> rank_;
+  // The policy of worst_case, and the buffers it observes states through.
+  struct Observer {
+    explicit Observer(const AssemblyTask& t)
+        : layout(t), status(layout.n), missing(layout.n), observation(layout.obs_size), mask(layout.num_actions) {}
+    AssemblyLayout layout;
+    std::vector<uint8_t> status;
+    std::vector<int16_t> missing;
+    std::vector<float> observation;
+    std::vector<uint8_t> mask;
+  };
+  ObservedPolicy policy_;
+  std::optional<Observer> observer_;
+  Table<W> table_;
+  int64_t memoised_ = 0;
+};
+
+// The four sizes of state, behind one virtual interface.
+struct AnyCore {
+  virtual ~AnyCore() = default;
+  virtual int64_t value_from_start() = 0;
+  virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
+  virtual int64_t states() const = 0;
+};
+
+template <int W>
+struct CoreOf final : AnyCore {
+  CoreOf(const AssemblyTask& t, const SolveRequest& r) : core(t, r) {}
+  int64_t value_from_start() override {
+    int low = INT_MAX;
+    return core.value(core.start(), 0, low);
+  }
+  int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
+    int low = INT_MAX;
+    return core.value(core.from_state(ep, view), 0, low);
+  }
+  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) override {
+    return core.best_robot(core.from_state(ep, view));
+  }
+  AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
+    return core.best_human(core.from_state(ep, view), robot_now);
+  }
+  int64_t states() const override { return core.states(); }
+  Core<W> core;
+};
+
+}  // namespace
+
+std::string too_large_for_exact(const AssemblyTask& task, const HumanBudget& budget) {
+  if (task.size() > kMaxExactOps)
+    return fmt::format("{} operations: the exact programme takes at most {}", task.size(), kMaxExactOps);
+  for (const auto& op : task.operations)
+    for (Agent a : kAgents)
+      if (op.duration[a] > kMaxExactDuration || op.rework_time(a) > kMaxExactDuration)
+        return fmt::format("operation '{}' lasts longer than {} time units, the exact programme's limit", op.id, kMaxExactDuration);
+  if (budget.mistakes > kMaxExactMistakes || budget.delay > kMaxExactDelay)
+    return fmt::format("budgets above {} mistakes or {} delay units are beyond the exact programme", kMaxExactMistakes, kMaxExactDelay);
+  return {};
+}
+
+struct ExactSolver::Impl {
+  SolveRequest request;
+  std::string too_large;
+  std::unique_ptr<AnyCore> core;
+  std::optional<SolveResult> solved;  // solve() searches once
+  // Why a search stopped part-way: the table then holds states still marked as in progress, so
+  // the solver answers nothing more.
+  std::string stopped;
+
+  template <class F>
+  auto guarded(F f) {
+    if (!core) throw std::runtime_error(too_large);
+    if (!stopped.empty()) throw std::runtime_error(stopped);
+    try {
+      return f();
+    } catch (const StateLimit& e) {
+      stopped = e.why;
+      throw std::runtime_error(e.why);
+    }
+  }
+};
+
+ExactSolver::ExactSolver(const AssemblyTask& task, const SolveRequest& request) : impl_(std::make_unique<Impl>()) {
+  impl_->request = request;
+  impl_->too_large = too_large_for_exact(task, request.objective == Objective::nominal ? HumanBudget{} : request.budget);
+  if (!impl_->too_large.empty()) return;
+  const int words = (task.size() + 63) / 64;
+  if (words == 1) impl_->core = std::make_unique<CoreOf<1>>(task, request);
+  else if (words == 2) impl_->core = std::make_unique<CoreOf<2>>(task, request);
+  else impl_->core = std::make_unique<CoreOf<4>>(task, request);
+}
+
+ExactSolver::~ExactSolver() = default;
+
+SolveResult ExactSolver::solve() {
+  if (impl_->solved) return *impl_->solved;
+  SolveResult r;
+  const auto begin = std::chrono::steady_clock::now();
+  try {
+    const int64_t v = impl_->guarded([&] { return impl_->core->value_from_start(); });
+    r.exact = true;
+    r.value = v >= kInf ? kUnbounded : static_cast<int>(v);
+  } catch (const std::runtime_error& e) {
+    r.why_not = e.what();
+  }
+  r.states = states();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  impl_->solved = r;
+  return r;
+}
+
+int ExactSolver::value_of(const AssemblyGame& game) {
+  const int64_t v = impl_->guarded([&] { return impl_->core->value_of(game.state(), game.view()); });
+  return v >= kInf ? kUnbounded : static_cast<int>(v);
+}
+
+AssemblyAction ExactSolver::best_robot(const AssemblyGame& game) {
+  return impl_->guarded([&] { return impl_->core->best_robot(game.state(), game.view()); });
+}
+
+AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {
+  return best_human(game.state(), game.view(), robot_now);
+}
+
+AssemblyAction ExactSolver::best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now) {
+  return impl_->guarded([&] { return impl_->core->best_human(ep, view, robot_now); });
+}
+
+int64_t ExactSolver::states() const { return impl_->core ? impl_->core->states() : 0; }
+
+}  // namespace rarl

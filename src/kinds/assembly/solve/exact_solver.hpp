@@ -1,0 +1,86 @@
+#pragma once
+// Exact values of an assembly task by dynamic programming over the reachable states of the
+// game (docs/assembly-model.md, section 4), memoised, with the number of states reported:
+//   nominal     T_nom: both agents controlled together, no mistakes, no delay
+//   robust      T_rob(K, D): the least makespan a robot policy guarantees against every human
+//               within the budgets (the human also chooses freely among correct work)
+//   worst_case  T_worst(pi): for a fixed robot rule, the largest makespan a human within the
+//               budgets can force
+// Values are time-to-go from a decision instant; they ignore max_time. The solver plays the
+// same rules as the game and can answer, at any decision of a live game, what the optimal
+// robot or the worst human would do, so plans are played through the game itself.
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "kinds/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_task.hpp"
+
+namespace rarl {
+
+enum class Objective : uint8_t { nominal, robust, worst_case };
+
+// A robot rule the solver can replay: among the operations open to it (to start or to rework),
+// the one with the lowest rank; it waits when none is open and never holds. Critical-path
+// list scheduling and the nominal plan replayed are both such rules.
+struct PriorityRule {
+  std::vector<int> rank;  // [op]; lower goes first
+};
+
+// A robot policy of what the robot observes (a learned robot, played greedily): the action
+// index it takes given its observation and action mask. It must be deterministic and legal.
+using ObservedPolicy = std::function<int32_t(std::span<const float> observation, std::span<const uint8_t> mask)>;
+
+struct SolveRequest {
+  Objective objective = Objective::robust;
+  HumanBudget budget;                  // K and D (nominal ignores them)
+  const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
+  const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
+  int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
+};
+
+inline constexpr int kUnbounded = std::numeric_limits<int>::max();
+
+struct SolveResult {
+  bool exact = false;    // false: the state limit was reached (or the task is too large)
+  int value = 0;         // time units; kUnbounded when the robot cannot guarantee completion
+  int64_t states = 0;    // decision states explored (memoised)
+  double seconds = 0;
+  std::string why_not;   // when not exact
+};
+
+// Whether the dynamic programme can represent the task at all (operations, durations, budgets).
+std::string too_large_for_exact(const AssemblyTask& task, const HumanBudget& budget);
+
+class ExactSolver {
+ public:
+  ExactSolver(const AssemblyTask& task, const SolveRequest& request);
+  ~ExactSolver();
+  ExactSolver(const ExactSolver&) = delete;
+  ExactSolver& operator=(const ExactSolver&) = delete;
+
+  // The value from the start of an episode, searched once (later calls return the same result).
+  // Throws nothing; a failure is reported in the result.
+  SolveResult solve();
+
+  // At a decision of a live game of the same task and budgets: the time still to go under the
+  // objective, and the action the optimal side would take. best_human under simultaneous
+  // turns answers the robot's action of the same instant (the human knows it). Each throws
+  // std::runtime_error when the task is too large or a search has reached the state limit.
+  int value_of(const AssemblyGame& game);
+  AssemblyAction best_robot(const AssemblyGame& game);
+  AssemblyAction best_human(const AssemblyGame& game, AssemblyAction robot_now = {});
+  // The same at a state held in other buffers (a batched game's).
+  AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
+
+  int64_t states() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rarl

@@ -1,0 +1,135 @@
+#include "kinds/assembly/solve/milp.hpp"
+
+#include <Cbc_C_Interface.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "kinds/assembly/solve/baselines.hpp"
+
+namespace rarl {
+
+MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int lower, double time_limit) {
+  const auto begin = std::chrono::steady_clock::now();
+  const int n = t.size();
+  const double M = start.makespan;  // no operation of an optimal schedule ends later
+  std::unique_ptr<Cbc_Model, void (*)(Cbc_Model*)> model(Cbc_newModel(), Cbc_deleteModel);
+  Cbc_Model* m = model.get();
+  Cbc_setLogLevel(m, 0);
+  Cbc_setParameter(m, "threads", "1");
+  Cbc_setMaximumSeconds(m, time_limit);
+
+  // Columns: C, then S_x and y_x (1: the robot does x) per operation, then o_xz per pair.
+  const std::vector<int> tail = tail_lengths(t);
+  std::vector<int> head(n, 0);
+  for (OpIndex x : t.topological_order())
+    for (OpIndex q : t.op(x).after) head[x] = std::max(head[x], head[q] + t.op(q).min_duration());
+  Cbc_addCol(m, "C", lower, M, 1.0, 0, 0, nullptr, nullptr);
+  auto S = [](int x) { return 1 + 2 * x; };
+  auto Y = [](int x) { return 2 + 2 * x; };
+  for (int x = 0; x < n; ++x) {
+    const Operation& op = t.op(x);
+    Cbc_addCol(m, fmt::format("S{}", x).c_str(), head[x], M - (tail[x] - op.min_duration()), 0.0, 0, 0, nullptr, nullptr);
+    const double y_lo = op.can(Agent::human) ? 0 : 1, y_hi = op.can(Agent::robot) ? 1 : 0;
+    Cbc_addCol(m, fmt::format("y{}", x).c_str(), y_lo, y_hi, 0.0, 1, 0, nullptr, nullptr);
+  }
+  auto row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
+    std::vector<int> cols;
+    std::vector<double> coefs;
+    for (const auto& [c, v] : terms)
+      if (v != 0) cols.push_back(c), coefs.push_back(v);
+    Cbc_addRow(m, "", static_cast<int>(cols.size()), cols.data(), coefs.data(), 'G', rhs);
+  };
+  // p_x = h_x + (r_x - h_x) y_x; an agent without a duration is excluded by y's bounds.
+  auto r_of = [&](int x) { return static_cast<double>(t.op(x).can(Agent::robot) ? t.op(x).duration.robot : 0); };
+  auto h_of = [&](int x) { return static_cast<double>(t.op(x).can(Agent::human) ? t.op(x).duration.human : 0); };
+  int rows = 0;
+  for (int x = 0; x < n; ++x) {
+    for (OpIndex q : t.op(x).after) row({{S(x), 1}, {S(q), -1}, {Y(q), -(r_of(q) - h_of(q))}}, h_of(q)), ++rows;
+    row({{0, 1}, {S(x), -1}, {Y(x), -(r_of(x) - h_of(x))}}, h_of(x)), ++rows;
+  }
+  // Pairs the precedence leaves unordered: on the same agent, one goes first.
+  const auto succ = t.successors();
+  std::vector<std::vector<char>> before(n, std::vector<char>(n, 0));
+  const auto order = t.topological_order();
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+    for (OpIndex s : succ[*it]) {
+      before[*it][s] = 1;
+      for (int z = 0; z < n; ++z) before[*it][z] |= before[s][z];
+    }
+  struct Pair {
+    int x, z, col;
+  };
+  std::vector<Pair> pairs;
+  int col = 1 + 2 * n;
+  for (int x = 0; x < n; ++x)
+    for (int z = x + 1; z < n; ++z) {
+      if (before[x][z] || before[z][x]) continue;
+      const bool both_robot = t.op(x).can(Agent::robot) && t.op(z).can(Agent::robot);
+      const bool both_human = t.op(x).can(Agent::human) && t.op(z).can(Agent::human);
+      if (!both_robot && !both_human) continue;
+      Cbc_addCol(m, fmt::format("o{}_{}", x, z).c_str(), 0, 1, 0.0, 1, 0, nullptr, nullptr);
+      const int o = col++;
+      pairs.push_back({x, z, o});
+      if (both_robot) {
+        row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), -M}, {Y(z), -M}}, r_of(x) - 3 * M);
+        row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), -M}, {Y(z), -M}}, r_of(z) - 2 * M);
+        rows += 2;
+      }
+      if (both_human) {
+        row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), M}, {Y(z), M}}, h_of(x) - M);
+        row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), M}, {Y(z), M}}, h_of(z));
+        rows += 2;
+      }
+    }
+
+  // The list schedule as the starting solution.
+  std::vector<double> value(col, 0.0);
+  std::vector<int> index(col);
+  for (int c = 0; c < col; ++c) index[c] = c;
+  value[0] = start.makespan;
+  std::vector<int> s_of(n, 0);
+  for (const auto& w : start.schedule.work) {
+    s_of[w.op] = w.start;
+    value[S(w.op)] = w.start;
+    value[Y(w.op)] = w.agent == Agent::robot ? 1 : 0;
+  }
+  for (const auto& p : pairs) value[p.col] = s_of[p.x] <= s_of[p.z] ? 1 : 0;
+  Cbc_setMIPStartI(m, col, index.data(), value.data());
+
+  Cbc_solve(m);
+  MilpResult out;
+  out.binaries = static_cast<int>(pairs.size()) + n;
+  out.rows = rows;
+  out.optimal = Cbc_isProvenOptimal(m) != 0;
+  out.plan = start;
+  const double* sol = Cbc_getColSolution(m);
+  if (sol && Cbc_getObjValue(m) < start.makespan - 0.5) {
+    // The programme's starts may be fractional: keep its assignment and order, left-shifted.
+    std::vector<double> priority(n);
+    std::vector<Agent> agents(n);
+    for (int x = 0; x < n; ++x) {
+      priority[x] = -sol[S(x)];
+      agents[x] = sol[Y(x)] > 0.5 ? Agent::robot : Agent::human;
+    }
+    TimedPlan shifted = serial_schedule(t, priority, &agents);
+    if (shifted.makespan < out.plan.makespan) out.plan = std::move(shifted);
+  }
+  out.upper = out.plan.makespan;
+  const double bound = Cbc_getBestPossibleObjValue(m);
+  out.lower = std::max(lower, static_cast<int>(std::ceil(bound - 1e-6)));
+  if (out.optimal) out.lower = std::max(out.lower, out.upper);
+  out.lower = std::min(out.lower, out.upper);
+  out.status = out.optimal                          ? "optimal"
+               : Cbc_isSecondsLimitReached(m) != 0 ? fmt::format("time limit of {:g} s reached", time_limit)
+                                                    : "stopped";
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return out;
+}
+
+}  // namespace rarl

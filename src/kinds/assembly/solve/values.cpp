@@ -1,0 +1,125 @@
+#include "kinds/assembly/solve/values.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "kinds/assembly/solve/baselines.hpp"
+#include "kinds/assembly/solve/bounds.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
+#include "kinds/assembly/solve/milp.hpp"
+#include "kinds/assembly/solve/plan.hpp"
+
+namespace rarl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
+  const auto begin = Clock::now();
+  ValueBounds v;
+  const NominalBounds b = nominal_bounds(task);
+  v.lower = b.lower;
+  v.upper = b.upper();
+  plan = b.best.schedule;
+  if (b.closed()) {
+    v.value = b.lower;
+    const char* which = b.lower == b.critical_path ? "the critical path" : b.lower == b.load ? "the load bound" : "energetic reasoning";
+    v.method = fmt::format("bounds meet: a list schedule reaches {}", which);
+    v.seconds = since(begin);
+    return v;
+  }
+  SolveRequest request;
+  request.objective = Objective::nominal;
+  request.max_states = o.max_states;
+  ExactSolver solver(task, request);
+  const SolveResult exact = solver.solve();
+  v.states = exact.states;
+  if (exact.exact) {
+    v.value = v.lower = exact.value;
+    v.upper = exact.value;
+    v.method = "dynamic programme";
+    plan = play(planning_task(task), solver_robot(solver), solver_human(solver)).schedule;
+    v.seconds = since(begin);
+    return v;
+  }
+  const MilpResult milp = solve_nominal_milp(task, b.best, b.lower, o.milp_seconds);
+  v.lower = milp.lower;
+  v.upper = milp.upper;
+  plan = milp.plan.schedule;
+  if (milp.lower == milp.upper) {
+    v.value = milp.upper;
+    v.method = fmt::format("MILP (CBC), optimal; the dynamic programme stopped: {}", exact.why_not);
+  } else {
+    v.method = fmt::format("bounds: MILP (CBC) {}, gap {:.1f}%; the dynamic programme stopped: {}", milp.status,
+                           100.0 * (milp.upper - milp.lower) / milp.upper, exact.why_not);
+  }
+  v.seconds = since(begin);
+  return v;
+}
+
+namespace {
+
+BaselineValues baseline(const std::string& name, const AssemblyTask& task, const PriorityRule& rule, const ValueOptions& o) {
+  const auto begin = Clock::now();
+  BaselineValues b;
+  b.name = name;
+  b.nominal = cooperative_makespan(task, rule);
+  SolveRequest request;
+  request.objective = Objective::worst_case;
+  request.budget = o.budget;
+  request.robot = &rule;
+  request.max_states = o.max_states;
+  const SolveResult worst = ExactSolver(task, request).solve();
+  if (worst.exact) b.worst = worst.value;
+  b.states = worst.states;
+  b.seconds = since(begin);
+  return b;
+}
+
+}  // namespace
+
+AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOptions& o) {
+  const auto begin = Clock::now();
+  // Plans are played through the game, whose human must have the budgets being solved for.
+  AssemblyTask task = task_as_given;
+  task.human = o.budget;
+  AssemblyValues out;
+  out.budget = o.budget;
+  out.nominal = nominal_makespan(task, o, out.nominal_plan);
+
+  out.baselines.push_back(baseline("critical-path", task, critical_path_rule(task), o));
+  out.baselines.push_back(baseline("nominal-plan", task, plan_rule(task, out.nominal_plan), o));
+
+  const auto robust_begin = Clock::now();
+  SolveRequest request;
+  request.budget = o.budget;
+  request.max_states = o.max_states;
+  ExactSolver solver(task, request);
+  const SolveResult robust = solver.solve();
+  out.robust.states = robust.states;
+  if (robust.exact) {
+    out.robust.value = out.robust.lower = robust.value;
+    out.robust.upper = robust.value;
+    out.robust.method = "dynamic programme";
+    out.robust_line = play(task, solver_robot(solver), solver_human(solver)).schedule;
+    // The cooperative human never dawdles nor errs, so the task's own budgets do not bind it.
+    out.robust_cooperative = play(task, solver_robot(solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
+  } else {
+    // T_rob >= T_nom, and no worse than what any robot rule guarantees.
+    out.robust.lower = out.nominal.lower;
+    for (const auto& b : out.baselines)
+      if (b.worst && (!out.robust.upper || *b.worst < *out.robust.upper)) out.robust.upper = b.worst;
+    out.robust.method = "bounds: below, T_nom's lower bound; above, the best baseline's worst case; the dynamic programme stopped: " +
+                        robust.why_not;
+  }
+  out.robust.seconds = since(robust_begin);
+  out.seconds = since(begin);
+  return out;
+}
+
+}  // namespace rarl

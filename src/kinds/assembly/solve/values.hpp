@@ -1,0 +1,57 @@
+#pragma once
+// Everything `rarl assembly solve` reports, computed once for the command line, the report and
+// the certification of learned robots: T_nom, T_rob(K, D), and the baselines' nominal and
+// worst-case makespans, each exact where the exact programme (or the bounds, or the MILP) can
+// give it and as bounds otherwise, saying which.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinds/assembly/schedule.hpp"
+#include "kinds/assembly/assembly_task.hpp"
+
+namespace rarl {
+
+struct ValueBounds {
+  std::optional<int> value;  // when exact
+  int lower = 0;
+  std::optional<int> upper;  // unknown when no schedule or rule could be evaluated
+  std::string method;        // how it was obtained, in words
+  int64_t states = 0;        // of the exact programme, when it ran
+  double seconds = 0;
+  bool exact() const { return value.has_value(); }
+};
+
+struct BaselineValues {
+  std::string name;           // "critical-path", "nominal-plan"
+  int nominal = 0;            // both agents following the rule
+  std::optional<int> worst;   // T_worst of the robot's rule; empty past the state limit
+  int64_t states = 0;
+  double seconds = 0;
+};
+
+struct ValueOptions {
+  HumanBudget budget;
+  int64_t max_states = 4'000'000;
+  double milp_seconds = 10;
+};
+
+struct AssemblyValues {
+  HumanBudget budget;
+  ValueBounds nominal, robust;
+  std::vector<BaselineValues> baselines;
+  Schedule nominal_plan;                // an optimal nominal schedule (or the best known)
+  std::optional<Schedule> robust_line;  // the robust robot against its worst human, when exact
+  std::optional<int> robust_cooperative;  // the robust robot's makespan with the cooperative human
+  double seconds = 0;
+  bool exact() const { return nominal.exact() && robust.exact(); }
+};
+
+AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& options);
+
+// T_nom alone: the bounds; if they do not meet, the exact programme; past its state limit, the
+// MILP. `plan` receives an optimal schedule (or the best known).
+ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& options, Schedule& plan);
+
+}  // namespace rarl

@@ -1,0 +1,132 @@
+#include "kinds/grid/grid_service.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "kinds/grid/grid_game.hpp"
+#include "kinds/grid/grid_state_json.hpp"
+
+namespace rarl {
+namespace {
+
+class GridServedRun final : public ServedRun {
+ public:
+  explicit GridServedRun(TrainedRun& run) : run_(run), task_(run.task().as<GridTask>()), replay_(task_, GridMode::multi) {}
+
+  std::string action_name(int32_t action) const override { return std::string(1, letter_of(static_cast<GridAction>(action))); }
+
+  Json decide(const Json& states) override {
+    if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
+    const size_t n = states.size();
+    const size_t obs_size = replay_.layout().obs_size;
+    if (observations_.size() < n * obs_size) observations_.resize(n * obs_size);
+    if (actions_.size() < n) actions_.resize(n), values_.resize(n);
+    // Each state observed into the next free slot of the batch; the others say why not.
+    why_.assign(n, nullptr);
+    const JsonPath all{nullptr, "states"};
+    int batch = 0;
+    for (size_t i = 0; i < n; ++i) {
+      replay_grid_state(states[i], replay_, all[i]);
+      if (!replay_.acts(Agent::robot)) {
+        why_[i] = replay_.over() ? "the episode is over" : "the robot is done";
+        continue;
+      }
+      const auto seen = replay_.observation(Agent::robot);
+      std::copy(seen.begin(), seen.end(), observations_.begin() + static_cast<ptrdiff_t>(batch * obs_size));
+      ++batch;
+    }
+    if (batch > 0)
+      run_.robot->act({observations_.data(), batch * obs_size}, {}, batch, /*greedy=*/true,
+                      {actions_.data(), static_cast<size_t>(batch)}, {}, {values_.data(), static_cast<size_t>(batch)});
+    Json out = Json::array();
+    int k = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (why_[i]) out.push_back({{"action", nullptr}, {"why", why_[i]}});
+      else out.push_back({{"action", action_name(actions_[k])}, {"value", values_[k]}}), ++k;
+    }
+    return out;
+  }
+
+  std::unique_ptr<Session> open_session() override;
+
+  TrainedRun& run() { return run_; }
+  const GridTask& task() const { return task_; }
+
+ private:
+  TrainedRun& run_;
+  const GridTask& task_;
+  // Scratch for decide(), kept so a batch allocates nothing once the buffers have grown.
+  GridGame replay_;
+  std::vector<float> observations_;
+  std::vector<int32_t> actions_;
+  std::vector<float> values_;
+  std::vector<const char*> why_;  // [state]: why the robot does not decide there; null where it does
+};
+
+class GridSession final : public Session {
+ public:
+  explicit GridSession(GridServedRun& served) : served_(served), game_(served.task(), GridMode::multi) {}
+
+  Json state() const override {
+    const bool reported[kNumAgents] = {pending_[0].has_value(), pending_[1].has_value()};
+    return grid_state_json(game_, history_, reported);
+  }
+
+ private:
+  Json play(Agent agent, const std::string& text) override {
+    if (!game_.acts(agent))
+      throw Refused{409, fmt::format("the {} does not act: {}", name_of(agent), game_.over() ? "the episode is over" : "it is done")};
+    if (pending_[index_of(agent)])
+      throw Refused{409, fmt::format("the {} has already acted in step {}; waiting for the {}", name_of(agent),
+                                     game_.state().time_step, name_of(other(agent)))};
+    const std::vector<GridAction> actions = parse_actions(text, "action");
+    if (actions.size() != 1) throw Refused{400, "expected one action letter (U, D, L, R or W)"};
+    pending_[index_of(agent)] = actions.front();
+    Json out;
+    for (Agent a : kAgents)
+      if (game_.acts(a) && !pending_[index_of(a)]) {
+        out["waiting_for"] = name_of(a);
+        return out;
+      }
+    const int step = game_.state().time_step;
+    const GridStepOutcome& o = game_.step(pending_[0].value_or(GridAction::wait), pending_[1].value_or(GridAction::wait));
+    pending_[0].reset();
+    pending_[1].reset();
+    Json records = Json::array();
+    for (Agent a : {Agent::human, Agent::robot}) {
+      const GridRecord& r = o.agent[index_of(a)];
+      if (!r.acted) continue;
+      history_[index_of(a)] += letter_of(r.action);
+      records.push_back({{"step", step},
+                         {"agent", name_of(a)},
+                         {"action", std::string(1, letter_of(r.action))},
+                         {"from", served_.task().state_at(r.from)},
+                         {"to", served_.task().state_at(r.to)},
+                         {"events", event_names(r)},
+                         {"reward", r.reward}});
+    }
+    out["records"] = records;
+    return out;
+  }
+
+  Json decide_next() override {
+    if (!game_.acts(Agent::robot)) return {{"action", nullptr}, {"why", game_.over() ? "the episode is over" : "the robot is done"}};
+    return decision_json(served_, *served_.run().robot, game_.observation(Agent::robot), {});
+  }
+
+  GridServedRun& served_;
+  GridGame game_;
+  std::optional<GridAction> pending_[kNumAgents];
+  std::string history_[kNumAgents];  // the letters each agent played, for the state's history
+};
+
+std::unique_ptr<Session> GridServedRun::open_session() { return std::make_unique<GridSession>(*this); }
+
+}  // namespace
+
+std::unique_ptr<ServedRun> serve_grid(TrainedRun& run) { return std::make_unique<GridServedRun>(run); }
+
+}  // namespace rarl

@@ -1,0 +1,474 @@
+// The learner's network and maths: the only translation unit that includes libtorch, built into
+// the plugin librarl_torch.so (learner.hpp says why).
+#include "rl/learner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "rl/ppo_loss.hpp"
+
+namespace rarl {
+
+// An illegal action's logit becomes so low that its probability is exactly 0: a finite value,
+// so that 0 * log p in the entropy stays 0 rather than NaN.
+constexpr double kIllegalLogit = -1e8;
+
+torch::Tensor masked_log_softmax(const torch::Tensor& logits, const torch::Tensor& legal) {
+  return torch::log_softmax(legal.defined() ? logits.masked_fill(legal.logical_not(), kIllegalLogit) : logits, -1);
+}
+
+torch::Tensor entropy_of(const torch::Tensor& log_probs) { return -(log_probs.exp() * log_probs).sum(-1); }
+
+PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_log_probs,
+                 const torch::Tensor& advantages, const torch::Tensor& new_values,
+                 const torch::Tensor& old_values, const torch::Tensor& returns,
+                 const torch::Tensor& entropy, const TrainConfig& c, const torch::Tensor& decided) {
+  const auto average = [&](const torch::Tensor& x) {
+    return decided.defined() ? (x * decided).sum() / decided.sum().clamp_min(1) : x.mean();
+  };
+  PpoLoss l;
+  const torch::Tensor log_ratio = new_log_probs - old_log_probs;
+  const torch::Tensor ratio = log_ratio.exp();
+  const torch::Tensor surrogate = -advantages * ratio;
+  const torch::Tensor clipped = -advantages * torch::clamp(ratio, 1 - c.clip_coef, 1 + c.clip_coef);
+  l.policy = average(torch::max(surrogate, clipped));
+  const torch::Tensor error = (new_values - returns).pow(2);
+  if (c.clip_vloss) {
+    const torch::Tensor v_clipped = old_values + torch::clamp(new_values - old_values, -c.clip_coef, c.clip_coef);
+    l.value = 0.5 * torch::max(error, (v_clipped - returns).pow(2)).mean();
+  } else {
+    l.value = 0.5 * error.mean();
+  }
+  l.entropy = average(entropy);
+  l.total = l.policy - c.ent_coef * l.entropy + c.vf_coef * l.value;
+  {
+    torch::NoGradGuard no_grad;
+    l.approx_kl = average((ratio - 1) - log_ratio);
+    l.clip_fraction = average(((ratio - 1).abs() > c.clip_coef).to(torch::kFloat));
+  }
+  return l;
+}
+
+namespace {
+
+// Orthogonal weights with the given gain and zero biases, as CleanRL's layer_init.
+template <class Module>
+Module init(Module m, double gain) {
+  torch::NoGradGuard no_grad;
+  torch::nn::init::orthogonal_(m->weight, gain);
+  torch::nn::init::zeros_(m->bias);
+  return m;
+}
+
+torch::nn::Sequential mlp_body(int in, int hidden) {
+  const double g = std::sqrt(2.0);
+  return torch::nn::Sequential(init(torch::nn::Linear(in, hidden), g), torch::nn::Tanh(),
+                               init(torch::nn::Linear(hidden, hidden), g), torch::nn::Tanh());
+}
+
+torch::nn::Sequential cnn_body(ObservationShape s, int hidden) {
+  const double g = std::sqrt(2.0);
+  using torch::nn::Conv2dOptions;
+  return torch::nn::Sequential(
+      init(torch::nn::Conv2d(Conv2dOptions(s.channels, 16, 3).padding(1)), g), torch::nn::ReLU(),
+      init(torch::nn::Conv2d(Conv2dOptions(16, 32, 3).padding(1)), g), torch::nn::ReLU(), torch::nn::Flatten(),
+      init(torch::nn::Linear(32 * s.rows * s.cols, hidden), g), torch::nn::ReLU());
+}
+
+// Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
+// convolutional body, as CleanRL's Atari agent.
+struct ActorCriticImpl : torch::nn::Module {
+  ActorCriticImpl(const TrainConfig& c, ObservationShape s, int num_actions)
+      : shape(s), cnn(c.network == "cnn"), norm_obs(c.norm_obs) {
+    obs_mean = register_buffer("obs_mean", torch::zeros({s.size()}));
+    obs_var = register_buffer("obs_var", torch::ones({s.size()}));
+    obs_count = register_buffer("obs_count", torch::zeros({1}, torch::kDouble));
+    if (cnn) {
+      actor_body = register_module("body", cnn_body(s, c.hidden));
+      critic_body = actor_body;
+    } else {
+      actor_body = register_module("actor_body", mlp_body(s.size(), c.hidden));
+      critic_body = register_module("critic_body", mlp_body(s.size(), c.hidden));
+    }
+    actor_head = register_module("actor_head", init(torch::nn::Linear(c.hidden, num_actions), 0.01));
+    critic_head = register_module("critic_head", init(torch::nn::Linear(c.hidden, 1), 1.0));
+    if (!cnn && norm_obs && !s.varying.empty() && static_cast<int>(s.varying.size()) < s.size())
+      varying = torch::tensor(std::vector<int64_t>(s.varying.begin(), s.varying.end()), torch::kLong);
+  }
+
+  // Running observation normalisation: constant inputs (the obstacle and terminal channels)
+  // fall to zero and the few cells that tell states apart stand out.
+  void observe(const torch::Tensor& flat) {
+    torch::NoGradGuard no_grad;
+    const double n = static_cast<double>(flat.size(0));
+    const double m = obs_count.item<double>();
+    const torch::Tensor batch_mean = flat.mean(0);
+    const torch::Tensor batch_var = flat.var(0, /*unbiased=*/false);
+    const torch::Tensor delta = batch_mean - obs_mean;
+    const double total = m + n;
+    obs_mean.add_(delta * (n / total));
+    obs_var.copy_((obs_var * m + batch_var * n + delta.pow(2) * (m * n / total)) / total);
+    obs_count.fill_(total);
+  }
+
+  torch::Tensor shaped(const torch::Tensor& flat) const {
+    // An input that never varied in training carries nothing the network learned: it maps to 0
+    // (rather than to +-10, which an unseen value would otherwise become).
+    const torch::Tensor scale = torch::where(obs_var > 1e-6, torch::rsqrt(obs_var + 1e-8), torch::zeros_like(obs_var));
+    const torch::Tensor x = norm_obs ? torch::clamp((flat - obs_mean) * scale, -10, 10) : flat;
+    return cnn ? x.view({x.size(0), shape.channels, shape.rows, shape.cols}) : x;
+  }
+
+  // Once the statistics have seen a batch, an entry that never varies has variance 0 and reaches
+  // the network as exactly 0: the first layer then reads the varying entries alone.
+  bool reads_varying_only() const { return varying.defined() && obs_count.item<double>() > 0; }
+
+  torch::Tensor shaped_varying(const torch::Tensor& flat) const {
+    const torch::Tensor var = obs_var.index_select(0, varying);
+    const torch::Tensor scale = torch::where(var > 1e-6, torch::rsqrt(var + 1e-8), torch::zeros_like(var));
+    return torch::clamp((flat.index_select(1, varying) - obs_mean.index_select(0, varying)) * scale, -10, 10);
+  }
+
+  // The MLP body (Linear, Tanh, Linear, Tanh) on the varying entries: the first layer's weight
+  // keeps every column, so checkpoints and the optimiser's state are those of the full network.
+  torch::Tensor mlp_varying(const torch::nn::Sequential& body, const torch::Tensor& x) const {
+    const auto& first = body->at<torch::nn::LinearImpl>(0);
+    const torch::Tensor h = torch::tanh(torch::addmm(first.bias, x, first.weight.index_select(1, varying).t()));
+    const auto& second = body->at<torch::nn::LinearImpl>(2);
+    return torch::tanh(torch::addmm(second.bias, h, second.weight.t()));
+  }
+
+  // Logits and values together (the CNN computes its body once).
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) {
+    if (reads_varying_only()) {
+      const torch::Tensor x = shaped_varying(flat);
+      return {actor_head->forward(mlp_varying(actor_body, x)), critic_head->forward(mlp_varying(critic_body, x)).squeeze(-1)};
+    }
+    const torch::Tensor x = shaped(flat);
+    const torch::Tensor a = actor_body->forward(x);
+    const torch::Tensor v = cnn ? a : critic_body->forward(x);
+    return {actor_head->forward(a), critic_head->forward(v).squeeze(-1)};
+  }
+
+  torch::Tensor logits(const torch::Tensor& flat) {
+    if (reads_varying_only()) return actor_head->forward(mlp_varying(actor_body, shaped_varying(flat)));
+    return actor_head->forward(actor_body->forward(shaped(flat)));
+  }
+  torch::Tensor values(const torch::Tensor& flat) {
+    if (reads_varying_only()) return critic_head->forward(mlp_varying(critic_body, shaped_varying(flat))).squeeze(-1);
+    return critic_head->forward(critic_body->forward(shaped(flat))).squeeze(-1);
+  }
+
+  ObservationShape shape;
+  bool cnn, norm_obs;
+  torch::Tensor obs_mean, obs_var, obs_count;
+  torch::Tensor varying;  // int64 indices; undefined: the network reads every entry
+  torch::nn::Sequential actor_body{nullptr}, critic_body{nullptr};
+  torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
+};
+TORCH_MODULE(ActorCritic);
+
+// A torch-owned copy: torch's kernels split reductions by the alignment of their data, so
+// computing on views of our own buffers would make equal runs differ in the last bits.
+torch::Tensor copy_floats(std::span<const float> data, std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(data.data()), shape, torch::kFloat).clone();
+}
+
+// The masks as a bool tensor; undefined where every action is legal (the grid's agents), which
+// skips the masking altogether.
+torch::Tensor legal_of(std::span<const uint8_t> masks, int64_t n, int64_t actions) {
+  if (std::all_of(masks.begin(), masks.end(), [](uint8_t m) { return m != 0; })) return {};
+  return torch::from_blob(const_cast<uint8_t*>(masks.data()), {n, actions}, torch::kUInt8).to(torch::kBool);
+}
+
+}  // namespace
+
+// torch's weight initialisation draws from its global generator: seeding it and building the
+// network must not interleave with another learner being built on another thread.
+static std::mutex global_generator_mutex;
+
+static ActorCritic seeded_network(const TrainConfig& c, ObservationShape s, int num_actions) {
+  std::lock_guard lock(global_generator_mutex);
+  torch::manual_seed(c.seed);
+  return ActorCritic(c, s, num_actions);
+}
+
+class TorchLearner final : public Learner {
+ public:
+  TorchLearner(const TrainConfig& config, ObservationShape shape, int num_actions);
+  ~TorchLearner() override;
+
+  void act(std::span<const float> observations, std::span<const uint8_t> masks, int n, bool greedy,
+           std::span<int32_t> actions, std::span<float> log_probs, std::span<float> values) override;
+  void value(std::span<const float> observations, int n, std::span<float> values) override;
+  void observe(std::span<const float> observations, int n) override;
+  int32_t greedy_action(std::span<const float> observation, std::span<const uint8_t> mask) override;
+  Decision decide(std::span<const float> observation, std::span<const uint8_t> mask) override;
+  std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask) override;
+  int num_actions() const override;
+  int observation_size() const override;
+  UpdateStats update(const RolloutBuffer& buffer, double learning_rate) override;
+  std::string save() const override;
+  void load(std::string_view bytes) override;
+  std::string save_policy() const override;
+  void load_policy(std::string_view bytes) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct TorchLearner::Impl {
+  Impl(const TrainConfig& c, ObservationShape s, int actions)
+      : config(c),
+        shape(s),
+        num_actions(actions),
+        generator(at::detail::createCPUGenerator(c.seed)),
+        net(seeded_network(c, s, actions)),
+        optimizer(net->parameters(), torch::optim::AdamOptions(c.learning_rate).eps(1e-5)) {}
+
+  TrainConfig config;
+  ObservationShape shape;
+  int num_actions;
+  at::Generator generator;
+  ActorCritic net;
+  torch::optim::Adam optimizer;
+};
+
+// OpenBLAS keeps its own thread pool; a weak reference finds it when it is the BLAS in use.
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+
+// Before any maths, the network's initialisation included, so a run does not depend on
+// what ran before it in the process. OpenBLAS stays on one thread: at these matrix sizes its
+// pool only costs (measured: 2 threads ran training 3.5x slower on the 2-core machine); torch's
+// own intra-op threads follow train.threads.
+static int use_threads(int threads) {
+  torch::set_num_threads(threads);
+  if (openblas_set_num_threads) openblas_set_num_threads(1);
+  return threads;
+}
+
+TorchLearner::TorchLearner(const TrainConfig& config, ObservationShape shape, int num_actions)
+    : impl_((use_threads(config.threads), std::make_unique<Impl>(config, shape, num_actions))) {}
+
+int TorchLearner::num_actions() const { return impl_->num_actions; }
+
+int TorchLearner::observation_size() const { return impl_->shape.size(); }
+
+TorchLearner::~TorchLearner() = default;
+
+void TorchLearner::act(std::span<const float> observations, std::span<const uint8_t> masks, int n, bool greedy,
+                  std::span<int32_t> actions, std::span<float> log_probs, std::span<float> values) {
+  torch::NoGradGuard no_grad;
+  const auto [logits, v] = impl_->net->forward(copy_floats(observations, {n, impl_->shape.size()}));
+  const torch::Tensor logp = masked_log_softmax(logits, legal_of(masks, n, impl_->num_actions));
+  const torch::Tensor chosen =
+      greedy ? logp.argmax(-1) : torch::multinomial(logp.exp(), 1, true, impl_->generator).squeeze(-1);
+  const torch::Tensor chosen_logp = logp.gather(-1, chosen.unsqueeze(-1)).squeeze(-1).contiguous();
+  const auto* a = chosen.data_ptr<int64_t>();
+  const auto* lp = chosen_logp.data_ptr<float>();
+  const torch::Tensor vc = v.contiguous();
+  const auto* vv = vc.data_ptr<float>();
+  for (int i = 0; i < n; ++i) {
+    actions[i] = static_cast<int32_t>(a[i]);
+    if (!log_probs.empty()) log_probs[i] = lp[i];
+    if (!values.empty()) values[i] = vv[i];
+  }
+}
+
+void TorchLearner::observe(std::span<const float> observations, int n) {
+  if (impl_->config.norm_obs) impl_->net->observe(copy_floats(observations, {n, impl_->shape.size()}));
+}
+
+void TorchLearner::value(std::span<const float> observations, int n, std::span<float> values) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor v = impl_->net->values(copy_floats(observations, {n, impl_->shape.size()})).contiguous();
+  std::copy_n(v.data_ptr<float>(), n, values.begin());
+}
+
+// The first of the largest legal logits, as argmax over the masked softmax picks it.
+static int32_t first_best(const float* logits, int n, std::span<const uint8_t> mask) {
+  int32_t best = -1;
+  for (int32_t a = 0; a < n; ++a)
+    if ((mask.empty() || mask[a]) && (best < 0 || logits[a] > logits[best])) best = a;
+  return best < 0 ? 0 : best;
+}
+
+int32_t TorchLearner::greedy_action(std::span<const float> observation, std::span<const uint8_t> mask) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()})).contiguous();
+  return first_best(logits.data_ptr<float>(), impl_->num_actions, mask);
+}
+
+Policy::Decision TorchLearner::decide(std::span<const float> observation, std::span<const uint8_t> mask) {
+  torch::NoGradGuard no_grad;
+  const auto [raw, v] = impl_->net->forward(copy_floats(observation, {1, impl_->shape.size()}));
+  const torch::Tensor logits = raw.contiguous();
+  const torch::Tensor p = masked_log_softmax(logits, legal_of(mask, 1, impl_->num_actions)).exp().contiguous();
+  Decision d;
+  d.action = first_best(logits.data_ptr<float>(), impl_->num_actions, mask);
+  d.probabilities.assign(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
+  d.value = v.item<float>();
+  return d;
+}
+
+std::vector<float> TorchLearner::probabilities(std::span<const float> observation, std::span<const uint8_t> mask) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor logits = impl_->net->logits(copy_floats(observation, {1, impl_->shape.size()}));
+  const torch::Tensor p = masked_log_softmax(logits, legal_of(mask, 1, impl_->num_actions)).exp().contiguous();
+  return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
+}
+
+UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate) {
+  const TrainConfig& c = impl_->config;
+  auto& net = impl_->net;
+  for (auto& group : impl_->optimizer.param_groups())
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+
+  const int64_t n = static_cast<int64_t>(b.steps) * b.games;
+  const torch::Tensor obs = copy_floats(b.observations, {n, impl_->shape.size()});
+  const torch::Tensor actions = torch::from_blob(const_cast<int64_t*>(b.actions.data()), {n}, torch::kLong).clone();
+  const torch::Tensor old_logp = copy_floats(b.log_probs, {n});
+  const torch::Tensor old_values = copy_floats(b.values, {n});
+  const torch::Tensor advantages = copy_floats(b.advantages, {n});
+  const torch::Tensor returns = copy_floats(b.returns, {n});
+  // Only the steps of a live episode are samples; where the agent did not choose its action at
+  // some of them (the other agent's turn), those teach the critic but not the policy.
+  std::vector<int64_t> valid;
+  valid.reserve(n);
+  bool forced = false, masked = false;
+  const int64_t A = impl_->num_actions;
+  for (int64_t k = 0; k < n; ++k) {
+    if (!b.valid[k]) continue;
+    valid.push_back(k), forced |= !b.decided[k];
+    masked |= !std::all_of(&b.masks[k * A], &b.masks[k * A] + A, [](uint8_t m) { return m != 0; });
+  }
+  const torch::Tensor legal = masked ? legal_of(b.masks, n, A) : torch::Tensor();
+  const torch::Tensor decided_all =
+      forced ? torch::from_blob(const_cast<uint8_t*>(b.decided.data()), {n}, torch::kUInt8).to(torch::kFloat) : torch::Tensor();
+  UpdateStats stats;
+  const int64_t n_valid = static_cast<int64_t>(valid.size());
+  if (n_valid < 2) return stats;
+  const torch::Tensor valid_index = torch::tensor(valid, torch::kLong);
+  const int64_t mb = std::max<int64_t>(2, n_valid / c.minibatches);
+
+  int count = 0;
+  for (int epoch = 0; epoch < c.epochs; ++epoch) {
+    const torch::Tensor order = valid_index.index_select(0, torch::randperm(n_valid, impl_->generator, torch::kLong));
+    for (int64_t start = 0; start + mb <= n_valid; start += mb) {
+      const torch::Tensor idx = order.slice(0, start, start + mb);
+      const auto [logits, values] = net->forward(obs.index_select(0, idx));
+      const torch::Tensor logp_all = masked_log_softmax(logits, legal.defined() ? legal.index_select(0, idx) : legal);
+      const torch::Tensor logp = logp_all.gather(-1, actions.index_select(0, idx).unsqueeze(-1)).squeeze(-1);
+      const torch::Tensor entropy = entropy_of(logp_all);
+      torch::Tensor adv = advantages.index_select(0, idx);
+      const torch::Tensor decided = forced ? decided_all.index_select(0, idx) : torch::Tensor();
+      if (c.norm_adv && mb > 1) {
+        if (!forced) {
+          adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+        } else {  // over the decisions only
+          const torch::Tensor count = decided.sum().clamp_min(2);
+          const torch::Tensor mean = (adv * decided).sum() / count;
+          const torch::Tensor var = ((adv - mean).pow(2) * decided).sum() / (count - 1);
+          adv = (adv - mean) / (var.sqrt() + 1e-8);
+        }
+      }
+      const PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values, old_values.index_select(0, idx),
+                                    returns.index_select(0, idx), entropy, c, decided);
+      if (!std::isfinite(loss.total.item<double>())) {
+        stats.finite = false;
+        return stats;
+      }
+      impl_->optimizer.zero_grad();
+      loss.total.backward();
+      torch::nn::utils::clip_grad_norm_(net->parameters(), c.max_grad_norm);
+      impl_->optimizer.step();
+      stats.policy_loss += loss.policy.item<double>();
+      stats.value_loss += loss.value.item<double>();
+      stats.entropy += loss.entropy.item<double>();
+      stats.approx_kl += loss.approx_kl.item<double>();
+      stats.clip_fraction += loss.clip_fraction.item<double>();
+      ++count;
+    }
+  }
+  if (count > 0) {
+    stats.policy_loss /= count;
+    stats.value_loss /= count;
+    stats.entropy /= count;
+    stats.approx_kl /= count;
+    stats.clip_fraction /= count;
+  }
+  const torch::Tensor r = returns.index_select(0, valid_index), v = old_values.index_select(0, valid_index);
+  const double var_returns = r.var().item<double>();
+  stats.explained_variance = var_returns == 0 ? 0.0 : 1.0 - (r - v).var().item<double>() / var_returns;
+  return stats;
+}
+
+namespace {
+
+std::string archive_bytes(torch::serialize::OutputArchive& archive) {
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+void read_archive(torch::serialize::InputArchive& archive, std::string_view bytes) {
+  std::istringstream in{std::string(bytes)};
+  archive.load_from(in);
+}
+
+}  // namespace
+
+std::string TorchLearner::save_policy() const {
+  torch::serialize::OutputArchive archive;
+  impl_->net->save(archive);
+  return archive_bytes(archive);
+}
+
+void TorchLearner::load_policy(std::string_view bytes) {
+  try {
+    torch::serialize::InputArchive archive;
+    read_archive(archive, bytes);
+    impl_->net->load(archive);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("the policy does not fit this network: ") + e.what_without_backtrace());
+  }
+}
+
+std::string TorchLearner::save() const {
+  torch::serialize::OutputArchive archive, net, optimizer;
+  impl_->net->save(net);
+  impl_->optimizer.save(optimizer);
+  archive.write("net", net);
+  archive.write("optimizer", optimizer);
+  archive.write("generator", impl_->generator.get_state());
+  return archive_bytes(archive);
+}
+
+void TorchLearner::load(std::string_view bytes) {
+  try {
+    torch::serialize::InputArchive archive, net, optimizer;
+    read_archive(archive, bytes);
+    archive.read("net", net);
+    archive.read("optimizer", optimizer);
+    torch::Tensor state;
+    archive.read("generator", state);
+    impl_->net->load(net);
+    impl_->optimizer.load(optimizer);
+    impl_->generator.set_state(state);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("the learner state does not fit this network: ") + e.what_without_backtrace());
+  }
+}
+
+}  // namespace rarl
+
+// The plugin's one entry point, which make_learner looks up (learner_plugin.cpp).
+extern "C" __attribute__((visibility("default"))) rarl::Learner* rarl_make_torch_learner(const rarl::TrainConfig* config,
+                                                                                        const rarl::ObservationShape* shape,
+                                                                                        int num_actions) {
+  return new rarl::TorchLearner(*config, *shape, num_actions);
+}
