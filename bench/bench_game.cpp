@@ -44,13 +44,16 @@ void BM_VecGameStep(benchmark::State& state, GridMode mode) {
   const int num_games = static_cast<int>(state.range(0));
   GridVecGame batch(builtin_grid_task(), mode, num_games);
   const size_t per_step = static_cast<size_t>(num_games) * batch.num_agents();
-  std::vector<int32_t> actions;  // action indices, as the learner gives them
-  for (GridAction a : random_actions(kTable + per_step)) actions.push_back(static_cast<int32_t>(a));
+  // Action indices, as the learner gives them; a table of the same bytes as the game's, so that
+  // both read their actions from the same cache level.
+  constexpr size_t kIndices = kTable / sizeof(int32_t);
+  std::vector<int32_t> actions;
+  for (GridAction a : random_actions(kIndices + per_step)) actions.push_back(static_cast<int32_t>(a));
   size_t next = 0;
   int64_t agent_steps = 0;
   for (auto _ : state) {
     batch.step(std::span<const int32_t>(actions.data() + next, per_step));
-    next = (next + per_step) & (kTable - 1);
+    next = (next + per_step) & (kIndices - 1);
     const auto acted = batch.acted();
     agent_steps += std::accumulate(acted.begin(), acted.end(), int64_t{0});
     benchmark::DoNotOptimize(batch.observations().data());

@@ -127,7 +127,7 @@ class EnvCore {
     py::dict d;
     d["observation"] = copy_of(env_->observation(a));
     d["action_mask"] = m;
-    return std::move(d);
+    return d;
   }
 
   py::dict info(Agent a) const {

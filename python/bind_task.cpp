@@ -20,11 +20,11 @@ py::object to_python(const Json& j) {
   if (j.is_array()) {
     py::list l;
     for (const Json& v : j) l.append(to_python(v));
-    return std::move(l);
+    return l;
   }
   py::dict d;
   for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
-  return std::move(d);
+  return d;
 }
 
 // A fact of the task (Kind::facts), None where its kind gives none.

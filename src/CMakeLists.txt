@@ -2,9 +2,9 @@
 # core holds the vocabulary every layer speaks with a kind of task (core/kind.hpp); each kind
 # (src/kinds/KIND/) implements it and registers itself, so only the programs link the kinds in.
 add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/text_wrap.cpp
-                             util/yaml_reader.cpp util/atomic_file.cpp)
+                             util/yaml_reader.cpp util/atomic_file.cpp util/shared_library.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_util PUBLIC yaml-cpp)
+target_link_libraries(rarl_util PUBLIC yaml-cpp ${CMAKE_DL_LIBS})
 
 # The case study is compiled in from tasks/workcell.yaml, so the file and the default agree.
 set(RARL_WORKCELL_YAML ${PROJECT_SOURCE_DIR}/tasks/workcell.yaml)
@@ -58,7 +58,7 @@ else()
 endif()
 
 add_library(rarl_rl STATIC rl/rollout_buffer.cpp rl/checkpoint.cpp rl/learner_plugin.cpp rl/trained_run.cpp rl/trainer.cpp)
-target_link_libraries(rarl_rl PUBLIC rarl_core PRIVATE fmt::fmt ${CMAKE_DL_LIBS})
+target_link_libraries(rarl_rl PUBLIC rarl_core PRIVATE fmt::fmt)
 add_dependencies(rarl_rl rarl_torch)
 
 # Pictures every kind draws with: cairo (PNG, SVG); the returns of any run (Figure 3).
@@ -81,8 +81,16 @@ add_library(rarl_grid STATIC
   kinds/grid/grid_reproduction.cpp kinds/grid/grid_state_json.cpp kinds/grid/grid_service.cpp)
 target_link_libraries(rarl_grid PUBLIC rarl_core rarl_rl rarl_report PRIVATE fmt::fmt PkgConfig::CAIRO GIF::GIF)
 
-# The assembly kind, its exact solver (kinds/assembly/solve/: CBC for the MILP) and its pictures
-# (Graphviz lays out precedence graphs).
+# The assembly kind, its exact solver (kinds/assembly/solve/: CBC for the MILP, loaded when a
+# programme is first solved, so not linked) and its pictures (Graphviz lays out precedence graphs).
+foreach(lib IN LISTS CBC_LINK_LIBRARIES)
+  if(lib MATCHES "libCbcSolver")
+    file(REAL_PATH ${lib} RARL_CBC_LIBRARY)
+  endif()
+endforeach()
+if(NOT RARL_CBC_LIBRARY)
+  message(FATAL_ERROR "CBC's libCbcSolver was not found (coinor-libcbc-dev)")
+endif()
 add_library(rarl_assembly STATIC
   kinds/assembly/assembly_task.cpp kinds/assembly/assembly_loader.cpp kinds/assembly/product_import.cpp
   kinds/assembly/assembly_text.cpp kinds/assembly/assembly_action.cpp kinds/assembly/assembly_layout.cpp
@@ -94,7 +102,9 @@ add_library(rarl_assembly STATIC
   kinds/assembly/oracle_human.cpp kinds/assembly/assembly_eval.cpp kinds/assembly/assembly_values_text.cpp
   kinds/assembly/assembly_eval_text.cpp kinds/assembly/assembly_pictures.cpp kinds/assembly/assembly_study.cpp
   kinds/assembly/assembly_state_json.cpp kinds/assembly/assembly_service.cpp)
-target_link_libraries(rarl_assembly PUBLIC rarl_core rarl_rl rarl_report PRIVATE fmt::fmt PkgConfig::CBC PkgConfig::GVC)
+target_link_libraries(rarl_assembly PUBLIC rarl_core rarl_rl rarl_report PRIVATE fmt::fmt PkgConfig::GVC)
+target_include_directories(rarl_assembly SYSTEM PRIVATE ${CBC_INCLUDE_DIRS})
+target_compile_definitions(rarl_assembly PRIVATE RARL_CBC_LIBRARY="${RARL_CBC_LIBRARY}")
 
 add_library(rarl_kinds OBJECT kinds/grid/grid_kind.cpp kinds/assembly/assembly_kind.cpp)
 target_link_libraries(rarl_kinds PUBLIC rarl_grid rarl_assembly PRIVATE fmt::fmt)

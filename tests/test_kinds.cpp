@@ -27,12 +27,15 @@ using testing::ConformanceCase;
 TEST(KindRegistry, HoldsEachKindOnceByName) {
   const auto kinds = registered_kinds();
   ASSERT_GE(kinds.size(), 2u);
+  EXPECT_EQ(kinds[0]->name(), kUnnamedKind);  // the grid's files came first, and name no kind
   for (size_t i = 0; i < kinds.size(); ++i) {
     EXPECT_EQ(find_kind(kinds[i]->name()), kinds[i]);
-    if (i > 0) {
-      EXPECT_LT(kinds[i - 1]->name(), kinds[i]->name());  // sorted, no name twice
+    if (i > 1) {
+      EXPECT_LT(kinds[i - 1]->name(), kinds[i]->name());  // the others by name, none twice
     }
   }
+  EXPECT_EQ(kind_names().rfind("grid", 0), 0u) << kind_names();  // messages list the grid first, as they always have
+  for (const Kind* k : kinds) EXPECT_NE(kind_names().find(k->name()), std::string::npos) << k->name();
   EXPECT_EQ(find_kind("spreadsheet"), nullptr);
   EXPECT_EQ(find_kind(kUnnamedKind)->name(), "grid");
 }
@@ -194,8 +197,11 @@ TEST_P(KindConformance, ABatchIsNSingleGamesAcrossAutoResets) {
       if (over) {
         ++episodes;
         // A scripted human plays inside the game: its steps count too.
-        if (c().settings.human.empty()) ASSERT_EQ(b->episode_lengths()[i], lengths[i]) << where;
-        else ASSERT_GE(b->episode_lengths()[i], lengths[i]) << where;
+        if (c().settings.human.empty()) {
+          ASSERT_EQ(b->episode_lengths()[i], lengths[i]) << where;
+        } else {
+          ASSERT_GE(b->episode_lengths()[i], lengths[i]) << where;
+        }
         for (size_t s = 0; s < n; ++s) {
           const size_t k = i * n + s;
           ASSERT_EQ(b->episode_returns()[k], static_cast<float>(returns[i][s])) << where;
@@ -326,7 +332,9 @@ TEST_P(KindConformance, ObservationsAreWithinTheirBoundsAndSizes) {
           ASSERT_GE(x, spec.low);
           ASSERT_LE(x, spec.high);
         }
-        if (spec.masked) ASSERT_EQ(static_cast<int>(env->mask(a).size()), env->num_actions());
+        if (spec.masked) {
+          ASSERT_EQ(static_cast<int>(env->mask(a).size()), env->num_actions());
+        }
         ++checked;
       }
       env->step(random_actions(*env, rng));

@@ -21,8 +21,12 @@ std::vector<std::string> suites() {
 struct Reproduce {
   TaskOptions task;
   std::string suite{find_kind(kUnnamedKind)->suite()};
-  ReproduceRequest request{.products = {"tasks/gearbox_assembly.yaml", "tasks/pump.yaml", "tasks/drive_unit.yaml"},
-                           .sizes = {10, 20, 50}};
+  ReproduceRequest request;
+
+  Reproduce() {
+    request.products = {"tasks/gearbox_assembly.yaml", "tasks/pump.yaml", "tasks/drive_unit.yaml"};
+    request.sizes = {10, 20, 50};
+  }
 
   int run() {
     const Kind* kind = nullptr;

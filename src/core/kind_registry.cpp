@@ -12,7 +12,8 @@ namespace rarl {
 namespace {
 
 // Filled by the registerers before main (a function-local static: safe whatever order the
-// kinds' files are initialised in), kept sorted by name so every listing is the same.
+// kinds' files are initialised in), kept in one order whatever that order was: the unnamed kind
+// first (the paper's grid: listings have always begun with it), then by name.
 std::vector<const Kind*>& registry() {
   static std::vector<const Kind*> kinds;
   return kinds;
@@ -28,8 +29,8 @@ std::vector<std::string> names() {
 
 KindRegisterer::KindRegisterer(const Kind& kind) {
   auto& kinds = registry();
-  kinds.insert(std::upper_bound(kinds.begin(), kinds.end(), &kind,
-                                [](const Kind* a, const Kind* b) { return a->name() < b->name(); }),
+  const auto key = [](const Kind* k) { return std::pair(k->name() != kUnnamedKind, k->name()); };
+  kinds.insert(std::upper_bound(kinds.begin(), kinds.end(), &kind, [&](const Kind* a, const Kind* b) { return key(a) < key(b); }),
                &kind);
 }
 

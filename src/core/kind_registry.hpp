@@ -20,7 +20,7 @@ struct KindRegisterer {
 
 inline constexpr std::string_view kUnnamedKind = "grid";  // the kind of a file without `kind:`
 
-// The registered kinds, by name.
+// The registered kinds: the unnamed kind first, then by name.
 std::span<const Kind* const> registered_kinds();
 // Null when no kind has that name.
 const Kind* find_kind(std::string_view name);
@@ -29,7 +29,7 @@ const Kind& kind_named(std::string_view name, const Location& where);
 // The kind a task file declares. A file that is not YAML or not a mapping goes to the unnamed
 // kind, whose loader reports the problem with its location.
 const Kind& declared_kind(std::string_view text, const std::string& source);
-// "assembly or grid", for messages and help texts.
+// "grid or assembly", for messages and help texts.
 std::string kind_names();
 
 }  // namespace rarl

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/agents.hpp"
 #include "core/json.hpp"
@@ -56,6 +57,30 @@ class ServedRun {
   virtual Json decide(const Json& states) = 0;
   // A new episode of the run's task.
   virtual std::unique_ptr<Session> open_session() = 0;
+};
+
+// The states of one /v1/decide, observed by a kind into the rows of one batch and decided in one
+// forward pass. Kept between requests, so a batch allocates nothing once its buffers have grown.
+class DecisionBatch {
+ public:
+  // Room for `states` observations of `obs_size` floats and masks of `num_actions` (0: no masks).
+  void start(size_t states, size_t obs_size, size_t num_actions);
+  // The rows the next state is observed into.
+  float* observation_row() { return observations_.data() + rows_ * obs_size_; }
+  uint8_t* mask_row() { return num_actions_ ? masks_.data() + rows_ * num_actions_ : nullptr; }
+  // The state just observed is one the robot decides in (its row is kept), or not, and why.
+  void decides() { ++rows_, why_.push_back(nullptr); }
+  void does_not(const char* why) { why_.push_back(why); }
+  // [{"action", "value"}, or {"action": null, "why"}], a state each, in order.
+  Json decide(const ServedRun& run, Policy& robot);
+
+ private:
+  size_t obs_size_ = 0, num_actions_ = 0, rows_ = 0;
+  std::vector<float> observations_;
+  std::vector<uint8_t> masks_;
+  std::vector<int32_t> actions_;
+  std::vector<float> values_;
+  std::vector<const char*> why_;  // [state]: why the robot does not decide there; null where it does
 };
 
 // {"action", "probabilities" (of the legal actions, by name), "value"}: the robot's decision on

@@ -2,9 +2,11 @@
 // The bookkeeping every batch of games shares, written once (EnvPool's StateBuffer is the
 // model): the buffers of the BatchedGame interface, the loop over games, and the auto-reset of a
 // game whose episode ended: its last observation kept in final_observations and its statistics
-// written before the next episode starts in the same step. A kind's batch writes only how one
-// game starts an episode and plays a step, into the rows of that game. Nothing here allocates
-// after construction.
+// written before the next episode starts in the same step. A kind's batch (KindVecGame :
+// VecGameOf<KindVecGame>) writes only how one game starts an episode and plays a step, into the
+// rows of that game; the loop calls it directly, so nothing is paid per game for the sharing.
+// Nothing here allocates after construction.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -19,11 +21,6 @@ class VecGame : public BatchedGame {
   std::span<const Agent> agents() const final { return agents_; }
   int observation_size() const final { return obs_size_; }
   int num_actions() const final { return num_actions_; }
-
-  void reset() final;
-  // One action per game and slot, each an index below num_actions() (std::invalid_argument
-  // otherwise, before any game moves).
-  void step(std::span<const int32_t> actions) final;
 
   std::span<const float> observations() const final { return observations_; }
   std::span<const uint8_t> action_masks() const final { return masks_; }
@@ -43,19 +40,17 @@ class VecGame : public BatchedGame {
   // `agents`: the slots, in order; masks start all legal and every slot deciding.
   VecGame(int num_games, std::span<const Agent> agents, int observation_size, int num_actions);
 
-  struct StepEnd {
-    bool terminated = false, truncated = false;
-  };
-  // The kind's part. start_episode: a new episode in `game`, its observation, mask and deciding
-  // rows written. play_step: one step of `game` with one action per slot; it writes the game's
-  // reward, shaped-reward, acted and agent-done rows and, when the episode goes on, its
-  // observation, mask and deciding rows. end_episode: the statistics of the episode that just
-  // ended (returns, shaped returns, length and the kind's own), before it starts anew.
-  virtual void start_episode(int game) = 0;
-  virtual StepEnd play_step(int game, std::span<const int32_t> actions) = 0;
-  virtual void end_episode(int game) = 0;
+  // One action per game and slot, each an index below num_actions(): std::invalid_argument
+  // otherwise, before any game moves.
+  void check_actions(std::span<const int32_t> actions) const;
+  // The ended episode's last observation, kept before game `game` starts anew.
+  void keep_final_observations(int game) {
+    const size_t first = row(game) * obs_size_;
+    std::copy_n(observations_.begin() + first, slots_ * obs_size_, final_observations_.begin() + first);
+  }
 
-  size_t row(int game) const { return static_cast<size_t>(game) * agents_.size(); }  // [game][slot] index of slot 0
+  int slots() const { return slots_; }  // = num_agents()
+  size_t row(int game) const { return static_cast<size_t>(game) * slots_; }  // [game][slot] index of slot 0
   float* observation_row(int game, int slot) { return observations_.data() + (row(game) + slot) * obs_size_; }
   uint8_t* mask_row(int game, int slot) { return masks_.data() + (row(game) + slot) * num_actions_; }
 
@@ -70,7 +65,48 @@ class VecGame : public BatchedGame {
  private:
   int num_games_;
   std::vector<Agent> agents_;
-  int obs_size_, num_actions_;
+  int slots_, obs_size_, num_actions_;
+};
+
+// The loop of a kind's batch `Game`, which supplies (privately, befriending this class):
+//   void start_episode(int game)      a new episode in `game`: its observation, mask and deciding
+//                                     rows written
+//   StepEnd play_step(int game, const int32_t* actions)
+//                                     one step of `game`, one action per slot: its reward,
+//                                     shaped-reward, acted and agent-done rows written and, when
+//                                     the episode goes on, its observation, mask and deciding rows
+//   void end_episode(int game)        the statistics of the episode that just ended (returns,
+//                                     shaped returns, length and the kind's own), before it
+//                                     starts anew
+template <class Game>
+class VecGameOf : public VecGame {
+ public:
+  void reset() final {
+    for (int i = 0; i < num_games(); ++i) game().start_episode(i);
+  }
+
+  void step(std::span<const int32_t> actions) final {
+    check_actions(actions);
+    for (int i = 0; i < num_games(); ++i) {
+      const StepEnd end = game().play_step(i, actions.data() + row(i));
+      terminated_[i] = end.terminated;
+      truncated_[i] = end.truncated;
+      if (!end.terminated && !end.truncated) continue;
+      // Auto-reset: keep what the learner needs of the ended episode, then start the next.
+      keep_final_observations(i);
+      game().end_episode(i);
+      game().start_episode(i);
+    }
+  }
+
+ protected:
+  using VecGame::VecGame;
+  struct StepEnd {
+    bool terminated = false, truncated = false;
+  };
+
+ private:
+  Game& game() { return static_cast<Game&>(*this); }
 };
 
 }  // namespace rarl

@@ -1,5 +1,5 @@
 #pragma once
-// The decision service behind `rarl serve`: loaded runs (grid or assembly), live sessions (one
+// The decision service behind `rarl serve`: loaded runs (of any kind), live sessions (one
 // episode of a workcell each), and the JSON API, as a function from a request (method, path,
 // body) to a reply (status, body). The HTTP server only carries requests to it, so every route
 // and every error status is testable without a socket.

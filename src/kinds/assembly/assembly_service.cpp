@@ -47,34 +47,17 @@ class AssemblyServedRun final : public ServedRun {
 
   Json decide(const Json& states) override {
     if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
-    const size_t n = states.size();
-    const size_t obs_size = layout_->obs_size, num_actions = layout_->num_actions;
-    if (observations_.size() < n * obs_size) observations_.resize(n * obs_size);
-    if (masks_.size() < n * num_actions) masks_.resize(n * num_actions);
-    if (actions_.size() < n) actions_.resize(n), values_.resize(n);
-    // Each state observed into the next free slot of the batch; the others say why not.
-    why_.assign(n, nullptr);
+    batch_.start(states.size(), layout_->obs_size, layout_->num_actions);
     const JsonPath all{nullptr, "states"};
-    size_t batch = 0;
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0; i < states.size(); ++i) {
       AssemblyEpisode ep;
-      const AssemblyBuffers b{status_.data(), missing_.data(), {observations_.data() + batch * obs_size, nullptr},
-                              {masks_.data() + batch * num_actions, nullptr}};
+      const AssemblyBuffers b{status_.data(), missing_.data(), {batch_.observation_row(), nullptr}, {batch_.mask_row(), nullptr}};
       read_assembly_state(states[i], *layout_, ep, b, all[i]);
-      if (ep.over()) why_[i] = "the episode is over";
-      else if (!ep.decides(Agent::robot)) why_[i] = "the robot does not decide now (busy, or the human's turn)";
-      else ++batch;
+      if (ep.over()) batch_.does_not("the episode is over");
+      else if (!ep.decides(Agent::robot)) batch_.does_not("the robot does not decide now (busy, or the human's turn)");
+      else batch_.decides();
     }
-    if (batch > 0)
-      run_.robot->act({observations_.data(), batch * obs_size}, {masks_.data(), batch * num_actions}, static_cast<int>(batch),
-                      /*greedy=*/true, {actions_.data(), batch}, {}, {values_.data(), batch});
-    Json out = Json::array();
-    size_t k = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (why_[i]) out.push_back({{"action", nullptr}, {"why", why_[i]}});
-      else out.push_back({{"action", action_name(actions_[k])}, {"value", values_[k]}}), ++k;
-    }
-    return out;
+    return batch_.decide(*this, *run_.robot);
   }
 
   std::unique_ptr<Session> open_session() override;
@@ -101,14 +84,9 @@ class AssemblyServedRun final : public ServedRun {
  private:
   TrainedRun& run_;
   std::shared_ptr<const AssemblyLayout> layout_;
-  // Scratch for decide(), kept so a batch allocates nothing once the buffers have grown.
-  std::vector<uint8_t> status_;
+  std::vector<uint8_t> status_;  // a state of decide()'s being read
   std::vector<int16_t> missing_;
-  std::vector<float> observations_;
-  std::vector<uint8_t> masks_;
-  std::vector<int32_t> actions_;
-  std::vector<float> values_;
-  std::vector<const char*> why_;  // [state]: why the robot does not decide there; null where it does
+  DecisionBatch batch_;
   // The worst-case solver of the robot (asks the network once per robot state).
   ObservedPolicy policy_;
   std::unique_ptr<ExactSolver> worst_;

@@ -14,7 +14,7 @@ static std::span<const Agent> slots_for(bool scripted_human) { return std::span(
 
 AssemblyVecGame::AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games,
                                  std::shared_ptr<const ScriptedHuman> human, uint64_t seed)
-    : VecGame(num_games, slots_for(human != nullptr), layout->obs_size, layout->num_actions),
+    : VecGameOf(num_games, slots_for(human != nullptr), layout->obs_size, layout->num_actions),
       layout_(std::move(layout)),
       human_(std::move(human)),
       rng_(seed) {
@@ -67,7 +67,7 @@ void AssemblyVecGame::start_episode(int game) {
   publish_deciding(game);
 }
 
-VecGame::StepEnd AssemblyVecGame::play_step(int game, std::span<const int32_t> actions) {
+AssemblyVecGame::StepEnd AssemblyVecGame::play_step(int game, const int32_t* actions) {
   const AssemblyBuffers b = buffers(game);
   AssemblyEpisode& ep = episodes_[game];
   double reward[kNumAgents];
@@ -79,7 +79,7 @@ VecGame::StepEnd AssemblyVecGame::play_step(int game, std::span<const int32_t> a
     for (int a = 0; a < kNumAgents; ++a) reward[a] = outcome_.reward[a], acted[a] = outcome_.acted[a];
     settle(game, b, reward);
   } else {
-    step_assembly(*layout_, ep, b, actions.data(), outcome_);
+    step_assembly(*layout_, ep, b, actions, outcome_);
     for (int a = 0; a < kNumAgents; ++a) reward[a] = outcome_.reward[a], acted[a] = outcome_.acted[a];
   }
   for (int a = 0; a < num_agents(); ++a) {
@@ -112,5 +112,7 @@ void AssemblyVecGame::restore(std::string_view bytes) {
                      bytes_of(human_masks_), value_bytes(rng_)});
   for (int i = 0; i < num_games(); ++i) publish_deciding(i);
 }
+
+template class VecGameOf<AssemblyVecGame>;  // here, where the step it calls is defined
 
 }  // namespace rarl

@@ -17,7 +17,7 @@
 
 namespace rarl {
 
-class AssemblyVecGame final : public VecGame {
+class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
  public:
   AssemblyVecGame(const AssemblyTask& task, int num_games);
   // `human`: the script that plays the human (null: the human is a slot of its own); `seed`
@@ -37,9 +37,10 @@ class AssemblyVecGame final : public VecGame {
   const AssemblyEpisode& episode(int i) const { return episodes_[i]; }
 
  private:
-  void start_episode(int game) override;
-  StepEnd play_step(int game, std::span<const int32_t> actions) override;
-  void end_episode(int game) override;
+  friend class VecGameOf<AssemblyVecGame>;
+  void start_episode(int game);
+  StepEnd play_step(int game, const int32_t* actions);
+  void end_episode(int game);
 
   AssemblyBuffers buffers(int game);
   void publish_deciding(int game);
@@ -57,5 +58,8 @@ class AssemblyVecGame final : public VecGame {
   std::vector<int32_t> episode_times_;
   AssemblyStepOutcome outcome_;
 };
+
+// The loop is compiled once, beside the step it calls (so that it inlines it).
+extern template class VecGameOf<AssemblyVecGame>;
 
 }  // namespace rarl

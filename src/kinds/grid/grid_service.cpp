@@ -20,34 +20,19 @@ class GridServedRun final : public ServedRun {
 
   Json decide(const Json& states) override {
     if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
-    const size_t n = states.size();
-    const size_t obs_size = replay_.layout().obs_size;
-    if (observations_.size() < n * obs_size) observations_.resize(n * obs_size);
-    if (actions_.size() < n) actions_.resize(n), values_.resize(n);
-    // Each state observed into the next free slot of the batch; the others say why not.
-    why_.assign(n, nullptr);
+    batch_.start(states.size(), replay_.layout().obs_size, 0);
     const JsonPath all{nullptr, "states"};
-    int batch = 0;
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0; i < states.size(); ++i) {
       replay_grid_state(states[i], replay_, all[i]);
       if (!replay_.acts(Agent::robot)) {
-        why_[i] = replay_.over() ? "the episode is over" : "the robot is done";
+        batch_.does_not(replay_.over() ? "the episode is over" : "the robot is done");
         continue;
       }
       const auto seen = replay_.observation(Agent::robot);
-      std::copy(seen.begin(), seen.end(), observations_.begin() + static_cast<ptrdiff_t>(batch * obs_size));
-      ++batch;
+      std::copy(seen.begin(), seen.end(), batch_.observation_row());
+      batch_.decides();
     }
-    if (batch > 0)
-      run_.robot->act({observations_.data(), batch * obs_size}, {}, batch, /*greedy=*/true,
-                      {actions_.data(), static_cast<size_t>(batch)}, {}, {values_.data(), static_cast<size_t>(batch)});
-    Json out = Json::array();
-    int k = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (why_[i]) out.push_back({{"action", nullptr}, {"why", why_[i]}});
-      else out.push_back({{"action", action_name(actions_[k])}, {"value", values_[k]}}), ++k;
-    }
-    return out;
+    return batch_.decide(*this, *run_.robot);
   }
 
   std::unique_ptr<Session> open_session() override;
@@ -58,12 +43,8 @@ class GridServedRun final : public ServedRun {
  private:
   TrainedRun& run_;
   const GridTask& task_;
-  // Scratch for decide(), kept so a batch allocates nothing once the buffers have grown.
-  GridGame replay_;
-  std::vector<float> observations_;
-  std::vector<int32_t> actions_;
-  std::vector<float> values_;
-  std::vector<const char*> why_;  // [state]: why the robot does not decide there; null where it does
+  GridGame replay_;  // each state's history replayed
+  DecisionBatch batch_;
 };
 
 class GridSession final : public Session {

@@ -10,7 +10,7 @@ GridVecGame::GridVecGame(const GridTask& task, GridMode mode, int num_games)
     : GridVecGame(std::make_shared<const GridLayout>(task, mode), num_games) {}
 
 GridVecGame::GridVecGame(std::shared_ptr<const GridLayout> layout, int num_games)
-    : VecGame(num_games, layout->agents(), layout->obs_size, kGridActions), layout_(std::move(layout)) {
+    : VecGameOf(num_games, layout->agents(), layout->obs_size, kGridActions), layout_(std::move(layout)) {
   const size_t slots = static_cast<size_t>(num_games) * num_agents();
   states_.resize(num_games);
   visited_.assign(static_cast<size_t>(num_games) * kNumAgents * layout_->visited_words, 0);
@@ -24,11 +24,13 @@ GridVecGame::GridVecGame(std::shared_ptr<const GridLayout> layout, int num_games
 
 GridBuffers GridVecGame::buffers(int game) {
   GridBuffers b{};
+  const size_t words = layout_->visited_words;
   for (int a = 0; a < kNumAgents; ++a) {
     b.observation[a] = nullptr;
-    b.visited[a] = visited_.data() + (static_cast<size_t>(game) * kNumAgents + a) * layout_->visited_words;
+    b.visited[a] = visited_.data() + (static_cast<size_t>(game) * kNumAgents + a) * words;
   }
-  for (int slot = 0; slot < num_agents(); ++slot) b.observation[index_of(agents()[slot])] = observation_row(game, slot);
+  const Agent* agent = agents().data();
+  for (int slot = 0; slot < slots(); ++slot) b.observation[index_of(agent[slot])] = observation_row(game, slot);
   return b;
 }
 
@@ -63,15 +65,18 @@ void GridVecGame::start_episode(int game) {
   publish_deciding(game);
 }
 
-VecGame::StepEnd GridVecGame::play_step(int game, std::span<const int32_t> actions) {
+GridVecGame::StepEnd GridVecGame::play_step(int game, const int32_t* actions) {
+  const int n = slots();
+  const Agent* agent = agents().data();
   GridAction joint[kNumAgents] = {GridAction::wait, GridAction::wait};
-  for (int slot = 0; slot < num_agents(); ++slot) joint[index_of(agents()[slot])] = static_cast<GridAction>(actions[slot]);
+  for (int slot = 0; slot < n; ++slot) joint[index_of(agent[slot])] = static_cast<GridAction>(actions[slot]);
   GridEpisode& state = states_[game];
   step_grid(*layout_, state, buffers(game), joint, outcome_);
   bool became_done = false;
-  for (int slot = 0; slot < num_agents(); ++slot) {
-    const GridRecord& rec = outcome_.agent[index_of(agents()[slot])];
-    const size_t k = row(game) + slot;
+  const size_t first = row(game);
+  for (int slot = 0; slot < n; ++slot) {
+    const GridRecord& rec = outcome_.agent[index_of(agent[slot])];
+    const size_t k = first + slot;
     rewards_[k] = static_cast<float>(rec.reward);
     shaped_[k] = static_cast<float>(rec.shaped_reward);
     acted_[k] = rec.acted;
@@ -104,5 +109,7 @@ void GridVecGame::restore(std::string_view bytes) {
   load_parts(bytes, {bytes_of(states_), bytes_of(visited_), bytes_of(observations_), value_bytes(rng_)});
   for (int i = 0; i < num_games(); ++i) publish_deciding(i);
 }
+
+template class VecGameOf<GridVecGame>;  // here, where the step it calls is defined
 
 }  // namespace rarl

@@ -16,7 +16,7 @@
 
 namespace rarl {
 
-class GridVecGame final : public VecGame {
+class GridVecGame final : public VecGameOf<GridVecGame> {
  public:
   GridVecGame(const GridTask& task, GridMode mode, int num_games);
   GridVecGame(std::shared_ptr<const GridLayout> layout, int num_games);
@@ -38,9 +38,10 @@ class GridVecGame final : public VecGame {
   const GridEpisode& episode(int i) const { return states_[i]; }
 
  private:
-  void start_episode(int game) override;
-  StepEnd play_step(int game, std::span<const int32_t> actions) override;
-  void end_episode(int game) override;
+  friend class VecGameOf<GridVecGame>;
+  void start_episode(int game);
+  StepEnd play_step(int game, const int32_t* actions);
+  void end_episode(int game);
 
   GridBuffers buffers(int game);
   void publish_deciding(int game);
@@ -53,5 +54,8 @@ class GridVecGame final : public VecGame {
   uint64_t explore_threshold_ = 0;  // exploring start when the next random number is below it
   SplitMix64 rng_;                  // part of the snapshot
 };
+
+// The loop is compiled once, beside the step it calls (so that it inlines it).
+extern template class VecGameOf<GridVecGame>;
 
 }  // namespace rarl

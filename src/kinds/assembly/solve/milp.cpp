@@ -11,39 +11,72 @@
 #include <fmt/format.h>
 
 #include "kinds/assembly/solve/baselines.hpp"
+#include "util/shared_library.hpp"
 
 namespace rarl {
+namespace {
+
+// CBC's C interface, loaded the first time a programme is solved (RARL_CBC_LIBRARY: the library
+// this was built against), so that the commands that never solve one do not load CBC and the
+// dozen libraries under it.
+#define RARL_CBC_FUNCTION(name) decltype(&Cbc_##name) name = library.function<decltype(Cbc_##name)>("Cbc_" #name)
+struct Cbc {
+  SharedLibrary library{RARL_CBC_LIBRARY};
+  RARL_CBC_FUNCTION(newModel);
+  RARL_CBC_FUNCTION(deleteModel);
+  RARL_CBC_FUNCTION(setLogLevel);
+  RARL_CBC_FUNCTION(setParameter);
+  RARL_CBC_FUNCTION(setMaximumSeconds);
+  RARL_CBC_FUNCTION(addCol);
+  RARL_CBC_FUNCTION(addRow);
+  RARL_CBC_FUNCTION(setMIPStartI);
+  RARL_CBC_FUNCTION(solve);
+  RARL_CBC_FUNCTION(isProvenOptimal);
+  RARL_CBC_FUNCTION(getColSolution);
+  RARL_CBC_FUNCTION(getObjValue);
+  RARL_CBC_FUNCTION(getBestPossibleObjValue);
+  RARL_CBC_FUNCTION(isSecondsLimitReached);
+};
+#undef RARL_CBC_FUNCTION
+
+const Cbc& loaded_cbc() {
+  static const Cbc cbc;
+  return cbc;
+}
+
+}  // namespace
 
 MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int lower, double time_limit) {
+  const Cbc& cbc = loaded_cbc();
   const auto begin = std::chrono::steady_clock::now();
   const int n = t.size();
   const double M = start.makespan;  // no operation of an optimal schedule ends later
-  std::unique_ptr<Cbc_Model, void (*)(Cbc_Model*)> model(Cbc_newModel(), Cbc_deleteModel);
+  std::unique_ptr<Cbc_Model, void (*)(Cbc_Model*)> model(cbc.newModel(), cbc.deleteModel);
   Cbc_Model* m = model.get();
-  Cbc_setLogLevel(m, 0);
-  Cbc_setParameter(m, "threads", "1");
-  Cbc_setMaximumSeconds(m, time_limit);
+  cbc.setLogLevel(m, 0);
+  cbc.setParameter(m, "threads", "1");
+  cbc.setMaximumSeconds(m, time_limit);
 
   // Columns: C, then S_x and y_x (1: the robot does x) per operation, then o_xz per pair.
   const std::vector<int> tail = tail_lengths(t);
   std::vector<int> head(n, 0);
   for (OpIndex x : t.topological_order())
     for (OpIndex q : t.op(x).after) head[x] = std::max(head[x], head[q] + t.op(q).min_duration());
-  Cbc_addCol(m, "C", lower, M, 1.0, 0, 0, nullptr, nullptr);
+  cbc.addCol(m, "C", lower, M, 1.0, 0, 0, nullptr, nullptr);
   auto S = [](int x) { return 1 + 2 * x; };
   auto Y = [](int x) { return 2 + 2 * x; };
   for (int x = 0; x < n; ++x) {
     const Operation& op = t.op(x);
-    Cbc_addCol(m, fmt::format("S{}", x).c_str(), head[x], M - (tail[x] - op.min_duration()), 0.0, 0, 0, nullptr, nullptr);
+    cbc.addCol(m, fmt::format("S{}", x).c_str(), head[x], M - (tail[x] - op.min_duration()), 0.0, 0, 0, nullptr, nullptr);
     const double y_lo = op.can(Agent::human) ? 0 : 1, y_hi = op.can(Agent::robot) ? 1 : 0;
-    Cbc_addCol(m, fmt::format("y{}", x).c_str(), y_lo, y_hi, 0.0, 1, 0, nullptr, nullptr);
+    cbc.addCol(m, fmt::format("y{}", x).c_str(), y_lo, y_hi, 0.0, 1, 0, nullptr, nullptr);
   }
   auto row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
     std::vector<int> cols;
     std::vector<double> coefs;
     for (const auto& [c, v] : terms)
       if (v != 0) cols.push_back(c), coefs.push_back(v);
-    Cbc_addRow(m, "", static_cast<int>(cols.size()), cols.data(), coefs.data(), 'G', rhs);
+    cbc.addRow(m, "", static_cast<int>(cols.size()), cols.data(), coefs.data(), 'G', rhs);
   };
   // p_x = h_x + (r_x - h_x) y_x; an agent without a duration is excluded by y's bounds.
   auto r_of = [&](int x) { return static_cast<double>(t.op(x).can(Agent::robot) ? t.op(x).duration.robot : 0); };
@@ -73,7 +106,7 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
       const bool both_robot = t.op(x).can(Agent::robot) && t.op(z).can(Agent::robot);
       const bool both_human = t.op(x).can(Agent::human) && t.op(z).can(Agent::human);
       if (!both_robot && !both_human) continue;
-      Cbc_addCol(m, fmt::format("o{}_{}", x, z).c_str(), 0, 1, 0.0, 1, 0, nullptr, nullptr);
+      cbc.addCol(m, fmt::format("o{}_{}", x, z).c_str(), 0, 1, 0.0, 1, 0, nullptr, nullptr);
       const int o = col++;
       pairs.push_back({x, z, o});
       if (both_robot) {
@@ -100,16 +133,16 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
     value[Y(w.op)] = w.agent == Agent::robot ? 1 : 0;
   }
   for (const auto& p : pairs) value[p.col] = s_of[p.x] <= s_of[p.z] ? 1 : 0;
-  Cbc_setMIPStartI(m, col, index.data(), value.data());
+  cbc.setMIPStartI(m, col, index.data(), value.data());
 
-  Cbc_solve(m);
+  cbc.solve(m);
   MilpResult out;
   out.binaries = static_cast<int>(pairs.size()) + n;
   out.rows = rows;
-  out.optimal = Cbc_isProvenOptimal(m) != 0;
+  out.optimal = cbc.isProvenOptimal(m) != 0;
   out.plan = start;
-  const double* sol = Cbc_getColSolution(m);
-  if (sol && Cbc_getObjValue(m) < start.makespan - 0.5) {
+  const double* sol = cbc.getColSolution(m);
+  if (sol && cbc.getObjValue(m) < start.makespan - 0.5) {
     // The programme's starts may be fractional: keep its assignment and order, left-shifted.
     std::vector<double> priority(n);
     std::vector<Agent> agents(n);
@@ -121,12 +154,12 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
     if (shifted.makespan < out.plan.makespan) out.plan = std::move(shifted);
   }
   out.upper = out.plan.makespan;
-  const double bound = Cbc_getBestPossibleObjValue(m);
+  const double bound = cbc.getBestPossibleObjValue(m);
   out.lower = std::max(lower, static_cast<int>(std::ceil(bound - 1e-6)));
   if (out.optimal) out.lower = std::max(out.lower, out.upper);
   out.lower = std::min(out.lower, out.upper);
   out.status = out.optimal                          ? "optimal"
-               : Cbc_isSecondsLimitReached(m) != 0 ? fmt::format("time limit of {:g} s reached", time_limit)
+               : cbc.isSecondsLimitReached(m) != 0 ? fmt::format("time limit of {:g} s reached", time_limit)
                                                     : "stopped";
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return out;

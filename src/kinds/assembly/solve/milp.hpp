@@ -3,7 +3,8 @@
 // two-agent scheduling problem R2|prec|Cmax as a mixed-integer programme (who does each
 // operation, its start, and the order of every unordered pair on a shared agent; big-M
 // disjunctions), solved by COIN-OR CBC with a time limit and the best list schedule as its
-// starting solution. It reports the gap between the schedule it found and its lower bound.
+// starting solution. It reports the gap between the schedule it found and its lower bound. CBC
+// is loaded the first time a programme is solved (std::runtime_error when it cannot be).
 #include <string>
 
 #include "kinds/assembly/solve/bounds.hpp"
