@@ -26,19 +26,20 @@ class VecGame : public BatchedGame {
   std::span<const uint8_t> action_masks() const final { return masks_; }
   std::span<const uint8_t> deciding() const final { return deciding_; }
   std::span<const float> rewards() const final { return rewards_; }
-  std::span<const float> shaped_rewards() const final { return shaped_; }
+  std::span<const float> shaped_rewards() const final { return shaping_ ? shaped_ : rewards_; }
   std::span<const uint8_t> acted() const final { return acted_; }
   std::span<const uint8_t> agent_done() const final { return agent_done_; }
   std::span<const uint8_t> terminated() const final { return terminated_; }
   std::span<const uint8_t> truncated() const final { return truncated_; }
   std::span<const float> final_observations() const final { return final_observations_; }
   std::span<const float> episode_returns() const final { return episode_returns_; }
-  std::span<const float> episode_shaped_returns() const final { return episode_shaped_; }
+  std::span<const float> episode_shaped_returns() const final { return shaping_ ? episode_shaped_ : episode_returns_; }
   std::span<const int32_t> episode_lengths() const final { return episode_lengths_; }
 
  protected:
-  // `agents`: the slots, in order; masks start all legal and every slot deciding.
-  VecGame(int num_games, std::span<const Agent> agents, int observation_size, int num_actions);
+  // `agents`: the slots, in order; masks start all legal and every slot deciding. A kind without
+  // `shaping` learns from the rewards themselves, and writes no shaped rows.
+  VecGame(int num_games, std::span<const Agent> agents, int observation_size, int num_actions, bool shaping);
 
   // One action per game and slot, each an index below num_actions(): std::invalid_argument
   // otherwise, before any game moves.
@@ -57,15 +58,16 @@ class VecGame : public BatchedGame {
   // The buffers, [game][slot]... as the interface describes them; the kinds write their rows.
   std::vector<float> observations_, final_observations_;
   std::vector<uint8_t> masks_, deciding_;
-  std::vector<float> rewards_, shaped_;
+  std::vector<float> rewards_, shaped_;  // shaped_ empty without shaping
   std::vector<uint8_t> acted_, agent_done_, terminated_, truncated_;
-  std::vector<float> episode_returns_, episode_shaped_;
+  std::vector<float> episode_returns_, episode_shaped_;  // episode_shaped_ empty without shaping
   std::vector<int32_t> episode_lengths_;
 
  private:
   int num_games_;
   std::vector<Agent> agents_;
   int slots_, obs_size_, num_actions_;
+  bool shaping_;
 };
 
 // The loop of a kind's batch `Game`, which supplies (privately, befriending this class):
@@ -78,26 +80,14 @@ class VecGame : public BatchedGame {
 //   void end_episode(int game)        the statistics of the episode that just ended (returns,
 //                                     shaped returns, length and the kind's own), before it
 //                                     starts anew
+//
+// A kind's file instantiates it (template class VecGameOf<Game>;) after its step, so that the
+// loop inlines it; its header declares that instantiation extern.
 template <class Game>
 class VecGameOf : public VecGame {
  public:
-  void reset() final {
-    for (int i = 0; i < num_games(); ++i) game().start_episode(i);
-  }
-
-  void step(std::span<const int32_t> actions) final {
-    check_actions(actions);
-    for (int i = 0; i < num_games(); ++i) {
-      const StepEnd end = game().play_step(i, actions.data() + row(i));
-      terminated_[i] = end.terminated;
-      truncated_[i] = end.truncated;
-      if (!end.terminated && !end.truncated) continue;
-      // Auto-reset: keep what the learner needs of the ended episode, then start the next.
-      keep_final_observations(i);
-      game().end_episode(i);
-      game().start_episode(i);
-    }
-  }
+  void reset() final;
+  void step(std::span<const int32_t> actions) final;
 
  protected:
   using VecGame::VecGame;
@@ -108,5 +98,25 @@ class VecGameOf : public VecGame {
  private:
   Game& game() { return static_cast<Game&>(*this); }
 };
+
+template <class Game>
+void VecGameOf<Game>::reset() {
+  for (int i = 0; i < num_games(); ++i) game().start_episode(i);
+}
+
+template <class Game>
+void VecGameOf<Game>::step(std::span<const int32_t> actions) {
+  check_actions(actions);
+  for (int i = 0; i < num_games(); ++i) {
+    const StepEnd end = game().play_step(i, actions.data() + row(i));
+    terminated_[i] = end.terminated;
+    truncated_[i] = end.truncated;
+    if (!end.terminated && !end.truncated) continue;
+    // Auto-reset: keep what the learner needs of the ended episode, then start the next.
+    keep_final_observations(i);
+    game().end_episode(i);
+    game().start_episode(i);
+  }
+}
 
 }  // namespace rarl

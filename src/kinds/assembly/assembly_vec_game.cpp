@@ -14,7 +14,7 @@ static std::span<const Agent> slots_for(bool scripted_human) { return std::span(
 
 AssemblyVecGame::AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games,
                                  std::shared_ptr<const ScriptedHuman> human, uint64_t seed)
-    : VecGameOf(num_games, slots_for(human != nullptr), layout->obs_size, layout->num_actions),
+    : VecGameOf(num_games, slots_for(human != nullptr), layout->obs_size, layout->num_actions, /*shaping=*/false),
       layout_(std::move(layout)),
       human_(std::move(human)),
       rng_(seed) {
@@ -31,9 +31,11 @@ AssemblyVecGame::AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, i
 AssemblyBuffers AssemblyVecGame::buffers(int game) {
   const size_t g = static_cast<size_t>(game), n = layout_->n;
   AssemblyBuffers b{status_.data() + g * n, missing_.data() + g * n, {}, {}};
-  for (int a = 0; a < num_agents(); ++a) {
-    b.observation[a] = observation_row(game, a);
-    b.mask[a] = mask_row(game, a);
+  float* obs = observation_row(game, 0);
+  uint8_t* mask = mask_row(game, 0);
+  for (int a = 0; a < slots(); ++a) {
+    b.observation[a] = obs + static_cast<size_t>(a) * layout_->obs_size;
+    b.mask[a] = mask + static_cast<size_t>(a) * layout_->num_actions;
   }
   if (human_) b.mask[index_of(Agent::human)] = human_masks_.data() + g * layout_->num_actions;  // no observation: the script reads the state
   return b;
@@ -67,7 +69,8 @@ void AssemblyVecGame::start_episode(int game) {
   publish_deciding(game);
 }
 
-AssemblyVecGame::StepEnd AssemblyVecGame::play_step(int game, const int32_t* actions) {
+// Inlined into the loop (VecGameOf<AssemblyVecGame>, instantiated below): it runs once per game and step.
+[[gnu::always_inline]] inline AssemblyVecGame::StepEnd AssemblyVecGame::play_step(int game, const int32_t* actions) {
   const AssemblyBuffers b = buffers(game);
   AssemblyEpisode& ep = episodes_[game];
   double reward[kNumAgents];
@@ -84,7 +87,7 @@ AssemblyVecGame::StepEnd AssemblyVecGame::play_step(int game, const int32_t* act
   }
   for (int a = 0; a < num_agents(); ++a) {
     const size_t k = row(game) + a;
-    rewards_[k] = shaped_[k] = static_cast<float>(reward[a]);
+    rewards_[k] = static_cast<float>(reward[a]);
     acted_[k] = acted[a];
     agent_done_[k] = ep.terminated;
   }
@@ -95,7 +98,7 @@ AssemblyVecGame::StepEnd AssemblyVecGame::play_step(int game, const int32_t* act
 void AssemblyVecGame::end_episode(int game) {
   const AssemblyEpisode& ep = episodes_[game];
   for (int a = 0; a < num_agents(); ++a)
-    episode_returns_[row(game) + a] = episode_shaped_[row(game) + a] = static_cast<float>(ep.returns[a]);
+    episode_returns_[row(game) + a] = static_cast<float>(ep.returns[a]);
   episode_lengths_[game] = ep.steps;
   episode_times_[game] = ep.t;
 }

@@ -26,7 +26,7 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
                   std::shared_ptr<const ScriptedHuman> human = nullptr, uint64_t seed = 0);
 
   const AssemblyLayout& layout() const { return *layout_; }
-  // Both agents' parts end with the assembly. No shaping: shaped rewards are the rewards.
+  // Both agents' parts end with the assembly; no shaping: the shaped rewards are the rewards.
   // The makespan of each game that terminated in the last step (t when truncated).
   std::span<const int32_t> episode_times() const { return episode_times_; }
 

@@ -13,8 +13,7 @@ namespace {
 
 GridMode mode_of(const PlaySettings& s) {
   if (s.alone) return *s.alone == Agent::robot ? GridMode::single : GridMode::single_human;
-  if (const auto m = grid_mode_named(s.mode)) return *m;
-  throw std::invalid_argument(fmt::format("mode: expected 'multi', 'single' (the robot alone) or 'single-human', not '{}'", s.mode));
+  return grid_mode_of(s.mode);
 }
 
 class GridEnvironment final : public Environment {

@@ -51,10 +51,7 @@ class GridKind final : public Kind {
   int num_actions(const TaskFile&) const override { return kGridActions; }
 
   std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t, const PlaySettings& s) const override {
-    const auto mode = grid_mode_named(s.mode);
-    if (!mode)
-      throw std::invalid_argument(fmt::format("mode: expected 'multi', 'single' (the robot alone) or 'single-human', not '{}'", s.mode));
-    return std::make_unique<GridVecGame>(grid(t), *mode, num_games);
+    return std::make_unique<GridVecGame>(grid(t), grid_mode_of(s.mode), num_games);
   }
   std::unique_ptr<Environment> make_environment(const TaskFile& t, const PlaySettings& s) const override {
     return make_grid_environment(grid(t), s);
@@ -68,7 +65,7 @@ class GridKind final : public Kind {
     g.describe = [p = batch.get()](int game, int slot, Json& j) {
       j["terminal"] = p->episode_terminals()[static_cast<size_t>(game) * p->num_agents() + slot];
     };
-    g.shape = {kNumChannels, grid(t).rows, grid(t).cols, batch->layout().varying_inputs()};
+    g.shape = network_input(t, c);
     g.batch = std::move(batch);
     return g;
   }

@@ -20,6 +20,7 @@ enum class GridMode : uint8_t {
 };
 std::string_view name_of(GridMode m);
 std::optional<GridMode> grid_mode_named(std::string_view name);  // "single", "single-human", "multi"
+GridMode grid_mode_of(std::string_view name);  // the same, std::invalid_argument for another name
 
 // Observation channels (case-study.md, section 5).
 enum Channel : int { kObstacles = 0, kSelf = 1, kOther = 2, kTerminals = 3 };

@@ -10,7 +10,7 @@ GridVecGame::GridVecGame(const GridTask& task, GridMode mode, int num_games)
     : GridVecGame(std::make_shared<const GridLayout>(task, mode), num_games) {}
 
 GridVecGame::GridVecGame(std::shared_ptr<const GridLayout> layout, int num_games)
-    : VecGameOf(num_games, layout->agents(), layout->obs_size, kGridActions), layout_(std::move(layout)) {
+    : VecGameOf(num_games, layout->agents(), layout->obs_size, kGridActions, /*shaping=*/true), layout_(std::move(layout)) {
   const size_t slots = static_cast<size_t>(num_games) * num_agents();
   states_.resize(num_games);
   visited_.assign(static_cast<size_t>(num_games) * kNumAgents * layout_->visited_words, 0);
@@ -65,7 +65,8 @@ void GridVecGame::start_episode(int game) {
   publish_deciding(game);
 }
 
-GridVecGame::StepEnd GridVecGame::play_step(int game, const int32_t* actions) {
+// Inlined into the loop (VecGameOf<GridVecGame>, instantiated below): it runs once per game and step.
+[[gnu::always_inline]] inline GridVecGame::StepEnd GridVecGame::play_step(int game, const int32_t* actions) {
   const int n = slots();
   const Agent* agent = agents().data();
   GridAction joint[kNumAgents] = {GridAction::wait, GridAction::wait};
