@@ -65,6 +65,12 @@ TEST(KindRegistry, EveryKindHasATestbed) {
     EXPECT_NE(std::find(beds.begin(), beds.end(), k->name()), beds.end())
         << "kind '" << k->name() << "' has no testbed for the conformance suite (tests/KIND_testbed.cpp)";
   for (const auto& bed : beds) EXPECT_NE(find_kind(bed), nullptr) << "a testbed of no kind: " << bed;
+  // ... and each plays some of its games beside its plain reference.
+  for (const Kind* k : registered_kinds()) {
+    int referenced = 0;
+    for (const ConformanceCase& c : testing::conformance_cases()) referenced += &c.task.kind() == k && c.reference != nullptr;
+    EXPECT_GT(referenced, 0) << "kind '" << k->name() << "' plays no case beside a reference";
+  }
 }
 
 // ---- the conformance suite ------------------------------------------------------------------
@@ -97,8 +103,10 @@ std::string agents_text(std::span<const Agent> agents) {
   return s;
 }
 
-TEST_P(KindConformance, RandomPlayMatchesTheKindsPlainReference) {
-  if (!c().reference) GTEST_SKIP() << "the reference plays no scripted human";
+// The cases with a reference (a reference plays no scripted human).
+class KindReference : public KindConformance {};
+
+TEST_P(KindReference, RandomPlayMatchesTheKindsPlainReference) {
   auto env = environment();
   auto ref = c().reference();
   std::mt19937_64 rng(5);
@@ -343,8 +351,17 @@ TEST_P(KindConformance, ObservationsAreWithinTheirBoundsAndSizes) {
   EXPECT_GT(checked, 100);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryKind, KindConformance, ::testing::ValuesIn(testing::conformance_cases()),
-                         [](const ::testing::TestParamInfo<ConformanceCase>& info) { return info.param.label; });
+std::vector<ConformanceCase> cases_with_references() {
+  std::vector<ConformanceCase> out;
+  for (ConformanceCase& c : testing::conformance_cases())
+    if (c.reference) out.push_back(std::move(c));
+  return out;
+}
+
+std::string label(const ::testing::TestParamInfo<ConformanceCase>& info) { return info.param.label; }
+
+INSTANTIATE_TEST_SUITE_P(EveryKind, KindConformance, ::testing::ValuesIn(testing::conformance_cases()), label);
+INSTANTIATE_TEST_SUITE_P(EveryKind, KindReference, ::testing::ValuesIn(cases_with_references()), label);
 
 }  // namespace
 }  // namespace rarl
