@@ -60,6 +60,7 @@ endif()
 add_library(rarl_rl STATIC rl/rollout_buffer.cpp rl/checkpoint.cpp rl/learner_plugin.cpp rl/trained_run.cpp rl/trainer.cpp)
 target_link_libraries(rarl_rl PUBLIC rarl_core PRIVATE fmt::fmt)
 add_dependencies(rarl_rl rarl_torch)
+target_compile_definitions(rarl_rl PRIVATE RARL_PLUGIN_DIR="${RARL_PLUGIN_DIR}")
 
 # Pictures every kind draws with: cairo (PNG, SVG); the returns of any run (Figure 3).
 add_library(rarl_report STATIC report/canvas.cpp report/chart.cpp report/returns_plot.cpp)

@@ -141,14 +141,24 @@ TEST(AssemblyVecGame, AScriptedHumanPlaysInsideTheBatch) {
       }
     }
     EXPECT_GT(episodes, 20) << turns;
-    // The snapshot carries the script's random state too.
-    const std::string saved = batch.snapshot();
+    // The snapshot carries the script's random state too: a copy restored from it plays on as
+    // the batch does (its bytes are compared through what the games show, not the snapshot's own
+    // bytes, which hold the structs' padding).
     AssemblyVecGame copy(layout, n, human, 1);
-    copy.restore(saved);
-    batch.step(actions);
-    copy.step(actions);
-    EXPECT_TRUE(std::equal(batch.observations().begin(), batch.observations().end(), copy.observations().begin()));
-    EXPECT_EQ(batch.snapshot(), copy.snapshot());
+    copy.restore(batch.snapshot());
+    for (int step = 0; step < 100; ++step) {
+      for (int i = 0; i < n; ++i) {
+        const auto mask = batch.action_masks().subspan(static_cast<size_t>(i) * layout->num_actions, layout->num_actions);
+        std::vector<int32_t> legal;
+        for (int a = 0; a < layout->num_actions; ++a)
+          if (mask[a]) legal.push_back(a);
+        actions[i] = legal[robot_rng.below(legal.size())];
+      }
+      batch.step(actions);
+      copy.step(actions);
+      ASSERT_TRUE(std::equal(batch.observations().begin(), batch.observations().end(), copy.observations().begin())) << step;
+      ASSERT_TRUE(std::equal(batch.rewards().begin(), batch.rewards().end(), copy.rewards().begin())) << step;
+    }
   }
 }
 

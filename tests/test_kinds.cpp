@@ -262,7 +262,6 @@ TEST_P(KindConformance, ASnapshotRestoresEveryLiveEpisode) {
           << i;
     }
   }
-  EXPECT_EQ(a->snapshot(), b->snapshot());
   auto other = batch(2);
   EXPECT_THROW(other->restore(a->snapshot()), std::runtime_error);  // another batch's episodes do not fit
 }

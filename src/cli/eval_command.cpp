@@ -22,7 +22,7 @@ struct Eval {
       loaded.push_back(load_trained_run(r));
       if (&loaded.back().kind() != &loaded.front().kind())
         throw InputError({r, 0, 0}, "was trained on a task of kind " + std::string(loaded.back().kind().name()),
-                         "expected runs of one kind (the first is of kind " + std::string(loaded.front().kind().name()) + ")");
+                         "expected runs of one kind; the first is of kind " + std::string(loaded.front().kind().name()));
     }
     request.progress = [](const std::string& line) { std::cerr << line << "\n"; };
     loaded.front().kind().evaluate(loaded, request, std::cout);

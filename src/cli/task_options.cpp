@@ -43,6 +43,4 @@ TaskFile TaskOptions::load() const {
   return load_task_file(file, overrides);
 }
 
-std::string TaskOptions::source() const { return file.empty() ? std::string(kBuiltinSource) : file; }
-
 }  // namespace rarl::cli

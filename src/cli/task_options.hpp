@@ -21,7 +21,6 @@ struct TaskOptions {
   std::vector<Override> task_overrides() const;
   // The `--set train.KEY=VALUE` settings, for the training config.
   std::vector<Override> train_overrides() const;
-  std::string source() const;
 };
 
 }  // namespace rarl::cli

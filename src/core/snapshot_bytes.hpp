@@ -46,7 +46,7 @@ inline void load_parts(std::string_view bytes, std::initializer_list<std::span<s
   if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
   size_t pos = 0;
   for (const auto& p : parts) {
-    std::memcpy(p.data(), bytes.data() + pos, p.size());
+    if (!p.empty()) std::memcpy(p.data(), bytes.data() + pos, p.size());  // an empty part may have no address
     pos += p.size();
   }
 }

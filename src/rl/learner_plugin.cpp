@@ -1,6 +1,8 @@
 // make_learner: libtorch, inside the plugin librarl_torch.so, is loaded the first time a learner
-// is made. The plugin is found through the run path of the program (or module) that asks: the
-// build folder's lib/ while built, $ORIGIN once the Python module is installed.
+// is made. The plugin is looked for beside the program or module that asks (an installed Python
+// module keeps it there), in the build's lib/ folder (RARL_PLUGIN_DIR), then by the system's
+// library search. The paths are spelled out rather than left to the run path: a sanitizer's
+// dlopen does not search the run path of its caller.
 #include "rl/learner.hpp"
 #include "util/shared_library.hpp"
 
@@ -11,7 +13,9 @@ using MakeTorchLearner = rarl::Learner*(const rarl::TrainConfig*, const rarl::Ob
 namespace rarl {
 
 std::unique_ptr<Learner> make_learner(const TrainConfig& config, ObservationShape shape, int num_actions) {
-  static SharedLibrary plugin("librarl_torch.so");
+  static constexpr const char* kPlugin = "librarl_torch.so";
+  static SharedLibrary plugin({folder_of(reinterpret_cast<const void*>(&make_learner)) + "/" + kPlugin,
+                               std::string(RARL_PLUGIN_DIR) + "/" + kPlugin, kPlugin});
   static MakeTorchLearner* const make = plugin.function<MakeTorchLearner>("rarl_make_torch_learner");
   return std::unique_ptr<Learner>(make(&config, &shape, num_actions));
 }

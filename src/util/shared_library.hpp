@@ -5,17 +5,19 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rarl {
 
 class SharedLibrary {
  public:
-  // `file`: a path, or a file name found by the library search of the program that asks (its
-  // run path, LD_LIBRARY_PATH, the system's folders).
-  explicit SharedLibrary(std::string file) : file_(std::move(file)) {}
+  // The places to load it from, tried in order: paths, or file names for the system's library
+  // search.
+  explicit SharedLibrary(std::vector<std::string> candidates) : candidates_(std::move(candidates)) {}
+  explicit SharedLibrary(std::string file) : SharedLibrary(std::vector<std::string>{std::move(file)}) {}
 
   // The function `name` of the library, loading it first. Throws std::runtime_error saying what
-  // could not be loaded or found.
+  // could not be loaded (and where it was looked for) or found.
   template <class Function>
   Function* function(const char* name) {
     return reinterpret_cast<Function*>(symbol(name));
@@ -24,10 +26,14 @@ class SharedLibrary {
  private:
   void* symbol(const char* name);
 
-  std::string file_;
+  std::vector<std::string> candidates_;
   std::once_flag loaded_;
   void* handle_ = nullptr;
-  std::string error_;
+  std::string loaded_from_, error_;
 };
+
+// The folder of the program or shared object that holds `address` (the code asking), for
+// libraries that are kept beside it.
+std::string folder_of(const void* address);
 
 }  // namespace rarl
