@@ -326,7 +326,7 @@ TEST_F(Serve, TheBoundInNextHoldsAgainstEveryHuman) {
     }
   // Without bounds (--max-states 0) next says why.
   ServiceOptions no_bounds;
-  no_bounds.max_states = 0;
+  no_bounds.runs.max_states = 0;
   DecisionService plain({root / "line"}, no_bounds);
   const json s = json::parse(plain.handle("POST", "/v1/sessions", R"({"policy": "line"})").body);
   EXPECT_NE(s["next"]["bound"]["why"].get<std::string>().find("off"), std::string::npos) << s.dump();

@@ -102,7 +102,7 @@ void add_serve_command(CLI::App& app, std::vector<Command>& commands) {
                   "record every accepted change in DIR/journal.jsonl, flushed before each reply; started again on it, the "
                   "service has every session back")
       ->type_name("DIR");
-  cmd->add_option("--max-states", s->service_options.max_states,
+  cmd->add_option("--max-states", s->service_options.runs.max_states,
                   "the exact solver's state limit for an assembly robot's certified bound (searched at start-up); 0: no "
                   "bounds; default 1000000")
       ->check(CLI::NonNegativeNumber);

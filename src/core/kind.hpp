@@ -70,10 +70,6 @@ struct ReproduceRequest {
   std::function<void(const std::string&)> progress;  // one line per finished step
 };
 
-struct ServeOptions {
-  int64_t max_states = 1'000'000;  // the exact solver's limit for certified bounds; 0: none
-};
-
 class Kind {
  public:
   virtual ~Kind() = default;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/agents.hpp"
@@ -42,6 +43,41 @@ class Session {
 
  private:
   std::optional<Json> next_;
+};
+
+// The actions the agents reported for the coming step, as both kinds' sessions gather them: the
+// step is played once every agent that acts in it has reported; until then a report waits.
+template <class Action>
+class PendingStep {
+ public:
+  bool has(Agent a) const { return action_[index_of(a)].has_value(); }
+  // Keeps `a`'s action; returns the agent still awaited (`acts(b)` and no report yet), if any.
+  template <class Acts>
+  std::optional<Agent> report(Agent a, Action action, const Acts& acts) {
+    action_[index_of(a)] = action;
+    for (Agent b : kAgents)
+      if (acts(b) && !has(b)) return b;
+    return std::nullopt;
+  }
+  // The step's actions (`idle` for an agent that did not report), forgotten once taken.
+  std::pair<Action, Action> take(Action idle) {
+    const std::pair<Action, Action> both{action_[0].value_or(idle), action_[1].value_or(idle)};
+    action_[0].reset();
+    action_[1].reset();
+    return both;
+  }
+  // For the state's "reported" flags.
+  void reported(bool out[kNumAgents]) const {
+    for (Agent a : kAgents) out[index_of(a)] = has(a);
+  }
+
+ private:
+  std::optional<Action> action_[kNumAgents];
+};
+
+// What a kind needs to know to serve a run.
+struct ServeOptions {
+  int64_t max_states = 1'000'000;  // the exact solver's limit for certified bounds; 0: none
 };
 
 class ServedRun {

@@ -243,7 +243,7 @@ struct DecisionService::Impl {
 DecisionService::DecisionService(const std::vector<fs::path>& runs, const ServiceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   for (const auto& dir : runs) {
-    auto p = std::make_unique<ServedPolicy>(dir, ServeOptions{options.max_states});
+    auto p = std::make_unique<ServedPolicy>(dir, options.runs);
     if (impl_->policies.count(p->name()))
       throw InputError({dir.string(), 0, 0}, "two runs are named '" + p->name() + "'", "expected runs in folders of different names");
     impl_->policies.emplace(p->name(), std::move(p));

@@ -27,6 +27,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/served_run.hpp"
+
 namespace rarl {
 
 struct ServiceReply {
@@ -37,7 +39,7 @@ struct ServiceReply {
 
 struct ServiceOptions {
   std::filesystem::path journal_dir;  // empty: no journal
-  int64_t max_states = 1'000'000;     // the exact solver's limit for assembly bounds; 0: no bounds
+  ServeOptions runs{};                // for each run's kind (an assembly's certified bounds)
 };
 
 class DecisionService {

@@ -12,6 +12,10 @@
 
 namespace rarl {
 
+ObservationSpec assembly_observation_spec(const AssemblyTask& task) {
+  return {{assembly_observation_size(task.size())}, 0.0f, std::numeric_limits<float>::infinity(), true};
+}
+
 std::string assembly_text(const AssemblyGame& game) {
   const AssemblyEpisode& ep = game.state();
   const AssemblyTask& t = game.task();
@@ -34,7 +38,7 @@ class AssemblyEnvironment final : public Environment {
   AssemblyEnvironment(const AssemblyTask& task, std::unique_ptr<ScriptedHuman> human) : game_(task), human_(std::move(human)) {
     possible_.push_back(Agent::robot);
     if (!human_) possible_.push_back(Agent::human);
-    spec_ = {{game_.layout().obs_size}, 0.0f, std::numeric_limits<float>::infinity(), true};
+    spec_ = assembly_observation_spec(task);
     reset(1);
   }
 

@@ -15,6 +15,9 @@ namespace rarl {
 // std::invalid_argument for a grid mode other than "multi", a human left alone, or a bad spec.
 std::unique_ptr<Environment> make_assembly_environment(const AssemblyTask& task, const PlaySettings& settings);
 
+// What an agent observes: assembly_observation_size floats, each at least 0, with an action mask.
+ObservationSpec assembly_observation_spec(const AssemblyTask& task);
+
 // The operations, their statuses and who works on what, as text.
 std::string assembly_text(const AssemblyGame& game);
 

@@ -1,7 +1,5 @@
 #include "kinds/assembly/assembly_kind.hpp"
 
-#include <limits>
-
 #include <fmt/format.h>
 
 #include "core/kind_registry.hpp"
@@ -40,9 +38,7 @@ class AssemblyKind final : public Kind {
     return {{"operations", ids}};
   }
 
-  ObservationSpec observation_spec(const TaskFile& t) const override {
-    return {{AssemblyLayout(assembly(t)).obs_size}, 0.0f, std::numeric_limits<float>::infinity(), true};
-  }
+  ObservationSpec observation_spec(const TaskFile& t) const override { return assembly_observation_spec(assembly(t)); }
   int num_actions(const TaskFile& t) const override { return num_assembly_actions(assembly(t).size()); }
 
   // settings.human: a scripted human plays inside the batch, which then shows the robot alone.
@@ -83,7 +79,7 @@ class AssemblyKind final : public Kind {
     return g;
   }
   ObservationShape network_input(const TaskFile& t, const TrainConfig&) const override {
-    return {AssemblyLayout(assembly(t)).obs_size, 1, 1};
+    return {assembly_observation_size(assembly(t).size()), 1, 1};
   }
   std::string partner(const TrainConfig& c) const override { return "with the " + c.human + " human"; }
 

@@ -19,7 +19,7 @@ AssemblyLayout::AssemblyLayout(const AssemblyTask& t)
     : task(t),
       n(t.size()),
       num_actions(num_assembly_actions(t.size())),
-      obs_size(kOpFeatures * t.size() + kGlobalFeatures),
+      obs_size(assembly_observation_size(t.size())),
       duration(static_cast<size_t>(kNumAgents) * t.size(), 0),
       rework(static_cast<size_t>(kNumAgents) * t.size(), 0),
       succ_begin(t.size() + 1, 0),

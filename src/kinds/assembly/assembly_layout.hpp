@@ -31,6 +31,9 @@ enum GlobalFeature : int {
   kGlobalFeatures
 };
 
+// Floats of one agent's observation of a task of `ops` operations.
+inline int assembly_observation_size(int ops) { return kOpFeatures * ops + kGlobalFeatures; }
+
 struct AssemblyLayout {
   explicit AssemblyLayout(const AssemblyTask& task);
 

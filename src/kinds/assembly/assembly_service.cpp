@@ -99,7 +99,8 @@ class AssemblySession final : public Session {
   explicit AssemblySession(AssemblyServedRun& served) : served_(served), game_(served.layout()) {}
 
   Json state() const override {
-    const bool reported[kNumAgents] = {pending_[0].has_value(), pending_[1].has_value()};
+    bool reported[kNumAgents];
+    pending_.reported(reported);
     return assembly_state_json(game_, reported);
   }
 
@@ -108,20 +109,14 @@ class AssemblySession final : public Session {
     const std::vector<ScriptedAction> parsed = parse_assembly_actions(text, served_.task(), "action");
     if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID or wait"};
     const AssemblyAction action = parsed.front().action;
-    if (pending_[index_of(agent)])
+    if (pending_.has(agent))
       throw Refused{409, fmt::format("the {} has already acted at t = {}", name_of(agent), game_.state().t)};
     if (const std::string why = game_.explain(agent, action); !why.empty()) throw Refused{409, why};
-    pending_[index_of(agent)] = action;
-    Json out;
-    for (Agent a : kAgents)
-      if (game_.decides(a) && !pending_[index_of(a)]) {
-        out["waiting_for"] = name_of(a);
-        return out;
-      }
-    const AssemblyStepOutcome& o = game_.step(pending_[0].value_or(AssemblyAction{}), pending_[1].value_or(AssemblyAction{}));
-    pending_[0].reset();
-    pending_[1].reset();
-    Json records = Json::array();
+    if (const auto waiting = pending_.report(agent, action, [&](Agent a) { return game_.decides(a); }))
+      return {{"waiting_for", name_of(*waiting)}};
+    const auto [robot, human] = pending_.take(AssemblyAction{});
+    const AssemblyStepOutcome& o = game_.step(robot, human);
+    Json out, records = Json::array();
     for (int i = 0; i < o.count; ++i) {
       const AssemblyRecord& r = o.records[i];
       records.push_back({{"t", r.t},
@@ -149,7 +144,7 @@ class AssemblySession final : public Session {
 
   AssemblyServedRun& served_;
   AssemblyGame game_;
-  std::optional<AssemblyAction> pending_[kNumAgents];
+  PendingStep<AssemblyAction> pending_;
 };
 
 std::unique_ptr<Session> AssemblyServedRun::open_session() { return std::make_unique<AssemblySession>(*this); }

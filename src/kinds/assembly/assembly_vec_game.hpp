@@ -1,7 +1,8 @@
 #pragma once
 // N assembly games stepped together behind the BatchedGame interface (core/vec_game.hpp keeps
 // the batch's books): the shared state of each game (operation statuses, missing-predecessor
-// counts) lives in flat buffers owned by the batch.
+// counts) lives in flat buffers owned by the batch. Both agents' parts end with the assembly;
+// there is no shaping (the shaped rewards are the rewards).
 // With a scripted human the batch plays the human itself and shows the robot alone (one slot):
 // each step then runs from one robot decision to the next, the human's decisions in between
 // played by the script, their rewards summed. step() never allocates.
@@ -26,7 +27,6 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
                   std::shared_ptr<const ScriptedHuman> human = nullptr, uint64_t seed = 0);
 
   const AssemblyLayout& layout() const { return *layout_; }
-  // Both agents' parts end with the assembly; no shaping: the shaped rewards are the rewards.
   // The makespan of each game that terminated in the last step (t when truncated).
   std::span<const int32_t> episode_times() const { return episode_times_; }
 

@@ -1,6 +1,5 @@
 #include "kinds/grid/grid_environment.hpp"
 
-#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
@@ -9,6 +8,9 @@
 #include "kinds/grid/grid_pictures.hpp"
 
 namespace rarl {
+
+ObservationSpec grid_observation_spec(const GridTask& task) { return {{kNumChannels, task.rows, task.cols}, 0.0f, 1.0f, false}; }
+
 namespace {
 
 GridMode mode_of(const PlaySettings& s) {
@@ -18,10 +20,7 @@ GridMode mode_of(const PlaySettings& s) {
 
 class GridEnvironment final : public Environment {
  public:
-  GridEnvironment(const GridTask& task, GridMode mode) : game_(task, mode) {
-    const GridLayout& L = game_.layout();
-    possible_ = L.agents();
-    spec_ = {{kNumChannels, L.rows, L.cols}, 0.0f, 1.0f, false};
+  GridEnvironment(const GridTask& task, GridMode mode) : game_(task, mode), possible_(game_.layout().agents()), spec_(grid_observation_spec(task)) {
     restart();
   }
 

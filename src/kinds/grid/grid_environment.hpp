@@ -10,6 +10,9 @@
 
 namespace rarl {
 
+// What an agent observes: the 4 x rows x cols image, every entry in [0, 1], no mask.
+ObservationSpec grid_observation_spec(const GridTask& task);
+
 // settings.mode: "multi", "single" (the robot alone) or "single-human"; settings.alone: that
 // agent alone (a grid has no scripted human: settings.human is not read). std::invalid_argument
 // for any other mode.

@@ -14,7 +14,6 @@
 #include "kinds/grid/grid_service.hpp"
 #include "kinds/grid/grid_text.hpp"
 #include "kinds/grid/grid_vec_game.hpp"
-#include "util/input_error.hpp"
 
 namespace rarl {
 namespace {
@@ -45,9 +44,7 @@ class GridKind final : public Kind {
   std::string draw(const TaskFile& t, bool colour) const override { return draw_task(grid(t), colour); }
   Json facts(const TaskFile& t) const override { return {{"rows", grid(t).rows}, {"cols", grid(t).cols}}; }
 
-  ObservationSpec observation_spec(const TaskFile& t) const override {
-    return {{kNumChannels, grid(t).rows, grid(t).cols}, 0.0f, 1.0f, false};
-  }
+  ObservationSpec observation_spec(const TaskFile& t) const override { return grid_observation_spec(grid(t)); }
   int num_actions(const TaskFile&) const override { return kGridActions; }
 
   std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t, const PlaySettings& s) const override {

@@ -52,7 +52,8 @@ class GridSession final : public Session {
   explicit GridSession(GridServedRun& served) : served_(served), game_(served.task(), GridMode::multi) {}
 
   Json state() const override {
-    const bool reported[kNumAgents] = {pending_[0].has_value(), pending_[1].has_value()};
+    bool reported[kNumAgents];
+    pending_.reported(reported);
     return grid_state_json(game_, history_, reported);
   }
 
@@ -60,23 +61,17 @@ class GridSession final : public Session {
   Json play(Agent agent, const std::string& text) override {
     if (!game_.acts(agent))
       throw Refused{409, fmt::format("the {} does not act: {}", name_of(agent), game_.over() ? "the episode is over" : "it is done")};
-    if (pending_[index_of(agent)])
+    if (pending_.has(agent))
       throw Refused{409, fmt::format("the {} has already acted in step {}; waiting for the {}", name_of(agent),
                                      game_.state().time_step, name_of(other(agent)))};
     const std::vector<GridAction> actions = parse_actions(text, "action");
     if (actions.size() != 1) throw Refused{400, "expected one action letter (U, D, L, R or W)"};
-    pending_[index_of(agent)] = actions.front();
-    Json out;
-    for (Agent a : kAgents)
-      if (game_.acts(a) && !pending_[index_of(a)]) {
-        out["waiting_for"] = name_of(a);
-        return out;
-      }
+    if (const auto waiting = pending_.report(agent, actions.front(), [&](Agent a) { return game_.acts(a); }))
+      return {{"waiting_for", name_of(*waiting)}};
     const int step = game_.state().time_step;
-    const GridStepOutcome& o = game_.step(pending_[0].value_or(GridAction::wait), pending_[1].value_or(GridAction::wait));
-    pending_[0].reset();
-    pending_[1].reset();
-    Json records = Json::array();
+    const auto [robot, human] = pending_.take(GridAction::wait);
+    const GridStepOutcome& o = game_.step(robot, human);
+    Json out, records = Json::array();
     for (Agent a : {Agent::human, Agent::robot}) {
       const GridRecord& r = o.agent[index_of(a)];
       if (!r.acted) continue;
@@ -100,7 +95,7 @@ class GridSession final : public Session {
 
   GridServedRun& served_;
   GridGame game_;
-  std::optional<GridAction> pending_[kNumAgents];
+  PendingStep<GridAction> pending_;
   std::string history_[kNumAgents];  // the letters each agent played, for the state's history
 };
 

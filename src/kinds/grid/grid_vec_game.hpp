@@ -1,7 +1,8 @@
 #pragma once
 // N grid games stepped together behind the BatchedGame interface (core/vec_game.hpp keeps the
 // batch's books): each game's episode state and visited-cell bitsets live in flat buffers owned
-// by the batch. Agents are indexed by slot: the present agents in the order of
+// by the batch. Every action is legal for an agent on the grid; a done agent's only action is
+// wait. Agents are indexed by slot: the present agents in the order of
 // GridLayout::agents() (robot first). step() never allocates.
 #include <memory>
 #include <span>
@@ -27,7 +28,6 @@ class GridVecGame final : public VecGameOf<GridVecGame> {
   // from random distinct open non-terminal cells instead of the task's starts.
   void set_exploring_starts(double probability, uint64_t seed);
 
-  // Every action is legal for an agent on the grid; a done agent's only action is wait.
   // Valid for the games that ended in the last step: the terminal each slot ended at, 0 = none.
   std::span<const StateId> episode_terminals() const { return episode_terminals_; }  // [game][slot]
 
