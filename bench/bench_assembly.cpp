@@ -18,9 +18,9 @@
 #include <fmt/format.h>
 
 #include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
-#include "kinds/assembly/product_import.hpp"
 
 namespace rarl {
 namespace {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "kinds/grid/grid_game.hpp"
-#include "kinds/grid/grid_vec_game.hpp"
 #include "kinds/grid/grid_loader.hpp"
+#include "kinds/grid/grid_vec_game.hpp"
 
 namespace rarl {
 namespace {

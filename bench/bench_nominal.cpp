@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "kinds/assembly/solve/values.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/values.hpp"
 
 int main(int argc, char** argv) {
   using namespace rarl;

@@ -14,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/task_file.hpp"
 #include "rl/trainer.hpp"
 #include "serve/decision_service.hpp"
-#include "core/task_file.hpp"
 
 namespace {
 

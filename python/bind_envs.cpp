@@ -19,9 +19,8 @@ namespace {
 
 py::str agent_key(Agent a) { return a == Agent::robot ? py::str("robot") : py::str("human"); }
 
-Agent agent_named(const std::string& s, const char* what) {
-  if (s == "robot") return Agent::robot;
-  if (s == "human") return Agent::human;
+Agent agent_given(const std::string& s, const char* what) {
+  if (const auto a = agent_named(s)) return *a;
   throw py::value_error(fmt::format("{}: unknown agent '{}' (expected 'robot' or 'human')", what, s));
 }
 
@@ -48,7 +47,7 @@ class EnvCore {
  public:
   EnvCore(const TaskHandle& t, const std::string& mode, const std::string& human, const std::optional<std::string>& alone) {
     PlaySettings s{mode, human, std::nullopt};
-    if (alone) s.alone = agent_named(*alone, "agent");
+    if (alone) s.alone = agent_given(*alone, "agent");
     env_ = t.task.kind().make_environment(t.task, s);
   }
 
@@ -78,7 +77,7 @@ class EnvCore {
     int32_t chosen[kNumAgents] = {0, 0};
     bool given[kNumAgents] = {false, false};
     for (const auto& [key, value] : actions) {
-      const Agent a = agent_named(py::cast<std::string>(py::str(key)), "actions");
+      const Agent a = agent_given(py::cast<std::string>(py::str(key)), "actions");
       if (std::find(acting.begin(), acting.end(), a) == acting.end())
         throw py::value_error(fmt::format("actions: the {} is not a live agent (env.agents)", name_of(a)));
       chosen[index_of(a)] = action_index(value, env_->num_actions(), a);

@@ -44,11 +44,12 @@ class PolicyCore {
   }
 
  private:
-  Policy& learner_of(const std::string& agent) {
-    if (agent == "robot") return *run_.robot;
-    if (agent == "human" && run_.human) return *run_.human;
-    throw py::value_error(agent == "human" ? "this run has no trained human (only adversarial runs do)"
-                                           : "agent: expected 'robot' or 'human'");
+  Policy& learner_of(const std::string& name) {
+    const std::optional<Agent> agent = agent_named(name);
+    if (agent == Agent::robot) return *run_.robot;
+    if (agent == Agent::human && run_.human) return *run_.human;
+    throw py::value_error(agent == Agent::human ? "this run has no trained human (only adversarial runs do)"
+                                                : "agent: expected 'robot' or 'human'");
   }
 
   TrainedRun run_;

@@ -5,8 +5,8 @@
 #include <array>
 #include <vector>
 
-#include "kinds/grid/grid_rules.hpp"
 #include "kinds/grid/grid_layout.hpp"
+#include "kinds/grid/grid_rules.hpp"
 
 namespace rarl::testing {
 

@@ -5,12 +5,12 @@
 
 #include <filesystem>
 
-#include "temp_folder.hpp"
 #include "kinds/grid/grid_eval.hpp"
 #include "kinds/grid/grid_humans.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
 

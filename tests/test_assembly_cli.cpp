@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "temp_folder.hpp"
 #include "cli_runner.hpp"
+#include "temp_folder.hpp"
 
 namespace rarl {
 namespace {

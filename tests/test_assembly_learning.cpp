@@ -9,15 +9,15 @@
 #include <filesystem>
 #include <fstream>
 
-#include "temp_folder.hpp"
 #include "assembly_cooperative.hpp"
 #include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_eval.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 #include "rl/learner.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "kinds/assembly/solve/baselines.hpp"
-#include "kinds/assembly/solve/exact_solver.hpp"
+#include "temp_folder.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {

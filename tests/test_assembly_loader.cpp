@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "assembly_tasks.hpp"
-#include "kinds/assembly/assembly_loader.hpp"
 #include "core/kind.hpp"
+#include "kinds/assembly/assembly_loader.hpp"
 #include "kinds/grid/grid_loader.hpp"
 #include "util/input_error.hpp"
 

@@ -10,9 +10,9 @@
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
 #include "assembly_values.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/plan.hpp"
-#include "kinds/assembly/product_import.hpp"
 
 namespace rarl {
 namespace {

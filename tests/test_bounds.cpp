@@ -7,10 +7,10 @@
 
 #include "assembly_tasks.hpp"
 #include "assembly_values.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 #include "kinds/assembly/solve/milp.hpp"
-#include "kinds/assembly/product_import.hpp"
 
 namespace rarl {
 namespace {

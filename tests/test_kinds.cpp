@@ -37,7 +37,7 @@ TEST(KindRegistry, HoldsEachKindOnceByName) {
   EXPECT_EQ(kind_names().rfind("grid", 0), 0u) << kind_names();  // messages list the grid first, as they always have
   for (const Kind* k : kinds) EXPECT_NE(kind_names().find(k->name()), std::string::npos) << k->name();
   EXPECT_EQ(find_kind("spreadsheet"), nullptr);
-  EXPECT_EQ(find_kind(kUnnamedKind)->name(), "grid");
+  EXPECT_EQ(load_task_text("name: x\n", "x.yaml").kind().name(), "grid");  // the paper's files name no kind
 }
 
 TEST(KindRegistry, AFileNamesItsKindAndAnUnknownKindIsALocatedError) {
@@ -110,7 +110,7 @@ TEST_P(KindReference, RandomPlayMatchesTheKindsPlainReference) {
   auto env = environment();
   auto ref = c().reference();
   std::mt19937_64 rng(5);
-  int ended = 0;
+  int steps = 0;
   for (int episode = 0; episode < 40; ++episode) {
     env->reset(episode + 1);
     ref->reset();
@@ -138,10 +138,10 @@ TEST_P(KindReference, RandomPlayMatchesTheKindsPlainReference) {
         ASSERT_EQ(env->terminated(a), ref->terminated(a)) << where << " " << name_of(a);
         ASSERT_EQ(env->truncated(a), ref->truncated(a)) << where << " " << name_of(a);
       }
+      ++steps;
     }
-    ++ended;
   }
-  EXPECT_EQ(ended, 40);
+  EXPECT_GT(steps, 40 * 3);  // whole episodes were compared, not only their starts
 }
 
 TEST_P(KindConformance, ABatchIsNSingleGamesAcrossAutoResets) {

@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "temp_folder.hpp"
 #include "kinds/grid/grid_frames.hpp"
 #include "kinds/grid/grid_pictures.hpp"
 #include "report/returns_plot.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {

@@ -9,10 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "temp_folder.hpp"
+#include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_study.hpp"
 #include "kinds/grid/grid_reproduction.hpp"
-#include "assembly_tasks.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {

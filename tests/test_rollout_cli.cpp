@@ -6,8 +6,8 @@
 
 #include <fstream>
 
-#include "temp_folder.hpp"
 #include "cli_runner.hpp"
+#include "temp_folder.hpp"
 
 namespace rarl {
 namespace {

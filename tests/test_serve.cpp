@@ -14,14 +14,14 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include "temp_folder.hpp"
 #include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_eval.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "kinds/assembly/solve/exact_solver.hpp"
 #include "serve/http_server.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "temp_folder.hpp"
 #include "cli_runner.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 
 namespace rarl {

@@ -11,11 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "temp_folder.hpp"
 #include "kinds/grid/grid_eval.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
+#include "temp_folder.hpp"
 #include "test_tasks.hpp"
 #include "util/input_error.hpp"
 

@@ -15,10 +15,15 @@ def check_render_mode(render_mode, task, core):
         raise ValueError(f"render_mode: expected one of {modes} for a {task.kind} task, not {render_mode!r}")
 
 
+def observation_box(core):
+    """The Box of one observation, as the game's kind bounds it (also the global state's)."""
+    return spaces.box(core.observation_low, core.observation_high, tuple(core.observation_shape))
+
+
 def observation_space(core):
     """The space of one agent's observation: a Box, or with an action mask a Dict of the Box and
     the mask ({"observation", "action_mask"})."""
-    box = spaces.box(core.observation_low, core.observation_high, tuple(core.observation_shape))
+    box = observation_box(core)
     if not core.masked:
         return box
     return spaces.dictionary({"observation": box, "action_mask": spaces.box(0, 1, (core.num_actions,), dtype="int8")})
@@ -61,7 +66,7 @@ class ParallelEnv(_Base):
         self.possible_agents = list(self._core.possible_agents)
         self._observation_spaces = {a: observation_space(self._core) for a in self.possible_agents}
         self._action_spaces = {a: spaces.discrete(self._core.num_actions) for a in self.possible_agents}
-        self.state_space = spaces.box(self._core.observation_low, self._core.observation_high, tuple(self._core.observation_shape))
+        self.state_space = observation_box(self._core)
         self.agents = []
 
     @property

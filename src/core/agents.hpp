@@ -3,6 +3,7 @@
 // Batched buffers index agents by slot, robot first; PerAgent holds one value for each, as task
 // files write it: {robot: ..., human: ...}.
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace rarl {
@@ -14,6 +15,7 @@ inline constexpr Agent kAgents[kNumAgents] = {Agent::robot, Agent::human};
 constexpr int index_of(Agent a) { return static_cast<int>(a); }
 constexpr Agent other(Agent a) { return a == Agent::robot ? Agent::human : Agent::robot; }
 std::string_view name_of(Agent a);
+std::optional<Agent> agent_named(std::string_view name);  // "robot" or "human"; empty otherwise
 
 template <class T>
 struct PerAgent {

@@ -3,9 +3,9 @@
 // parallel API, Gymnasium's API) are written once over this, whatever the kind. Each step every
 // live agent gives an action; what it observes, earns and whether its part ended are read after.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
-#include <optional>
 #include <variant>
 #include <vector>
 

@@ -26,6 +26,10 @@
 #include "core/training_games.hpp"
 #include "util/override.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace rarl {
 
 // `rarl rollout`: scripted actions played through one game, a JSON line (or a table row) each.
@@ -79,7 +83,9 @@ class Kind {
 
   // ---- task files
   // Every problem is an InputError at its line and column; a task that comes back is valid.
-  virtual TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides) const = 0;
+  // `document`: the text's YAML document, already loaded (null when the text is not YAML).
+  virtual TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides,
+                        const YAML::Node* document) const = 0;
   virtual std::string to_yaml(const TaskFile& task) const = 0;
   virtual std::string summary(const TaskFile& task) const = 0;        // one line: rarl task validate
   virtual std::string draw(const TaskFile& task, bool colour) const = 0;  // for a terminal: rarl task show

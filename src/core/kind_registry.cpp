@@ -51,16 +51,10 @@ const Kind& kind_named(std::string_view name, const Location& where) {
   throw InputError(where, problem, "expected " + kind_names());
 }
 
-const Kind& declared_kind(std::string_view text, const std::string& source) {
+const Kind& declared_kind(const YAML::Node* document, const std::string& source) {
   const Kind& unnamed = kind_named(kUnnamedKind, {source, 0, 0});
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception&) {
-    return unnamed;  // the loader reports the syntax error with its location
-  }
-  if (!root.IsMap()) return unnamed;
-  const YAML::Node kind = root["kind"];
+  if (!document || !document->IsMap()) return unnamed;
+  const YAML::Node kind = (*document)["kind"];
   if (!kind.IsDefined()) return unnamed;
   const Location where{source, kind.Mark().line + 1, kind.Mark().column + 1};
   if (!kind.IsScalar()) throw InputError(where, "kind is not a name", "expected " + kind_names());

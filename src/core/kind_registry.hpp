@@ -10,6 +10,10 @@
 
 #include "util/input_error.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace rarl {
 
 class Kind;
@@ -26,9 +30,10 @@ std::span<const Kind* const> registered_kinds();
 const Kind* find_kind(std::string_view name);
 // An InputError at `where` naming the kinds there are (and the nearest) when none has the name.
 const Kind& kind_named(std::string_view name, const Location& where);
-// The kind a task file declares. A file that is not YAML or not a mapping goes to the unnamed
-// kind, whose loader reports the problem with its location.
-const Kind& declared_kind(std::string_view text, const std::string& source);
+// The kind a task file declares in its YAML `document` (null: the file is not YAML). A file that
+// is not YAML or not a mapping goes to the unnamed kind, whose loader reports the problem with its
+// location.
+const Kind& declared_kind(const YAML::Node* document, const std::string& source);
 // "grid or assembly", for messages and help texts.
 std::string kind_names();
 

@@ -87,9 +87,9 @@ class ServedRun {
   virtual void describe(Json& description) const { (void)description; }
   // An action index as the API names it ("U", "start:housing").
   virtual std::string action_name(int32_t action) const = 0;
-  // The robot's greedy action for every state, decided as one batch: [{"action", "value"}] or
-  // {"action": null, "why"} where the robot does not decide. Refused (400) naming the first
-  // state that is not one.
+  // The robot's greedy action for every state of the array `states`, decided as one batch:
+  // [{"action", "value"}] or {"action": null, "why"} where the robot does not decide. Refused
+  // (400) naming the first state that is not one.
   virtual Json decide(const Json& states) = 0;
   // A new episode of the run's task.
   virtual std::unique_ptr<Session> open_session() = 0;

@@ -1,5 +1,7 @@
 #include "core/task_file.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include "core/kind.hpp"
 #include "core/kind_registry.hpp"
 #include "util/input_error.hpp"
@@ -16,7 +18,16 @@ TaskFile load_task_text(std::string_view text, const std::string& source, std::s
     if (o.key == "kind")
       throw InputError({o.label(), 0, 0}, "the kind of a task cannot be set", "expected a task file of the kind wanted");
   check_text(text, source);
-  return declared_kind(text, source).load(text, source, overrides);
+  // Loaded once: its `kind:` is read from it, then its kind's loader reads the rest.
+  YAML::Node document;
+  bool loaded = true;
+  try {
+    document = YAML::Load(std::string(text));
+  } catch (const YAML::Exception&) {
+    loaded = false;  // the loader reports the syntax error with its location
+  }
+  const YAML::Node* yaml = loaded ? &document : nullptr;
+  return declared_kind(yaml, source).load(text, source, overrides, yaml);
 }
 
 TaskFile load_task_file(const std::string& path, std::span<const Override> overrides) {

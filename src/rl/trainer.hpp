@@ -47,5 +47,4 @@ class Trainer {
   std::unique_ptr<State> s_;
 };
 
-
 }  // namespace rarl

@@ -22,12 +22,9 @@ namespace fs = std::filesystem;
 // Text that is not UTF-8 (a path, an id) is replaced in the reply rather than failing it.
 ServiceReply reply(int status, const Json& j) { return {status, j.dump(-1, ' ', false, Json::error_handler_t::replace)}; }
 
-std::optional<Agent> agent_named(const Json& v) {
-  if (!v.is_string()) return std::nullopt;
-  const std::string s = v.get<std::string>();
-  if (s == "robot") return Agent::robot;
-  if (s == "human") return Agent::human;
-  return std::nullopt;
+// The agent a request names: "robot" or "human"; empty for anything else.
+std::optional<Agent> agent_in(const Json& v) {
+  return v.is_string() ? agent_named(v.get_ref<const std::string&>()) : std::nullopt;
 }
 
 Json parse_body(std::string_view body) {
@@ -149,7 +146,7 @@ struct DecisionService::Impl {
         if (op == "create") {
           open(j.at("policy").get<std::string>(), id);
         } else if (op == "action") {
-          const std::optional<Agent> agent = agent_named(j.at("agent"));
+          const std::optional<Agent> agent = agent_in(j.at("agent"));
           if (!agent) throw std::runtime_error("no such agent");
           session(id).act(*agent, j.at("action").get<std::string>());
         } else if (op == "delete") {
@@ -207,7 +204,7 @@ struct DecisionService::Impl {
       }
       case Route::actions: {
         Session& s = session(m.id);
-        const std::optional<Agent> agent = j.contains("agent") ? agent_named(j["agent"]) : std::nullopt;
+        const std::optional<Agent> agent = j.contains("agent") ? agent_in(j["agent"]) : std::nullopt;
         if (!agent) throw Refused{400, "expected \"agent\": \"robot\" or \"human\""};
         if (!j.contains("action") || !j["action"].is_string()) throw Refused{400, "expected \"action\": a string"};
         const std::string action = j["action"].get<std::string>();

@@ -18,4 +18,9 @@ Json ServedPolicy::describe() const {
   return j;
 }
 
+Json ServedPolicy::decide(const Json& states) {
+  if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
+  return served_->decide(states);
+}
+
 }  // namespace rarl

@@ -23,7 +23,8 @@ class ServedPolicy {
   // {"name", "kind", "task", "agents"} and what the kind adds (an assembly: the certified
   // worst-case makespan).
   Json describe() const;
-  Json decide(const Json& states) { return served_->decide(states); }
+  // Refused (400) unless `states` is an array of the kind's states.
+  Json decide(const Json& states);
   std::unique_ptr<Session> open_session() { return served_->open_session(); }
 
  private:

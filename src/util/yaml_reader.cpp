@@ -105,7 +105,8 @@ struct DocumentStarts final : YAML::EventHandler {
 
 }  // namespace
 
-YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, const YamlSchema& schema) {
+YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, const YamlSchema& schema,
+                              const YAML::Node* loaded) {
   std::vector<YAML::Node> docs;
   const std::string example =
       "expected a " + schema.kind + ": a mapping with keys " + join_alternatives(child_keys(schema.keys, ""));
@@ -121,7 +122,7 @@ YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, 
     while (parser.HandleNextDocument(starts) &&
            !(starts.marks.size() > 1 && starts.marks.back().pos <= starts.marks[starts.marks.size() - 2].pos)) {
     }
-    if (starts.marks.size() == 1) docs.push_back(YAML::Load(whole));
+    if (starts.marks.size() == 1) docs.push_back(loaded ? *loaded : YAML::Load(whole));
   } catch (const YAML::DeepRecursion& e) {
     throw InputError({source, e.mark.line + 1, e.mark.column + 1}, "the YAML is nested too deeply",
                      "expected a " + schema.kind + " file of a few levels");

@@ -40,7 +40,10 @@ std::string yaml_quoted(std::string_view s);
 extern const YAML::Node kUndefined;
 
 // Parses one YAML document whose top level is a mapping; every failure is a located error.
-YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, const YamlSchema& schema);
+// `loaded`: the text's first document as YAML::Load gives it, when the caller has loaded it
+// already (a task file's kind is read from it first): it is then not loaded again.
+YAML::Node parse_yaml_mapping(std::string_view text, const std::string& source, const YamlSchema& schema,
+                              const YAML::Node* loaded = nullptr);
 
 // Puts each --set value into the tree at its path, after checking the path is a settable key.
 void apply_overrides(YAML::Node& root, std::span<const Override> overrides, const YamlSchema& schema);

@@ -6,11 +6,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "kinds/assembly/assembly_values_text.hpp"
 #include "cli/assembly/assembly_commands.hpp"
-#include "kinds/assembly/solve/values.hpp"
 #include "kinds/assembly/assembly_loader.hpp"
+#include "kinds/assembly/assembly_values_text.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/values.hpp"
 #include "util/atomic_file.hpp"
 #include "util/input_error.hpp"
 

@@ -7,9 +7,9 @@
 
 #include <fmt/format.h>
 
-#include "kinds/assembly/assembly_script.hpp"
 #include "cli/assembly/assembly_commands.hpp"
 #include "kinds/assembly/assembly_pictures.hpp"
+#include "kinds/assembly/assembly_script.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/plan.hpp"
 #include "kinds/assembly/solve/values.hpp"

@@ -2,7 +2,7 @@
 // Evaluation and certification of robots trained on assembly tasks: the learned robot against
 // each human model (scripted, the trained adversary, and the exact worst case), and side by
 // side with the exact values and the conventional baselines.
-//   human models: cooperative, random, sloppy[:P], slow[:P] (game/assembly/assembly_humans.hpp),
+//   human models: cooperative, random, sloppy[:P], slow[:P] (assembly_humans.hpp),
 //                 trained (the run's adversary), worst-case (the exact best response to the
 //                 robot's greedy policy, by dynamic programming)
 #include <memory>
@@ -67,7 +67,7 @@ Certificate certify(TrainedRun& run, const ValueOptions& options);
 // The same with the task's values already computed (a study certifies several seeds at once).
 Certificate certify(TrainedRun& run, const AssemblyValues& values, const ValueOptions& options);
 
-// A scripted human (game/assembly/assembly_humans.hpp) as a chooser, drawing from its own
+// A scripted human (assembly_humans.hpp) as a chooser, drawing from its own
 // generator seeded with `seed`. Throws InputError naming `source` on a bad spec.
 Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint64_t seed, const std::string& source);
 

@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "kinds/assembly/assembly_values_text.hpp"
 #include "kinds/assembly/assembly_eval.hpp"
 #include "kinds/assembly/assembly_pictures.hpp"
+#include "kinds/assembly/assembly_values_text.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {

@@ -26,8 +26,9 @@ class AssemblyKind final : public Kind {
  public:
   std::string_view name() const override { return "assembly"; }
 
-  TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides) const override {
-    return assembly_task_file(load_assembly_text(text, source, overrides));
+  TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides,
+                const YAML::Node* document) const override {
+    return assembly_task_file(load_assembly_text(text, source, overrides, document));
   }
   std::string to_yaml(const TaskFile& t) const override { return rarl::to_yaml(assembly(t)); }
   std::string summary(const TaskFile& t) const override { return assembly_summary(assembly(t)); }

@@ -206,9 +206,10 @@ std::string check_operation_id(std::string_view id) {
   return {};
 }
 
-AssemblyTask load_assembly_text(std::string_view text, const std::string& source, std::span<const Override> overrides) {
+AssemblyTask load_assembly_text(std::string_view text, const std::string& source, std::span<const Override> overrides,
+                                const YAML::Node* document) {
   check_text(text, source);
-  YAML::Node root = parse_yaml_mapping(text, source, schema());
+  YAML::Node root = parse_yaml_mapping(text, source, schema(), document);
   apply_overrides(root, overrides, schema());
   const YamlReader reader(source, overrides, schema());
   try {

@@ -8,10 +8,15 @@
 #include "kinds/assembly/assembly_task.hpp"
 #include "util/override.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace rarl {
 
-AssemblyTask load_assembly_text(std::string_view text, const std::string& source,
-                                std::span<const Override> overrides = {});
+// `document`: the text's YAML document when the caller has loaded it already (util/yaml_reader.hpp).
+AssemblyTask load_assembly_text(std::string_view text, const std::string& source, std::span<const Override> overrides = {},
+                                const YAML::Node* document = nullptr);
 AssemblyTask load_assembly_file(const std::string& path, std::span<const Override> overrides = {});
 
 // The task as a complete assembly file; load_assembly_text reads it back to an equal task.

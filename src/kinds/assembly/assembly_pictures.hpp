@@ -10,9 +10,9 @@
 #include <optional>
 #include <string>
 
+#include "kinds/assembly/assembly_task.hpp"
 #include "kinds/assembly/schedule.hpp"
 #include "report/colours.hpp"
-#include "kinds/assembly/assembly_task.hpp"
 
 namespace rarl {
 

@@ -14,6 +14,9 @@
 namespace rarl {
 namespace {
 
+constexpr const char* kEpisodeOver = "the episode is over";
+constexpr const char* kRobotWaits = "the robot does not decide now (busy, or the human's turn)";
+
 class AssemblyServedRun final : public ServedRun {
  public:
   AssemblyServedRun(TrainedRun& run, int64_t max_states)
@@ -46,15 +49,14 @@ class AssemblyServedRun final : public ServedRun {
   std::string action_name(int32_t action) const override { return token_of(action_at(action, layout_->n), task()); }
 
   Json decide(const Json& states) override {
-    if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
     batch_.start(states.size(), layout_->obs_size, layout_->num_actions);
     const JsonPath all{nullptr, "states"};
     for (size_t i = 0; i < states.size(); ++i) {
       AssemblyEpisode ep;
       const AssemblyBuffers b{status_.data(), missing_.data(), {batch_.observation_row(), nullptr}, {batch_.mask_row(), nullptr}};
       read_assembly_state(states[i], *layout_, ep, b, all[i]);
-      if (ep.over()) batch_.does_not("the episode is over");
-      else if (!ep.decides(Agent::robot)) batch_.does_not("the robot does not decide now (busy, or the human's turn)");
+      if (ep.over()) batch_.does_not(kEpisodeOver);
+      else if (!ep.decides(Agent::robot)) batch_.does_not(kRobotWaits);
       else batch_.decides();
     }
     return batch_.decide(*this, *run_.robot);
@@ -132,10 +134,10 @@ class AssemblySession final : public Session {
   }
 
   Json decide_next() override {
-    if (game_.over()) return {{"action", nullptr}, {"why", "the episode is over"}};
+    if (game_.over()) return {{"action", nullptr}, {"why", kEpisodeOver}};
     Json out;
     if (!game_.decides(Agent::robot))
-      out = {{"action", nullptr}, {"why", "the robot does not decide now (busy, or the human's turn)"}};
+      out = {{"action", nullptr}, {"why", kRobotWaits}};
     else
       out = decision_json(served_, served_.robot(), game_.observation(Agent::robot), game_.mask(Agent::robot));
     out["bound"] = served_.bound(game_);

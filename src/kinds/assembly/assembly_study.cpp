@@ -9,15 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds/assembly/assembly_eval.hpp"
+#include "kinds/assembly/assembly_kind.hpp"
 #include "kinds/assembly/assembly_pictures.hpp"
+#include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
 #include "report/chart.hpp"
 #include "report/html.hpp"
 #include "report/parallel_runs.hpp"
-#include "kinds/assembly/assembly_kind.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
-#include "kinds/assembly/solve/baselines.hpp"
-#include "kinds/assembly/product_import.hpp"
 #include "util/atomic_file.hpp"
 
 namespace rarl {

@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "util/text_wrap.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
+#include "util/text_wrap.hpp"
 
 namespace rarl {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "core/vec_game.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/assembly_rules.hpp"
-#include "core/vec_game.hpp"
 #include "util/random.hpp"
 
 namespace rarl {

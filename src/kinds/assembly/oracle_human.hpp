@@ -7,10 +7,10 @@
 // train.oracle_noise > 0 it takes a uniformly random legal action with that probability.
 #include <memory>
 
-#include "kinds/assembly/assembly_humans.hpp"
 #include "core/policy.hpp"
 #include "core/train_config.hpp"
 #include "core/training_games.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl {

@@ -3,8 +3,8 @@
 #include <charconv>
 #include <queue>
 
-#include "kinds/grid/grid_eval.hpp"
 #include "core/policy.hpp"
+#include "kinds/grid/grid_eval.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {

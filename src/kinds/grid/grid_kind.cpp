@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include "core/kind_registry.hpp"
+#include "kinds/grid/grid_environment.hpp"
 #include "kinds/grid/grid_eval.hpp"
 #include "kinds/grid/grid_eval_text.hpp"
-#include "kinds/grid/grid_environment.hpp"
 #include "kinds/grid/grid_frames.hpp"
 #include "kinds/grid/grid_loader.hpp"
 #include "kinds/grid/grid_pictures.hpp"
@@ -29,8 +29,9 @@ class GridKind final : public Kind {
  public:
   std::string_view name() const override { return "grid"; }
 
-  TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides) const override {
-    return grid_task_file(load_grid_text(text, source, overrides));
+  TaskFile load(std::string_view text, const std::string& source, std::span<const Override> overrides,
+                const YAML::Node* document) const override {
+    return grid_task_file(load_grid_text(text, source, overrides, document));
   }
   std::string to_yaml(const TaskFile& t) const override { return rarl::to_yaml(grid(t)); }
 
@@ -81,11 +82,12 @@ class GridKind final : public Kind {
     const GridEvaluation ev = evaluate_run(run, r.human, 1, true, r.seed);
     const std::vector<GridFrame> frames = episode_frames(task, ev.moves, !ev.human_model.empty());
     fs::create_directories(r.out);
-    render_frame(task, frames.front(), r.out / "start.png");
-    render_frame(task, frames.back(), r.out / "grid.png");
-    render_frame(task, frames.back(), r.out / "grid.svg");
-    write_gif(task, frames, r.out / "episode.gif");
-    return {r.out / "start.png", r.out / "grid.png", r.out / "grid.svg", r.out / "episode.gif"};
+    const std::vector<fs::path> files = {r.out / "start.png", r.out / "grid.png", r.out / "grid.svg", r.out / "episode.gif"};
+    render_frame(task, frames.front(), files[0]);
+    render_frame(task, frames.back(), files[1]);
+    render_frame(task, frames.back(), files[2]);
+    write_gif(task, frames, files[3]);
+    return files;
   }
 
   std::string_view suite() const override { return "paper"; }

@@ -14,14 +14,9 @@ std::string_view name_of(GridMode m) {
   return "?";
 }
 
-std::optional<GridMode> grid_mode_named(std::string_view name) {
+GridMode grid_mode_of(std::string_view name) {
   for (GridMode m : {GridMode::single, GridMode::single_human, GridMode::multi})
     if (name_of(m) == name) return m;
-  return std::nullopt;
-}
-
-GridMode grid_mode_of(std::string_view name) {
-  if (const auto m = grid_mode_named(name)) return *m;
   throw std::invalid_argument("mode: expected 'multi', 'single' (the robot alone) or 'single-human', not '" +
                               std::string(name) + "'");
 }

@@ -3,7 +3,6 @@
 // constant observation channels, for one mode. Immutable and shared by all games of a batch.
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -19,8 +18,7 @@ enum class GridMode : uint8_t {
   multi,         // both agents; only the designated terminals end anything
 };
 std::string_view name_of(GridMode m);
-std::optional<GridMode> grid_mode_named(std::string_view name);  // "single", "single-human", "multi"
-GridMode grid_mode_of(std::string_view name);  // the same, std::invalid_argument for another name
+GridMode grid_mode_of(std::string_view name);  // "single", "single-human", "multi"; std::invalid_argument otherwise
 
 // Observation channels (case-study.md, section 5).
 enum Channel : int { kObstacles = 0, kSelf = 1, kOther = 2, kTerminals = 3 };

@@ -415,9 +415,9 @@ const YamlSchema& task_schema() {
 }
 
 GridTask parse_task(std::string_view text, const std::string& source, std::span<const Override> overrides,
-                const GridTask* defaults) {
+                    const GridTask* defaults, const YAML::Node* document) {
   check_text(text, source);
-  YAML::Node root = parse_yaml_mapping(text, source, task_schema());
+  YAML::Node root = parse_yaml_mapping(text, source, task_schema(), document);
   apply_overrides(root, overrides, task_schema());
   const YamlReader reader(source, overrides, task_schema());
   try {
@@ -431,12 +431,13 @@ GridTask parse_task(std::string_view text, const std::string& source, std::span<
 }  // namespace
 
 GridTask builtin_grid_task(std::span<const Override> overrides) {
-  return parse_task(builtin_task_text(), std::string(kBuiltinSource), overrides, nullptr);
+  return parse_task(builtin_task_text(), std::string(kBuiltinSource), overrides, nullptr, nullptr);
 }
 
-GridTask load_grid_text(std::string_view text, const std::string& source, std::span<const Override> overrides) {
+GridTask load_grid_text(std::string_view text, const std::string& source, std::span<const Override> overrides,
+                        const YAML::Node* document) {
   static const GridTask defaults = builtin_grid_task();
-  return parse_task(text, source, overrides, &defaults);
+  return parse_task(text, source, overrides, &defaults, document);
 }
 
 GridTask load_grid_file(const std::string& path, std::span<const Override> overrides) {

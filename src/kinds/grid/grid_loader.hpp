@@ -9,6 +9,10 @@
 #include "kinds/grid/grid_task.hpp"
 #include "util/override.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace rarl {
 
 // The paper's case study (tasks/workcell.yaml, compiled in: core/task_file.hpp), optionally
@@ -19,8 +23,10 @@ GridTask builtin_grid_task(std::span<const Override> overrides = {});
 // `grid` must also give `terminals`, `designated` and `start` (they name its states).
 GridTask load_grid_file(const std::string& path, std::span<const Override> overrides = {});
 
-// The same, from text already in memory; `source` names it in error messages.
-GridTask load_grid_text(std::string_view text, const std::string& source, std::span<const Override> overrides = {});
+// The same, from text already in memory; `source` names it in error messages. `document`: the
+// text's YAML document when the caller has loaded it already (util/yaml_reader.hpp).
+GridTask load_grid_text(std::string_view text, const std::string& source, std::span<const Override> overrides = {},
+                        const YAML::Node* document = nullptr);
 
 // The task as a complete task file; load_grid_text reads it back to an equal GridTask.
 std::string to_yaml(const GridTask& task);

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "report/colours.hpp"
 #include "kinds/grid/grid_task.hpp"
+#include "report/colours.hpp"
 
 namespace rarl {
 

@@ -4,11 +4,11 @@
 #include <nlohmann/json.hpp>
 
 #include "kinds/grid/grid_eval.hpp"
-#include "kinds/grid/grid_humans.hpp"
 #include "kinds/grid/grid_frames.hpp"
+#include "kinds/grid/grid_humans.hpp"
+#include "kinds/grid/grid_pictures.hpp"
 #include "report/html.hpp"
 #include "report/parallel_runs.hpp"
-#include "kinds/grid/grid_pictures.hpp"
 #include "report/returns_plot.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"

@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "core/train_config.hpp"
 #include "core/task_file.hpp"
+#include "core/train_config.hpp"
 
 namespace rarl {
 

@@ -54,7 +54,7 @@ std::string record_text(const GridTask& task, int step, Agent agent, const GridR
 }  // namespace
 
 void grid_rollout(const GridTask& t, const RolloutRequest& r, std::ostream& out) {
-  const GridMode m = r.mode.empty() ? (r.human ? GridMode::multi : GridMode::single) : grid_mode_named(r.mode).value_or(GridMode::multi);
+  const GridMode m = r.mode.empty() ? (r.human ? GridMode::multi : GridMode::single) : grid_mode_of(r.mode);
   const Location usage{"rollout", 0, 0};
   if (m == GridMode::single && r.human)
     throw InputError(usage, "--human was given with --mode single, where only the robot is on the grid",

@@ -12,6 +12,9 @@
 namespace rarl {
 namespace {
 
+// Why the robot does not act in `game` (it acts unless the episode is over or it is done).
+const char* why_robot_waits(const GridGame& game) { return game.over() ? "the episode is over" : "the robot is done"; }
+
 class GridServedRun final : public ServedRun {
  public:
   explicit GridServedRun(TrainedRun& run) : run_(run), task_(run.task().as<GridTask>()), replay_(task_, GridMode::multi) {}
@@ -19,13 +22,12 @@ class GridServedRun final : public ServedRun {
   std::string action_name(int32_t action) const override { return std::string(1, letter_of(static_cast<GridAction>(action))); }
 
   Json decide(const Json& states) override {
-    if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
     batch_.start(states.size(), replay_.layout().obs_size, 0);
     const JsonPath all{nullptr, "states"};
     for (size_t i = 0; i < states.size(); ++i) {
       replay_grid_state(states[i], replay_, all[i]);
       if (!replay_.acts(Agent::robot)) {
-        batch_.does_not(replay_.over() ? "the episode is over" : "the robot is done");
+        batch_.does_not(why_robot_waits(replay_));
         continue;
       }
       const auto seen = replay_.observation(Agent::robot);
@@ -89,7 +91,7 @@ class GridSession final : public Session {
   }
 
   Json decide_next() override {
-    if (!game_.acts(Agent::robot)) return {{"action", nullptr}, {"why", game_.over() ? "the episode is over" : "the robot is done"}};
+    if (!game_.acts(Agent::robot)) return {{"action", nullptr}, {"why", why_robot_waits(game_)}};
     return decision_json(served_, *served_.run().robot, game_.observation(Agent::robot), {});
   }
 

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "kinds/assembly/schedule.hpp"
 #include "kinds/assembly/assembly_task.hpp"
+#include "kinds/assembly/schedule.hpp"
 
 namespace rarl {
 

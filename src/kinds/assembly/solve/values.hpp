@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "kinds/assembly/schedule.hpp"
 #include "kinds/assembly/assembly_task.hpp"
+#include "kinds/assembly/schedule.hpp"
 
 namespace rarl {
 
