@@ -13,3 +13,6 @@ target_link_libraries(bench_nominal PRIVATE rarl_assembly)
 # A load generator for `rarl serve` over loopback HTTP (scripts/bench_serve.sh starts both).
 add_executable(bench_serve bench_serve.cpp)
 target_link_libraries(bench_serve PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+# Misbehaving clients against `rarl serve` (scripts/bench_serve.sh --abuse starts both).
+add_executable(bench_serve_abuse bench_serve_abuse.cpp)
+target_link_libraries(bench_serve_abuse PRIVATE PkgConfig::HTTPLIB)

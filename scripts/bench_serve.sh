@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The service benchmark (README, "Service benchmark"): trains a small gearbox run unless one is
-# given, starts `rarl serve` on a free loopback port, runs bench_serve against it, stops it.
-#   scripts/bench_serve.sh BUILD_DIR [RUN] [bench_serve options...]
+# given, starts `rarl serve` on a free loopback port, runs bench_serve against it (with --abuse:
+# bench_serve_abuse, misbehaving clients), stops it.
+#   scripts/bench_serve.sh BUILD_DIR [RUN] [--abuse] [bench_serve options...]
 set -euo pipefail
 build=${1:?usage: scripts/bench_serve.sh BUILD_DIR [RUN] [options]}
 shift
@@ -19,10 +20,19 @@ else
   "$rarl" train --task "$(dirname "$0")/../tasks/gearbox_assembly.yaml" --set train.total_steps=100000 \
     --set train.human=worst-case --out "$run" >/dev/null 2>&1
 fi
+abuse=
+if [ "${1:-}" = --abuse ]; then
+  abuse=1
+  shift
+fi
 "$rarl" serve "$run" --port 0 >"$work/url" 2>"$work/serve.log" &
 server=$!
 for _ in $(seq 100); do [ -s "$work/url" ] && break; sleep 0.1; done
 url=$(head -1 "$work/url")
 [ -n "$url" ] || { cat "$work/serve.log" >&2; exit 1; }
 grep '^policy' "$work/serve.log" >&2
-"$build/bench/bench_serve" "$url" "$(basename "$run")" "$@"
+if [ -n "$abuse" ]; then
+  "$build/bench/bench_serve_abuse" "$url" "$(basename "$run")" --pid "$server" "$@"
+else
+  "$build/bench/bench_serve" "$url" "$(basename "$run")" "$@"
+fi

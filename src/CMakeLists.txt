@@ -66,10 +66,10 @@ target_compile_definitions(rarl_rl PRIVATE RARL_PLUGIN_DIR="${RARL_PLUGIN_DIR}")
 add_library(rarl_report STATIC report/canvas.cpp report/chart.cpp report/returns_plot.cpp)
 target_link_libraries(rarl_report PUBLIC rarl_util PkgConfig::CAIRO PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
-# The decision service: sessions over loaded runs, and its HTTP server (cpp-httplib).
+# The decision service: sessions over loaded runs, its journal, and its HTTP server (epoll).
 add_library(rarl_serve STATIC serve/served_policy.cpp serve/journal.cpp serve/service_metrics.cpp serve/decision_service.cpp
-                              serve/http_server.cpp)
-target_link_libraries(rarl_serve PUBLIC rarl_rl PRIVATE fmt::fmt PkgConfig::HTTPLIB)
+                              serve/http_request.cpp serve/http_server.cpp)
+target_link_libraries(rarl_serve PUBLIC rarl_rl PRIVATE fmt::fmt)
 
 # The kinds of task. Each library holds a kind's every part but its Kind, which rarl_kinds
 # compiles into each program that links it: the Kinds register themselves before main, and an

@@ -2,12 +2,17 @@
 // assembly episode played through the service equal to the same episode played in the game,
 // and the HTTP layer on loopback (limits, tokens).
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <climits>
 #include <filesystem>
 #include <fstream>
-#include <climits>
 #include <functional>
+#include <set>
 #include <thread>
 
 #include <fmt/format.h>
@@ -21,6 +26,7 @@
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
 #include "serve/http_server.hpp"
+#include "serving.hpp"
 #include "temp_folder.hpp"
 #include "test_tasks.hpp"
 
@@ -29,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
 // An assembly episode played through the service: the robot plays what `next` says, the human
 // what `human` chooses in a mirror of the game. Every state and `next` on the way is kept, so
@@ -76,21 +83,7 @@ HumanChoice scripted(const std::string& spec, const AssemblyTask& task, uint64_t
   };
 }
 
-// The service over HTTP on a free loopback port, for the life of the object.
-struct Serving {
-  Serving(DecisionService& service, HttpOptions o) : server(service, any_port(o)), port(server.bind()), thread([this] { server.serve(); }) {}
-  static HttpOptions any_port(HttpOptions o) {
-    o.port = 0;
-    return o;
-  }
-  ~Serving() {
-    server.stop();
-    thread.join();
-  }
-  HttpServer server;
-  int port;
-  std::thread thread;
-};
+using testing::Serving;
 
 // Three trained runs, shared by the tests of this file: a gearbox robot, a bandit robot (grid) and
 // a robot of a task where every robot is bounded.
@@ -167,6 +160,8 @@ TEST_F(Serve, BadRequestsGetTheirStatusAndChangeNothing) {
   call("POST", actions, R"({"agent": "cat", "action": "wait"})", 400);
   call("POST", actions, R"({"agent": "human", "action": 7})", 400);
   call("POST", actions, R"({"agent": "human", "action": "start:nothing"})", 400);
+  call("POST", actions, R"({"agent": "human", "action": "start:housing "})", 400);  // one action, no spaces
+  call("POST", actions, R"({"agent": "human", "action": ""})", 400);
   // At t = 0 under alternating turns the human decides first: the robot is out of turn, and the
   // human may not start the shaft (robot-only).
   EXPECT_NE(call("POST", actions, R"({"agent": "robot", "action": "start:housing"})", 409)["error"].get<std::string>().find("robot"),
@@ -374,7 +369,7 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
   {
     DecisionService again(runs, {journal});
     EXPECT_EQ(again.restored(), 2u);
-    EXPECT_TRUE(again.journal_damage().empty()) << again.journal_damage();
+    EXPECT_EQ(again.journal_stats().torn_bytes, 0u);
     EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + a, "").body), state_a);
     EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + b, "").body), state_b);
     EXPECT_EQ(again.handle("GET", "/v1/sessions/" + gone, "").status, 404);
@@ -383,22 +378,175 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
                   ["state"]["step"], 1);
   }
   // A write cut short at the end of the journal.
-  { std::ofstream(journal / "journal.jsonl", std::ios::app) << R"({"op": "action", "session": ")"; }
+  const std::string torn = R"({"op": "action", "session": ")";
+  { std::ofstream(journal / "journal.jsonl", std::ios::app) << torn; }
   {
     DecisionService damaged(runs, {journal});
     EXPECT_EQ(damaged.restored(), 2u);
-    EXPECT_NE(damaged.journal_damage().find("does not end"), std::string::npos) << damaged.journal_damage();
+    EXPECT_EQ(damaged.journal_stats().torn_bytes, torn.size());
     EXPECT_EQ(json::parse(damaged.handle("GET", "/v1/sessions/" + b, "").body)["state"]["step"], 1);
     EXPECT_EQ(damaged.handle("POST", "/v1/sessions", R"({"policy": "bandit"})").status, 201);
   }
   DecisionService clean(runs, {journal});
-  EXPECT_TRUE(clean.journal_damage().empty()) << clean.journal_damage();
+  EXPECT_EQ(clean.journal_stats().torn_bytes, 0u);
   EXPECT_EQ(clean.restored(), 3u);
+  // Started without a run its sessions use, the service refuses to start, naming the run, and
+  // the journal keeps every byte (the reported failure: a restart with one run fewer cut it).
+  const std::string bytes = [&] {
+    std::ifstream in(journal / "journal.jsonl");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  try {
+    DecisionService fewer({root / "gearbox"}, {journal});
+    ADD_FAILURE() << "started without the bandit run";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("'bandit', which is not served"), std::string::npos) << e.problem();
+  }
+  std::ifstream in(journal / "journal.jsonl");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), bytes);
+}
+
+// A change the disk refuses (here: the file size limit, which fails a write as a full disk does)
+// is 503 and changes nothing in memory: the same request succeeds once the disk takes writes,
+// where a change applied before its record would answer 409 "already acted". A restart has
+// every acknowledged change, and the refused ones are not there.
+TEST_F(Serve, AChangeTheDiskRefusesIs503AndChangesNothing) {
+  const fs::path journal = root / "journal_full";
+  fs::remove_all(journal);
+  rlimit old{};
+  getrlimit(RLIMIT_FSIZE, &old);
+  const auto previous = signal(SIGXFSZ, SIG_IGN);
+  std::string a;
+  json acknowledged;
+  {
+    DecisionService first({root / "bandit"}, {journal});
+    a = json::parse(first.handle("POST", "/v1/sessions", R"({"policy": "bandit"})").body)["session"];
+    const std::string actions = "/v1/sessions/" + a + "/actions";
+    const json before = json::parse(first.handle("GET", "/v1/sessions/" + a, "").body);
+    rlimit tight = old;
+    tight.rlim_cur = fs::file_size(journal / "journal.jsonl") + 5;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
+    const ServiceReply refused = first.handle("POST", actions, R"({"agent": "human", "action": "W"})");
+    const ServiceReply create = first.handle("POST", "/v1/sessions", R"({"policy": "bandit"})");
+    const ServiceReply remove = first.handle("DELETE", "/v1/sessions/" + a, "");
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &old), 0);
+    EXPECT_EQ(refused.status, 503) << refused.body;
+    EXPECT_NE(refused.body.find("nothing was changed"), std::string::npos) << refused.body;
+    EXPECT_EQ(create.status, 503);
+    EXPECT_EQ(remove.status, 503);
+    EXPECT_EQ(first.sessions(), 1u);
+    EXPECT_EQ(json::parse(first.handle("GET", "/v1/sessions/" + a, "").body), before);
+    EXPECT_EQ(first.handle("POST", actions, R"({"agent": "human", "action": "W"})").status, 200);
+    acknowledged = json::parse(first.handle("GET", "/v1/sessions/" + a, "").body);
+  }
+  signal(SIGXFSZ, previous);
+  DecisionService again({root / "bandit"}, {journal});
+  EXPECT_EQ(again.sessions(), 1u);
+  EXPECT_EQ(json::parse(again.handle("GET", "/v1/sessions/" + a, "").body), acknowledged);
+}
+
+// Sessions are capped (429 when full, room again once one is closed) and idle ones expire; both
+// settings and the expiries are in /metrics.
+TEST_F(Serve, SessionsAreCappedAndIdleOnesExpire) {
+  ServiceOptions o;
+  o.max_sessions = 3;
+  o.session_idle_seconds = 0.3;
+  DecisionService capped({root / "bandit"}, o);
+  const auto open = [&] { return capped.handle("POST", "/v1/sessions", R"({"policy": "bandit"})"); };
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(json::parse(open().body)["session"]);
+  const ServiceReply full = open();
+  EXPECT_EQ(full.status, 429) << full.body;
+  EXPECT_EQ(capped.handle("DELETE", "/v1/sessions/" + ids[2], "").status, 200);
+  ids[2] = json::parse(open().body)["session"];
+  // ids[0] is used every 50 ms; the others are left alone and expire.
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(capped.handle("GET", "/v1/sessions/" + ids[0], "").status, 200);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(capped.handle("GET", "/v1/sessions/" + ids[1], "").status, 404);
+  EXPECT_EQ(capped.handle("GET", "/v1/sessions/" + ids[2], "").status, 404);
+  EXPECT_EQ(capped.sessions(), 1u);
+  const std::string m = capped.handle("GET", "/metrics", "").body;
+  EXPECT_NE(m.find("rarl_sessions_limit 3\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("rarl_session_idle_limit_seconds 0.3\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("rarl_sessions_expired_total 2\n"), std::string::npos) << m;
+  EXPECT_EQ(open().status, 201);
+}
+
+// A /v1/decide past its cap is 413 with the cap named; at the cap it is served.
+TEST_F(Serve, ADecidePastItsCapIs413) {
+  ServiceOptions o;
+  o.max_decide_states = 4;
+  DecisionService capped({root / "bandit"}, o);
+  const json state = json::parse(capped.handle("POST", "/v1/sessions", R"({"policy": "bandit"})").body)["state"];
+  json body = {{"policy", "bandit"}, {"states", json::array({state, state, state, state})}};
+  EXPECT_EQ(capped.handle("POST", "/v1/decide", body.dump()).status, 200);
+  body["states"].push_back(state);
+  const ServiceReply r = capped.handle("POST", "/v1/decide", body.dump());
+  EXPECT_EQ(r.status, 413);
+  EXPECT_NE(r.body.find("at most 4"), std::string::npos) << r.body;
+}
+
+// A session belongs to the token that opened it: to another it does not exist (404, as an id
+// never given), and ids are 128 bits, none seen twice.
+TEST_F(Serve, ASessionBelongsToItsTokenAndIdsAre128Bits) {
+  const ServiceReply r = service->handle("POST", "/v1/sessions", R"({"policy": "bandit"})", "cell1");
+  ASSERT_EQ(r.status, 201);
+  const std::string id = json::parse(r.body)["session"];
+  EXPECT_EQ(service->handle("GET", "/v1/sessions/" + id, "", "cell1").status, 200);
+  EXPECT_EQ(service->handle("GET", "/v1/sessions/" + id, "", "cell2").status, 404);
+  EXPECT_EQ(service->handle("DELETE", "/v1/sessions/" + id, "", "cell2").status, 404);
+  EXPECT_EQ(service->handle("POST", "/v1/sessions/" + id + "/actions", R"({"agent": "human", "action": "W"})", "cell2").status, 404);
+  EXPECT_EQ(service->handle("GET", "/v1/sessions/" + id, "").status, 404);
+  std::set<std::string> ids;
+  for (int i = 0; i < 200; ++i) {
+    const std::string next = json::parse(service->handle("POST", "/v1/sessions", R"({"policy": "bandit"})").body)["session"];
+    EXPECT_EQ(next.size(), 32u) << next;
+    EXPECT_EQ(next.find_first_not_of("0123456789abcdef"), std::string::npos) << next;
+    ids.insert(next);
+  }
+  EXPECT_EQ(ids.size(), 200u);
+}
+
+// /healthz and another session's requests do not wait behind a large /v1/decide: sent while it
+// is being served, they are answered before it is.
+TEST_F(Serve, HealthAndOtherSessionsDoNotWaitBehindADecide) {
+  HttpOptions o;
+  o.max_body = 64 << 20;
+  Serving serving(*service, o);
+  httplib::Client setup("127.0.0.1", serving.port);
+  const json created = json::parse(setup.Post("/v1/sessions", R"({"policy": "gearbox"})", "application/json")->body);
+  const std::string other = json::parse(setup.Post("/v1/sessions", R"({"policy": "bandit"})", "application/json")->body)["session"];
+  json states = json::array();
+  for (int i = 0; i < 10000; ++i) states.push_back(created["state"]);
+  const std::string body = json{{"policy", "gearbox"}, {"states", states}}.dump();
+  std::atomic<int64_t> decided_at{0};
+  std::thread big([&] {
+    httplib::Client client("127.0.0.1", serving.port);
+    client.set_read_timeout(60, 0);
+    const auto r = client.Post("/v1/decide", body, "application/json");
+    EXPECT_TRUE(r && r->status == 200);
+    decided_at = Clock::now().time_since_epoch().count();
+  });
+  // Until the decide is answered: /healthz and the other session, each answered before it.
+  httplib::Client client("127.0.0.1", serving.port);
+  int answered_first = 0;
+  while (decided_at == 0) {
+    const auto h = client.Get("/healthz");
+    const auto s = client.Get("/v1/sessions/" + other);
+    ASSERT_TRUE(h && s);
+    EXPECT_EQ(h->status, 200);
+    EXPECT_EQ(s->status, 200);
+    if (decided_at == 0) ++answered_first;
+  }
+  big.join();
+  EXPECT_GT(answered_first, 2);
 }
 
 TEST_F(Serve, OverHttpWithLimitsAndAToken) {
   HttpOptions o;
-  o.token = "s3cret";
+  o.tokens = {{"cell", "s3cret"}};
   o.max_body = 1000;
   Serving serving(*service, o);
   httplib::Client client("127.0.0.1", serving.port);

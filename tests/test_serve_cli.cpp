@@ -1,19 +1,27 @@
 // `rarl serve` as a user runs it, through real HTTP on loopback: a grid episode played through
 // the service is the episode `rarl rollout` and `rarl eval` play; SIGTERM stops it cleanly;
-// SIGKILL loses nothing that was answered.
+// SIGKILL, at any moment of a load, loses nothing that was answered; a journal whose run is
+// missing refuses the start and is kept; the token file's first line is the token.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
 #include <thread>
 
+#include <fmt/format.h>
 #include <httplib.h>
 
 #include "assembly_tasks.hpp"
 #include "cli_runner.hpp"
+#include "util/random.hpp"
 
 namespace rarl {
 namespace {
@@ -181,6 +189,199 @@ TEST(ServeCli, ServeAnswersStopsOnSigtermAndComesBackFromItsJournal) {
   EXPECT_TRUE(WIFEXITED(status)) << "killed by a signal: " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(run_rarl({"serve", dir.string()}).exit_code, 2);
+}
+
+int env_or(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atoi(v) : fallback;
+}
+
+// What the load's clients were told: for each session, the changes acknowledged and the state
+// after the last of them; whether a change of it was in flight when the service died.
+struct Told {
+  uint64_t changes = 0;
+  json state;
+  bool in_flight = false, deleted = false, delete_in_flight = false;
+};
+
+// Eight clients play grid sessions (random letters; refused ones are not changes) as fast as
+// the service answers, deleting each at its episode's end, until it is killed with SIGKILL at a
+// random moment; started again on its journal (which snapshots often here), every session has
+// every acknowledged change — at most one more, the one in flight — and is in the state last
+// acknowledged unless it has that one more; every acknowledged delete holds. RARL_SERVE_KILLS
+// and RARL_SERVE_LOAD_MS make it the README's long run (20 kills, a journal past 50 MB).
+TEST(ServeCli, KilledAtRandomMomentsOfALoadItLosesNothingAcknowledged) {
+  const fs::path dir = testing::fresh_dir("rarl_servecli_kills");
+  const std::string run = (dir / "workcell").string(), journal = (dir / "journal").string();
+  ASSERT_EQ(run_rarl({"train", "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16", "--set",
+                      "train.rollout_steps=32"}).exit_code, 0);
+  const int kills = env_or("RARL_SERVE_KILLS", 4), load_ms = env_or("RARL_SERVE_LOAD_MS", 1500);
+  const std::vector<std::string> args = {run, "--port", "0", "--journal", journal, "--journal-compact", "262144"};
+  std::map<std::string, Told> told;
+  std::mutex told_mutex;
+  SplitMix64 rng(static_cast<uint64_t>(::testing::UnitTest::GetInstance()->random_seed()) + 7);
+  std::atomic<uint64_t> acknowledged{0};
+  double slowest_restart = 0;
+  for (int round = 0; round <= kills; ++round) {
+    const auto started = std::chrono::steady_clock::now();
+    auto [pid, url] = start_serving(dir, args);
+    ASSERT_FALSE(url.empty()) << "round " << round << ": the service did not start again";
+    slowest_restart = std::max(slowest_restart, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    {
+      // Everything told before is there.
+      httplib::Client check(url);
+      for (const auto& [id, t] : told) {
+        const auto r = check.Get("/v1/sessions/" + id);
+        ASSERT_TRUE(r);
+        if (t.deleted) {
+          EXPECT_EQ(r->status, 404) << id << ": an acknowledged delete was lost";
+          continue;
+        }
+        if (r->status == 404 && t.delete_in_flight) continue;
+        ASSERT_EQ(r->status, 200) << id << ": an acknowledged session was lost";
+        const json got = json::parse(r->body);
+        const uint64_t changes = got["changes"];
+        EXPECT_TRUE(changes == t.changes || (t.in_flight && changes == t.changes + 1))
+            << id << ": " << changes << " changes, " << t.changes << " acknowledged";
+        if (changes == t.changes) {
+          EXPECT_EQ(got["state"], t.state) << id;
+        }
+      }
+    }
+    for (auto& [id, t] : told) {  // what was in flight is settled now: it is what the service has
+      if (t.deleted) continue;
+      httplib::Client check(url);
+      const auto r = check.Get("/v1/sessions/" + id);
+      if (r && r->status == 404) t.deleted = true;
+      else if (r) {
+        const json j = json::parse(r->body);
+        t.changes = j["changes"];
+        t.state = j["state"];
+      }
+      t.in_flight = t.delete_in_flight = false;
+    }
+    if (round == kills) {
+      EXPECT_EQ(stop(pid), 0);
+      break;
+    }
+    std::atomic<bool> dead{false};
+    std::vector<std::thread> clients;
+    for (int c = 0; c < 8; ++c)
+      clients.emplace_back([&, c] {
+        httplib::Client client(url);
+        SplitMix64 letters(static_cast<uint64_t>(round * 8 + c));
+        std::string id;
+        const auto tell = [&](const std::function<void(Told&)>& f) {
+          std::lock_guard lock(told_mutex);
+          f(told[id]);
+        };
+        while (!dead) {
+          if (id.empty()) {
+            const auto r = client.Post("/v1/sessions", R"({"policy": "workcell"})", "application/json");
+            if (!r) break;  // killed: a create in flight is not told, and not checked
+            ASSERT_EQ(r->status, 201) << r->body;
+            const json j = json::parse(r->body);
+            id = j["session"];
+            tell([&](Told& t) { t.state = j["state"]; });
+            ++acknowledged;
+          }
+          const json state = [&] {
+            std::lock_guard lock(told_mutex);
+            return told[id].state;
+          }();
+          if (state["terminated"] || state["truncated"]) {
+            tell([](Told& t) { t.delete_in_flight = true; });
+            const auto r = client.Delete("/v1/sessions/" + id);
+            if (!r) break;
+            ASSERT_EQ(r->status, 200) << r->body;
+            tell([](Told& t) { t.deleted = true, t.delete_in_flight = false; });
+            ++acknowledged;
+            id.clear();
+            continue;
+          }
+          const char* agent = state["agents"]["human"]["acts"] && !state["agents"]["human"]["reported"] ? "human" : "robot";
+          const json body = {{"agent", agent}, {"action", std::string(1, "UDLRW"[letters.below(5)])}};
+          tell([](Told& t) { t.in_flight = true; });
+          const auto r = client.Post("/v1/sessions/" + id + "/actions", body.dump(), "application/json");
+          if (!r) break;
+          if (r->status == 200) {
+            const json j = json::parse(r->body);
+            tell([&](Told& t) { t.changes = j["changes"], t.state = j["state"], t.in_flight = false; });
+            ++acknowledged;
+          } else {
+            ASSERT_EQ(r->status, 409) << r->body;
+            tell([](Told& t) { t.in_flight = false; });
+          }
+        }
+      });
+    std::this_thread::sleep_for(std::chrono::milliseconds(load_ms / 4 + static_cast<int>(rng.below(static_cast<uint64_t>(load_ms)))));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    dead = true;
+    for (auto& t : clients) t.join();
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  }
+  uintmax_t bytes = 0;
+  for (const auto& e : fs::directory_iterator(journal)) bytes += fs::file_size(e.path());
+  // What the acknowledged changes wrote to the journal, all told (each record is about as long
+  // as an action's: a 32-digit id, an agent, a letter).
+  const size_t record = json{{"op", "action"}, {"session", std::string(32, '0')}, {"agent", "robot"}, {"action", "U"}}.dump().size() + 1;
+  std::cout << fmt::format("{} kills, {} acknowledged changes (about {:.1f} MB of journal records), {} sessions; journal folder "
+                           "now {} bytes; slowest restart (process start to URL) {:.2f} s\n",
+                           kills, acknowledged.load(), acknowledged.load() * record / 1e6, told.size(), bytes, slowest_restart);
+  EXPECT_GT(acknowledged.load(), 100u * static_cast<uint64_t>(kills));
+  EXPECT_TRUE(fs::exists(fs::path(journal) / "snapshot.jsonl"));
+}
+
+// A journal with sessions of a run not passed this time: the service refuses to start (exit 2),
+// naming the run, and the journal keeps every byte; with the run it starts and has them.
+TEST(ServeCli, AJournalWhoseRunIsMissingRefusesTheStartAndIsKept) {
+  const fs::path dir = testing::fresh_dir("rarl_servecli_missing");
+  const std::string a = (dir / "a").string(), b = (dir / "b").string(), journal = (dir / "journal").string();
+  for (const std::string& run : {a, b})
+    ASSERT_EQ(run_rarl({"train", "--out", run, "--set", "train.total_steps=1024", "--set", "train.num_games=16", "--set",
+                        "train.rollout_steps=32"}).exit_code, 0);
+  {
+    auto [pid, url] = start_serving(dir, {a, b, "--port", "0", "--journal", journal});
+    ASSERT_FALSE(url.empty());
+    httplib::Client client(url);
+    for (const char* policy : {"a", "b", "b", "b"})
+      ASSERT_EQ(client.Post("/v1/sessions", json{{"policy", policy}}.dump(), "application/json")->status, 201);
+    EXPECT_EQ(stop(pid), 0);
+  }
+  const auto bytes = [&] {
+    std::ifstream in(fs::path(journal) / "journal.jsonl");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string before = bytes();
+  const auto refused = run_rarl({"serve", a, "--port", "0", "--journal", journal});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("of the run 'b', which is not served"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("journal.jsonl:2"), std::string::npos) << refused.err;
+  EXPECT_EQ(bytes(), before);
+  auto [pid, url] = start_serving(dir, {a, b, "--port", "0", "--journal", journal});
+  ASSERT_FALSE(url.empty());
+  httplib::Client client(url);
+  EXPECT_EQ(json::parse(client.Get("/healthz")->body)["sessions"], 4);
+  EXPECT_EQ(stop(pid), 0);
+}
+
+// The token is the token file's first line, trimmed; a second line does not make it unusable.
+TEST(ServeCli, TheTokenFilesFirstLineIsTheToken) {
+  const fs::path dir = testing::fresh_dir("rarl_servecli_token");
+  const std::string run = (dir / "workcell").string(), token = (dir / "token").string();
+  ASSERT_EQ(run_rarl({"train", "--out", run, "--set", "train.total_steps=1024", "--set", "train.num_games=16", "--set",
+                      "train.rollout_steps=32"}).exit_code, 0);
+  std::ofstream(token) << "  s3cret \nsecond line\n";
+  auto [pid, url] = start_serving(dir, {run, "--port", "0", "--token-file", token});
+  ASSERT_FALSE(url.empty());
+  httplib::Client client(url);
+  EXPECT_EQ(client.Get("/healthz")->status, 401);
+  EXPECT_EQ(client.Get("/healthz", {{"Authorization", "Bearer s3cret"}})->status, 200);
+  EXPECT_EQ(stop(pid), 0);
+  std::ofstream(token) << "\n";
+  EXPECT_EQ(run_rarl({"serve", run, "--token-file", token}).exit_code, 2);
 }
 
 }  // namespace

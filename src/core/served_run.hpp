@@ -21,8 +21,11 @@ class Session {
  public:
   virtual ~Session() = default;
   virtual Json state() const = 0;  // the kind's state format
+  // Refused (400, 409) unless act(agent, action) would accept the action; changes nothing. The
+  // service asks first, journals the action, and only then plays it.
+  virtual void check(Agent agent, const std::string& action) const = 0;
   // The action of `agent` given as text: the step's records when it was played, else
-  // {"waiting_for": AGENT}.
+  // {"waiting_for": AGENT}. Refused as check() is.
   Json act(Agent agent, const std::string& action) {
     Json out = play(agent, action);
     next_.reset();  // accepted: the state may have changed
@@ -36,6 +39,8 @@ class Session {
     if (!next_) next_ = decide_next();
     return *next_;
   }
+  // next() if it is worked out already, else null.
+  const Json* ready_next() const { return next_ ? &*next_ : nullptr; }
 
  protected:
   virtual Json play(Agent agent, const std::string& action) = 0;

@@ -20,7 +20,19 @@ Json ServedPolicy::describe() const {
 
 Json ServedPolicy::decide(const Json& states) {
   if (!states.is_array()) throw Refused{400, "states: expected an array of states"};
+  std::lock_guard lock(mutex_);
   return served_->decide(states);
+}
+
+std::unique_ptr<Session> ServedPolicy::open_session() {
+  std::lock_guard lock(mutex_);
+  return served_->open_session();
+}
+
+Json ServedPolicy::next(Session& session) {
+  if (const Json* ready = session.ready_next()) return *ready;  // no forward pass: no lock
+  std::lock_guard lock(mutex_);
+  return session.next();
 }
 
 }  // namespace rarl

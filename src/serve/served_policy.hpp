@@ -1,9 +1,11 @@
 #pragma once
 // One trained run as the service serves it, of any kind: its description, and what its kind
-// serves (core/served_run.hpp): decisions for batches of states, and sessions.
+// serves (core/served_run.hpp): decisions for batches of states, and sessions. Safe to call from
+// several threads: a learner is not, so whatever reaches it is served one at a time, per run.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "core/json.hpp"
@@ -25,9 +27,12 @@ class ServedPolicy {
   Json describe() const;
   // Refused (400) unless `states` is an array of the kind's states.
   Json decide(const Json& states);
-  std::unique_ptr<Session> open_session() { return served_->open_session(); }
+  std::unique_ptr<Session> open_session();
+  // The robot's next action in one of this run's sessions (Session::next).
+  Json next(Session& session);
 
  private:
+  std::mutex mutex_;  // over served_ and the learner it calls
   TrainedRun run_;
   std::string name_;
   std::unique_ptr<ServedRun> served_;

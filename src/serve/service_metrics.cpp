@@ -23,7 +23,7 @@ void ServiceMetrics::add_decisions(uint64_t n) {
   decisions_ += n;
 }
 
-std::string ServiceMetrics::text(size_t sessions, size_t policies) const {
+std::string ServiceMetrics::text(const std::vector<Reading>& readings) const {
   std::lock_guard lock(mutex_);
   std::string out;
   const auto line = [&out](std::string_view s) { out.append(s).push_back('\n'); };
@@ -50,12 +50,11 @@ std::string ServiceMetrics::text(size_t sessions, size_t policies) const {
   line("# HELP rarl_decisions_total Robot actions decided (next, sessions, and every state of /v1/decide).");
   line("# TYPE rarl_decisions_total counter");
   line(fmt::format("rarl_decisions_total {}", decisions_));
-  line("# HELP rarl_sessions Live sessions.");
-  line("# TYPE rarl_sessions gauge");
-  line(fmt::format("rarl_sessions {}", sessions));
-  line("# HELP rarl_policies Loaded policies.");
-  line("# TYPE rarl_policies gauge");
-  line(fmt::format("rarl_policies {}", policies));
+  for (const Reading& r : readings) {
+    line(fmt::format("# HELP {} {}", r.name, r.help));
+    line(fmt::format("# TYPE {} {}", r.name, r.type));
+    line(fmt::format("{} {}", r.name, r.value));
+  }
   line("# HELP rarl_uptime_seconds Time since the service started.");
   line("# TYPE rarl_uptime_seconds gauge");
   line(fmt::format("rarl_uptime_seconds {:.3f}",

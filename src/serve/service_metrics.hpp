@@ -10,8 +10,15 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace rarl {
+
+// A value the service reads at the moment of a scrape (a gauge, or a counter kept elsewhere).
+struct Reading {
+  std::string_view name, type, help;  // type: "gauge" or "counter"
+  double value;
+};
 
 class ServiceMetrics {
  public:
@@ -24,7 +31,7 @@ class ServiceMetrics {
   // literal (the service's route names), so that counting allocates nothing per request.
   void observe(std::string_view route, int status, double seconds);
   void add_decisions(uint64_t n);
-  std::string text(size_t sessions, size_t policies) const;
+  std::string text(const std::vector<Reading>& readings) const;
 
  private:
   struct Latency {

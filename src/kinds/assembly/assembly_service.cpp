@@ -106,15 +106,21 @@ class AssemblySession final : public Session {
     return assembly_state_json(game_, reported);
   }
 
+  void check(Agent agent, const std::string& text) const override { checked(agent, text); }
+
  private:
-  Json play(Agent agent, const std::string& text) override {
+  AssemblyAction checked(Agent agent, const std::string& text) const {
     const std::vector<ScriptedAction> parsed = parse_assembly_actions(text, served_.task(), "action");
     if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID or wait"};
     const AssemblyAction action = parsed.front().action;
     if (pending_.has(agent))
       throw Refused{409, fmt::format("the {} has already acted at t = {}", name_of(agent), game_.state().t)};
     if (const std::string why = game_.explain(agent, action); !why.empty()) throw Refused{409, why};
-    if (const auto waiting = pending_.report(agent, action, [&](Agent a) { return game_.decides(a); }))
+    return action;
+  }
+
+  Json play(Agent agent, const std::string& text) override {
+    if (const auto waiting = pending_.report(agent, checked(agent, text), [&](Agent a) { return game_.decides(a); }))
       return {{"waiting_for", name_of(*waiting)}};
     const auto [robot, human] = pending_.take(AssemblyAction{});
     const AssemblyStepOutcome& o = game_.step(robot, human);

@@ -59,8 +59,10 @@ class GridSession final : public Session {
     return grid_state_json(game_, history_, reported);
   }
 
+  void check(Agent agent, const std::string& text) const override { checked(agent, text); }
+
  private:
-  Json play(Agent agent, const std::string& text) override {
+  GridAction checked(Agent agent, const std::string& text) const {
     if (!game_.acts(agent))
       throw Refused{409, fmt::format("the {} does not act: {}", name_of(agent), game_.over() ? "the episode is over" : "it is done")};
     if (pending_.has(agent))
@@ -68,7 +70,11 @@ class GridSession final : public Session {
                                      game_.state().time_step, name_of(other(agent)))};
     const std::vector<GridAction> actions = parse_actions(text, "action");
     if (actions.size() != 1) throw Refused{400, "expected one action letter (U, D, L, R or W)"};
-    if (const auto waiting = pending_.report(agent, actions.front(), [&](Agent a) { return game_.acts(a); }))
+    return actions.front();
+  }
+
+  Json play(Agent agent, const std::string& text) override {
+    if (const auto waiting = pending_.report(agent, checked(agent, text), [&](Agent a) { return game_.acts(a); }))
       return {{"waiting_for", name_of(*waiting)}};
     const int step = game_.state().time_step;
     const auto [robot, human] = pending_.take(GridAction::wait);
