@@ -164,14 +164,21 @@ TEST(HttpServer, PastTheConnectionLimitAClientIsTold503) {
   }
   EXPECT_EQ(serving.server.stats().refused, 1u);
   held.pop_back();
-  int status = 0;
-  for (int i = 0; i < 100 && status != 200; ++i) {  // the server sees the close within its next turn
-    Socket next(serving.port);
-    next.send("GET /healthz HTTP/1.1\r\n\r\n");
-    status = status_of(next.receive(std::chrono::seconds(2), "}"));
-    if (status != 200) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::unique_ptr<Socket> served;
+  for (int i = 0; i < 100 && !served; ++i) {  // the server sees the close within its next turn
+    auto next = std::make_unique<Socket>(serving.port);
+    next->send("GET /healthz HTTP/1.1\r\n\r\n");
+    if (status_of(next->receive(std::chrono::seconds(2), "}")) == 200) served = std::move(next);
+    else std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_EQ(status, 200);
+  ASSERT_TRUE(served);
+  // The limit and the refusals are in /metrics.
+  served->send("GET /metrics HTTP/1.1\r\n\r\n");
+  const std::string m = served->receive(std::chrono::seconds(5), "rarl_uptime_seconds");
+  EXPECT_NE(m.find("rarl_http_connections_limit 4\n"), std::string::npos) << m;
+  const size_t at = m.find("\nrarl_http_connections_refused_total ");  // the value's line, not the HELP's
+  ASSERT_NE(at, std::string::npos) << m;
+  EXPECT_GE(std::stoi(m.substr(at + 37)), 1) << m;
 }
 
 // What it does not take gets its status and a JSON error; the connection survives what it can.

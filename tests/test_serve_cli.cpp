@@ -384,5 +384,23 @@ TEST(ServeCli, TheTokenFilesFirstLineIsTheToken) {
   EXPECT_EQ(run_rarl({"serve", run, "--token-file", token}).exit_code, 2);
 }
 
+// The no-token warning is for addresses other machines reach, not for loopback ones.
+TEST(ServeCli, TheNoTokenWarningIsForAddressesOffLoopback) {
+  const fs::path dir = testing::fresh_dir("rarl_servecli_warning");
+  const std::string run = (dir / "workcell").string();
+  ASSERT_EQ(run_rarl({"train", "--out", run, "--set", "train.total_steps=1024", "--set", "train.num_games=16", "--set",
+                      "train.rollout_steps=32"}).exit_code, 0);
+  // Both stop at binding (an address not of this machine; a port taken), after the warning.
+  const auto away = run_rarl({"serve", run, "--host", "192.0.2.1", "--port", "0"});
+  EXPECT_EQ(away.exit_code, 2) << away.err;
+  EXPECT_NE(away.err.find("warning: listening on 192.0.2.1 without"), std::string::npos) << away.err;
+  httplib::Server taken;
+  const int port = taken.bind_to_any_port("127.0.0.1");
+  const auto local = run_rarl({"serve", run, "--host", "127.0.0.1", "--port", std::to_string(port)});
+  EXPECT_EQ(local.exit_code, 2) << local.err;
+  EXPECT_NE(local.err.find("cannot listen on"), std::string::npos) << local.err;
+  EXPECT_EQ(local.err.find("warning"), std::string::npos) << local.err;
+}
+
 }  // namespace
 }  // namespace rarl

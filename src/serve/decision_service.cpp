@@ -140,6 +140,8 @@ struct DecisionService::Impl {
   std::atomic<uint64_t> expired{0};
   std::unique_ptr<Journal> journal;
   ServiceMetrics metrics;
+  std::mutex more_mutex;
+  std::function<void(std::vector<Reading>&)> more_readings;
   std::mutex reaper_mutex;
   std::condition_variable reaper_wake;
   bool stopping = false;
@@ -322,7 +324,7 @@ struct DecisionService::Impl {
     }
   }
 
-  std::vector<Reading> readings() const {
+  std::vector<Reading> readings() {
     std::vector<Reading> r = {
         {"rarl_sessions", "gauge", "Live sessions.", static_cast<double>(session_count.load())},
         {"rarl_sessions_limit", "gauge", "Sessions the service holds at most (--max-sessions).",
@@ -340,6 +342,8 @@ struct DecisionService::Impl {
       r.push_back({"rarl_journal_snapshots_total", "counter", "Snapshots written since start-up.", static_cast<double>(s.snapshots)});
       r.push_back({"rarl_journal_file_bytes", "gauge", "Length of the journal's current file.", static_cast<double>(s.file_bytes)});
     }
+    std::lock_guard lock(more_mutex);
+    if (more_readings) more_readings(r);
     return r;
   }
 
@@ -459,6 +463,11 @@ std::string DecisionService::policies_json() const {
 }
 
 void DecisionService::count_refused(int status, double seconds) { impl_->metrics.observe("unrouted", status, seconds); }
+
+void DecisionService::set_more_readings(std::function<void(std::vector<Reading>&)> more) {
+  std::lock_guard lock(impl_->more_mutex);
+  impl_->more_readings = std::move(more);
+}
 
 // Serves with `serve(label)`, turning refusals into their replies and counting what is answered.
 template <class Serve>

@@ -22,6 +22,7 @@
 // every session back, or refuses to start (InputError) naming the record it cannot apply.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@
 
 #include "core/served_run.hpp"
 #include "serve/journal.hpp"
+#include "serve/service_metrics.hpp"
 
 namespace rarl {
 
@@ -65,6 +67,8 @@ class DecisionService {
   // A request the HTTP layer answered itself (401 without the token, 413 over the size limit),
   // counted in the metrics.
   void count_refused(int status, double seconds);
+  // What else /metrics reports, read at each scrape (the HTTP server's connections); empty: none.
+  void set_more_readings(std::function<void(std::vector<Reading>&)> more);
   // Closes the sessions idle past the limit (the service does it every few seconds itself);
   // returns how many it closed.
   size_t expire_idle();

@@ -425,9 +425,20 @@ struct HttpServer::Impl {
 };
 
 HttpServer::HttpServer(DecisionService& service, HttpOptions options)
-    : impl_(std::make_unique<Impl>(service, std::move(options))) {}
+    : impl_(std::make_unique<Impl>(service, std::move(options))) {
+  service.set_more_readings([this](std::vector<Reading>& r) {
+    const HttpStats s = stats();
+    r.push_back({"rarl_http_connections", "gauge", "Connections open.", static_cast<double>(s.open)});
+    r.push_back({"rarl_http_connections_limit", "gauge", "Connections held at most (--max-connections).",
+                 static_cast<double>(impl_->options.max_connections)});
+    r.push_back({"rarl_http_connections_refused_total", "counter", "Connections told 503 at the limit.", static_cast<double>(s.refused)});
+    r.push_back({"rarl_http_timed_out_total", "counter", "Connections closed for a deadline (408 when a request was under way).",
+                 static_cast<double>(s.timed_out)});
+    r.push_back({"rarl_http_too_large_total", "counter", "Requests refused for their size (413, 431).", static_cast<double>(s.too_large)});
+  });
+}
 
-HttpServer::~HttpServer() = default;
+HttpServer::~HttpServer() { impl_->service.set_more_readings(nullptr); }
 
 int HttpServer::bind() {
   Impl& m = *impl_;
