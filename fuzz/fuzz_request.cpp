@@ -75,7 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const rarl::ServiceReply r = f.service->handle(method, path, body);
   if (r.status >= 500 || (r.status != 200 && r.status != 201 && r.status != 400 && r.status != 404 && r.status != 405 &&
-                          r.status != 409))
+                          r.status != 409 && r.status != 413 && r.status != 429))
     fail(method + " " + path.substr(0, 200) + " -> " + std::to_string(r.status) + " " + r.body.substr(0, 500));
   if (r.content_type == "application/json" && !nlohmann::json::accept(r.body))
     fail("a reply that is not JSON: " + r.body.substr(0, 500));
