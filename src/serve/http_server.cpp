@@ -5,10 +5,12 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/epoll.h>
+#include <sys/resource.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -166,8 +168,8 @@ struct HttpServer::Impl {
   void accept_all() {
     for (;;) {
       const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      if (fd < 0) return;  // EAGAIN, or out of descriptors: the rest wait in the backlog
-      if (connections.size() >= options.max_connections) {
+      if (fd < 0) return;  // EAGAIN (bind() made room for max_connections descriptors)
+      if (open.load() >= options.max_connections) {
         ++refused;  // (counted first: the client may look as soon as it reads the reply)
         static const std::string full = response(error_reply(503, "the service holds its limit of connections; try again"), true);
         [[maybe_unused]] const ssize_t n = ::send(fd, full.data(), full.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
@@ -469,6 +471,17 @@ int HttpServer::bind() {
   ::getsockname(m.listen_fd, reinterpret_cast<sockaddr*>(&bound), &size);
   const int port = ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port
                                                      : reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+  // Room for every connection the limit allows, and some for the rest (journal, runs): out of
+  // descriptors, accept would fail while the socket stays readable, and the loop would spin.
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) == 0) {
+    const rlim_t want = static_cast<rlim_t>(m.options.max_connections) + 64;
+    if (files.rlim_cur < want) {
+      files.rlim_cur = std::min(want, files.rlim_max);
+      ::setrlimit(RLIMIT_NOFILE, &files);
+    }
+    if (files.rlim_cur < want) m.options.max_connections = files.rlim_cur > 128 ? files.rlim_cur - 64 : 64;
+  }
   m.epoll_fd = ::epoll_create1(EPOLL_CLOEXEC);
   m.wake_fd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (m.epoll_fd < 0 || m.wake_fd < 0) throw std::runtime_error(std::string("cannot start the server: ") + std::strerror(errno));
