@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -74,6 +75,24 @@ Model expected_after(const std::vector<Json>& records) {
   Model m;
   for (const Json& r : records) m.apply(r);
   return m;
+}
+
+// A journal in `dir` with `records` kept, closed again.
+void write_journal(const fs::path& dir, const std::vector<Json>& records) {
+  Model m;
+  Journal j(dir, {}, into(m));
+  for (const Json& r : records) j.append(r);
+}
+
+// What opening the journal in `dir` refuses with; nothing if it opens.
+std::optional<InputError> opening_error(const fs::path& dir) {
+  try {
+    Model m;
+    Journal j(dir, {}, into(m));
+  } catch (const InputError& e) {
+    return e;
+  }
+  return std::nullopt;
 }
 
 // Opened again, the journal gives exactly the sessions `records` leave, with no torn tail.
@@ -222,11 +241,7 @@ TEST(Journal, ACrashBetweenASnapshotsStepsLosesNothing) {
 TEST(Journal, ATornTailIsCutOffAndNothingElse) {
   const fs::path dir = fresh("journal_torn");
   std::vector<Json> records = {create("a"), action("a", 1)};
-  {
-    Model m;
-    Journal j(dir, {}, into(m));
-    for (const Json& r : records) j.append(r);
-  }
+  write_journal(dir, records);
   const std::string torn = R"({"op": "action", "session": "a", "ag)";
   { std::ofstream(dir / "journal.jsonl", std::ios::app) << torn; }
   {
@@ -244,37 +259,23 @@ TEST(Journal, ATornTailIsCutOffAndNothingElse) {
 // names the file and line, and not a byte of the folder changes.
 TEST(Journal, ARecordThatCannotBeAppliedRefusesTheStartAndChangesNothing) {
   const fs::path dir = fresh("journal_refused");
-  {
-    Model m;
-    Journal j(dir, {}, into(m));
-    j.append(create("a"));
-    j.append(create("b", "missing"));
-    j.append(action("a", 1));
-  }
+  write_journal(dir, {create("a"), create("b", "missing"), action("a", 1)});
   { std::ofstream(dir / "journal.jsonl", std::ios::app) << R"({"op": "action", "sess)"; }  // and a torn tail
   const auto before = contents(dir);
-  Model m;
-  try {
-    Journal j(dir, {}, into(m));
-    ADD_FAILURE() << "a journal naming a run not served was opened";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().line, 2);
-    EXPECT_NE(e.where().source.find("journal.jsonl"), std::string::npos) << e.where().source;
-    EXPECT_NE(e.problem().find("'missing'"), std::string::npos) << e.problem();
-  }
+  const std::optional<InputError> missing = opening_error(dir);
+  ASSERT_TRUE(missing) << "a journal naming a run not served was opened";
+  EXPECT_EQ(missing->where().line, 2);
+  EXPECT_NE(missing->where().source.find("journal.jsonl"), std::string::npos) << missing->where().source;
+  EXPECT_NE(missing->problem().find("'missing'"), std::string::npos) << missing->problem();
   EXPECT_EQ(contents(dir), before);
 
   const fs::path garbled = fresh("journal_garbled");
   fs::create_directories(garbled);
   { std::ofstream(garbled / "journal.jsonl") << create("a").dump() << "\nnot json\n" << action("a", 1).dump() << "\n"; }
   const auto garbled_before = contents(garbled);
-  Model g;
-  try {
-    Journal j(garbled, {}, into(g));
-    ADD_FAILURE() << "a journal with a damaged record was opened";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().line, 2);
-  }
+  const std::optional<InputError> damaged = opening_error(garbled);
+  ASSERT_TRUE(damaged) << "a journal with a damaged record was opened";
+  EXPECT_EQ(damaged->where().line, 2);
   EXPECT_EQ(contents(garbled), garbled_before);
 }
 
@@ -310,11 +311,7 @@ TEST(Journal, AWriteTheDiskRefusesKeepsNothing) {
 // A folder it may not write: a located error, not a crash (as root, the check is made as nobody).
 TEST(Journal, AFolderItMayNotWriteIsALocatedError) {
   const fs::path dir = fresh("journal_readonly");
-  {
-    Model m;
-    Journal j(dir, {}, into(m));
-    j.append(create("a"));
-  }
+  write_journal(dir, {create("a")});
   fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec);
   fs::permissions(dir / "journal.jsonl", fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
@@ -322,18 +319,13 @@ TEST(Journal, AFolderItMayNotWriteIsALocatedError) {
   if (root) {
     ASSERT_EQ(seteuid(65534), 0);
   }
-  std::string problem;
-  try {
-    Model m;
-    Journal j(dir, {}, into(m));
-  } catch (const InputError& e) {
-    problem = e.problem();
-  }
+  const std::optional<InputError> refused = opening_error(dir);
   if (root) {
     ASSERT_EQ(seteuid(0), 0);
   }
   fs::permissions(dir, fs::perms::owner_all);
-  EXPECT_NE(problem.find("cannot write the journal"), std::string::npos) << problem;
+  ASSERT_TRUE(refused) << "a journal it may not write was opened";
+  EXPECT_NE(refused->problem().find("cannot write the journal"), std::string::npos) << refused->problem();
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ struct Matched {
   Route route = Route::none;
   std::string_view label = "unknown";
   std::string id;  // the session's, for routes under /v1/sessions/ID
-  const char* methods = "";  // the methods the route takes, for 405
+  std::string_view allow = "";  // the methods the route takes, as a 405's Allow header lists them
 };
 
 Matched match(std::string_view path) {
@@ -79,7 +79,7 @@ Matched match(std::string_view path) {
   if (is({"v1", "policies"})) return {Route::policies, "/v1/policies", {}, "GET"};
   if (is({"v1", "sessions"})) return {Route::sessions, "/v1/sessions", {}, "POST"};
   if (is({"v1", "decide"})) return {Route::decide, "/v1/decide", {}, "POST"};
-  if (is({"v1", "sessions", "*"})) return {Route::session, "/v1/sessions/{id}", std::string(parts[2]), "GET or DELETE"};
+  if (is({"v1", "sessions", "*"})) return {Route::session, "/v1/sessions/{id}", std::string(parts[2]), "GET, DELETE"};
   if (is({"v1", "sessions", "*", "actions"})) return {Route::actions, "/v1/sessions/{id}/actions", std::string(parts[2]), "POST"};
   if (is({"v1", "sessions", "*", "next"})) return {Route::next, "/v1/sessions/{id}/next", std::string(parts[2]), "GET"};
   return {};
@@ -104,8 +104,12 @@ using Clock = std::chrono::steady_clock;
 int64_t now_ns() { return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count(); }
 
 bool takes(const Matched& m, std::string_view method) {
-  if (m.route == Route::session) return method == "GET" || method == "DELETE";
-  return method == m.methods;
+  for (size_t i = 0; i < m.allow.size();) {
+    const size_t end = std::min(m.allow.find(", ", i), m.allow.size());
+    if (m.allow.substr(i, end - i) == method) return true;
+    i = end + 2;
+  }
+  return false;
 }
 
 }  // namespace
@@ -114,7 +118,7 @@ bool takes(const Matched& m, std::string_view method) {
 // while the session was deleted or expired that it is gone.
 struct Entry {
   std::mutex mutex;
-  std::string id, policy_name, owner;
+  std::string id, owner;
   ServedPolicy* policy = nullptr;
   std::unique_ptr<Session> session;
   uint64_t changes = 0;  // actions applied
@@ -193,7 +197,7 @@ struct DecisionService::Impl {
   }
 
   static Json session_json(const Entry& e) {
-    return {{"session", e.id}, {"policy", e.policy_name}, {"changes", e.changes}, {"state", e.session->state()}};
+    return {{"session", e.id}, {"policy", e.policy->name()}, {"changes", e.changes}, {"state", e.session->state()}};
   }
 
   // The robot's next action, counted when it decides.
@@ -206,7 +210,6 @@ struct DecisionService::Impl {
   std::shared_ptr<Entry> make_entry(ServedPolicy& p, std::string id, std::string owner) {
     auto e = std::make_shared<Entry>();
     e->id = std::move(id);
-    e->policy_name = p.name();
     e->owner = std::move(owner);
     e->policy = &p;
     e->session = p.open_session();
@@ -347,6 +350,13 @@ struct DecisionService::Impl {
     return r;
   }
 
+  // The runs' descriptions (GET /v1/policies).
+  Json policy_list() const {
+    Json list = Json::array();
+    for (const auto& [name, p] : policies) list.push_back(p->describe());
+    return list;
+  }
+
   ServiceReply health() const {
     return reply(200, {{"status", "ok"}, {"policies", policies.size()}, {"sessions", session_count.load()}});
   }
@@ -373,8 +383,8 @@ struct DecisionService::Impl {
     label = m.label;
     if (m.route == Route::none) throw Refused{404, fmt::format("no route {} {}", method, path)};
     if (!takes(m, method)) {
-      ServiceReply r = reply(405, {{"error", fmt::format("{} {} is not served: use {}", method, m.label, m.methods)}});
-      r.allow = m.route == Route::session ? "GET, DELETE" : m.methods;
+      ServiceReply r = reply(405, {{"error", fmt::format("{} {} is not served: use {}", method, m.label, m.allow)}});
+      r.allow = m.allow;
       return r;
     }
     const bool has_body = m.route == Route::sessions || m.route == Route::actions || m.route == Route::decide;
@@ -384,11 +394,8 @@ struct DecisionService::Impl {
         return health();
       case Route::metrics:
         return {200, metrics.text(readings()), "text/plain; version=0.0.4", {}};
-      case Route::policies: {
-        Json list = Json::array();
-        for (const auto& [name, p] : policies) list.push_back(p->describe());
-        return reply(200, {{"policies", list}});
-      }
+      case Route::policies:
+        return reply(200, {{"policies", policy_list()}});
       case Route::sessions:
         return reply(201, create(policy_named_in(j), caller));
       case Route::session: {
@@ -456,11 +463,7 @@ size_t DecisionService::expire_idle() { return impl_->expire_idle(); }
 
 JournalStats DecisionService::journal_stats() const { return impl_->journal ? impl_->journal->stats() : JournalStats{}; }
 
-std::string DecisionService::policies_json() const {
-  Json list = Json::array();
-  for (const auto& [name, p] : impl_->policies) list.push_back(p->describe());
-  return list.dump();
-}
+std::string DecisionService::policies_json() const { return impl_->policy_list().dump(); }
 
 void DecisionService::count_refused(int status, double seconds) { impl_->metrics.observe("unrouted", status, seconds); }
 

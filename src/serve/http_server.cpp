@@ -220,14 +220,17 @@ struct HttpServer::Impl {
     watch(c.fd, EPOLLIN | EPOLLRDHUP);
   }
 
-  void reply(Connection& c, const ServiceReply& r, bool close) {
+  // Sends `bytes` (of which a worker may have sent `sent` already) and the connection goes on.
+  void send_reply(Connection& c, std::string bytes, size_t sent, bool close) {
     c.close_after = close;
-    c.out = response(r, close);
-    c.out_done = 0;
+    c.out = std::move(bytes);
+    c.out_done = sent;
     c.state = Connection::State::writing;
     c.deadline = Clock::now() + seconds(options.write_timeout);
     write_out(c);
   }
+
+  void reply(Connection& c, const ServiceReply& r, bool close) { send_reply(c, response(r, close), 0, close); }
 
   // Serves the requests c.in holds, one after another (a loop, not recursion: a client may send
   // thousands at once), until one waits for more bytes, a worker, or the client's reading.
@@ -334,13 +337,8 @@ struct HttpServer::Impl {
       auto it = connections.find(d.fd);
       if (it == connections.end() || it->second.id != d.id || it->second.state != Connection::State::working) continue;
       Connection& c = it->second;  // (closed meanwhile, it is not found or not working)
-      c.close_after = d.close;
-      c.out = std::move(d.bytes);
-      c.out_done = d.sent;
-      c.state = Connection::State::writing;
-      c.deadline = Clock::now() + seconds(options.write_timeout);
       watch(c.fd, 0, EPOLL_CTL_ADD);
-      write_out(c);
+      send_reply(c, std::move(d.bytes), d.sent, d.close);
       advance(c);
     }
   }

@@ -196,19 +196,19 @@ void Journal::replay(const Apply& apply) {
   for (uint64_t g = first; g-- > 0 && fs::exists(file_of(g));) fs::remove(file_of(g));
   fs::remove(dir_ / kSnapshotTemp);
   sync_dir(dir_);
-  stats_.generation = last;
-  stats_.file_bytes = whole;
+  stats_.generation = generation_ = last;
+  stats_.file_bytes = file_bytes_ = whole;
   next_compaction_ = options_.compact_bytes;  // a file already past it is compacted at the first append
 }
 
-void Journal::append(const Json& record) {
+void Journal::append(Json record) {
   const std::string line = dump(record) + "\n";
   std::unique_lock lock(mutex_);
   if (broken_) throw JournalError("the journal could not be cut back after a failed write; restart the service");
   if (!open_batch_) open_batch_ = std::make_shared<Batch>();
   const std::shared_ptr<Batch> mine = open_batch_;
   mine->bytes += line;
-  mine->records.push_back(record);
+  mine->records.push_back(std::move(record));
   while (!mine->done) {
     if (flushing_) {
       flushed_.wait(lock);
@@ -230,60 +230,54 @@ void Journal::append(const Json& record) {
 }
 
 void Journal::flush(Batch& batch) {
-  // Only the writing thread reaches here (flushing_), so fd_, kept_ and the file's length are
-  // its own; stats_ is read by others under the lock, and updated here under it.
-  const uint64_t before = [&] { std::lock_guard l(mutex_); return stats_.file_bytes; }();
+  // Only the writing thread reaches here (flushing_): fd_, kept_ and the file's number and
+  // length are its own; stats_ is read by others under the lock, and updated here under it.
   int err = 0;
   if (!write_all(fd_, batch.bytes.data(), batch.bytes.size(), err) || (::fdatasync(fd_) != 0 && ((err = errno), true))) {
     batch.error = "the disk refused the journal's record (" + error_text(err) + ")";
     // Cut back to the last whole record, so what is written next starts a line of its own.
-    const bool cut = ::ftruncate(fd_, static_cast<off_t>(before)) == 0;
+    const bool cut = ::ftruncate(fd_, static_cast<off_t>(file_bytes_)) == 0;
     std::lock_guard l(mutex_);
     if (!cut) broken_ = true;
     return;
   }
   for (const Json& r : batch.records) keep(r);
-  uint64_t length = before + batch.bytes.size();
+  file_bytes_ += batch.bytes.size();
   bool snapshot = false;
-  if (length >= next_compaction_) {
+  if (file_bytes_ >= next_compaction_) {
     snapshot = write_snapshot();
-    if (snapshot) length = 0;
-    next_compaction_ = length + options_.compact_bytes;  // after a refusal, tried again a file's length later
+    next_compaction_ = file_bytes_ + options_.compact_bytes;  // after a refusal, tried again a file's length later
   }
   std::lock_guard l(mutex_);
-  stats_.file_bytes = length;
-  if (snapshot) {
-    ++stats_.snapshots;
-    ++stats_.generation;
-  }
+  stats_.file_bytes = file_bytes_;
+  stats_.generation = generation_;
+  stats_.snapshots += snapshot;
 }
 
 bool Journal::write_snapshot() {
-  const uint64_t generation = [&] { std::lock_guard l(mutex_); return stats_.generation; }() + 1;
+  const uint64_t generation = generation_ + 1;
   const fs::path next = file_of(generation), temp = dir_ / kSnapshotTemp;
   const int next_fd = ::open(next.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (next_fd < 0) return false;
   bool ok = sync_dir(dir_);
-  // Written through a buffer; the snapshot's own lines are the records' format.
+  // Written through stdio's buffer, a line per session in the records' format.
   if (ok) {
     std::FILE* out = std::fopen(temp.c_str(), "wb");
     ok = out != nullptr;
     if (ok) {
-      std::string text = dump({{"rarl_snapshot", 1}, {"generation", generation}, {"sessions", kept_.size()}}) + "\n";
+      const auto put = [&](const Json& line) {
+        const std::string text = dump(line) + "\n";
+        ok = ok && std::fwrite(text.data(), 1, text.size(), out) == text.size();
+      };
+      put({{"rarl_snapshot", 1}, {"generation", generation}, {"sessions", kept_.size()}});
       for (const auto& [id, s] : kept_) {
         Json actions = Json::array();
         for (const auto& [agent, action] : s.actions) actions.push_back({agent, action});
         Json line = {{"session", id}, {"policy", s.policy}, {"actions", std::move(actions)}};
         if (!s.owner.empty()) line["owner"] = s.owner;
-        text += dump(line);
-        text += '\n';
-        if (text.size() > (1u << 20)) {
-          ok = ok && std::fwrite(text.data(), 1, text.size(), out) == text.size();
-          text.clear();
-        }
+        put(line);
       }
-      text += dump({{"end", kept_.size()}}) + "\n";
-      ok = ok && std::fwrite(text.data(), 1, text.size(), out) == text.size();
+      put({{"end", kept_.size()}});
       ok = ok && std::fflush(out) == 0 && ::fsync(fileno(out)) == 0;
       ok = (std::fclose(out) == 0) && ok;
     }
@@ -302,6 +296,8 @@ bool Journal::write_snapshot() {
   sync_dir(dir_);
   ::close(fd_);
   fd_ = next_fd;
+  generation_ = generation;
+  file_bytes_ = 0;
   std::error_code ec;
   for (uint64_t g = generation; g-- > 0 && fs::exists(file_of(g), ec);) fs::remove(file_of(g), ec);
   sync_dir(dir_);

@@ -72,7 +72,7 @@ class Journal {
 
   // Keeps `record` (one of the four above) for good before returning; JournalError when the
   // disk refuses it. Threads appending at once share one write and one fdatasync.
-  void append(const Json& record);
+  void append(Json record);
 
   JournalStats stats() const;
   const std::filesystem::path& dir() const { return dir_; }
@@ -93,8 +93,10 @@ class Journal {
 
   std::filesystem::path dir_;
   JournalOptions options_;
+  // The writing thread's own (one at a time: flushing_); stats_ shows copies.
   int fd_ = -1;
-  uint64_t next_compaction_ = 0;  // file length at which the next snapshot is tried
+  uint64_t generation_ = 0, file_bytes_ = 0;  // the current file's number and length
+  uint64_t next_compaction_ = 0;              // file length at which the next snapshot is tried
   bool broken_ = false;           // a failed write could not be cut back: refuse every record
   std::unordered_map<std::string, Kept> kept_;  // the sessions open, as of the last kept record
 
