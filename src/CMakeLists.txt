@@ -2,9 +2,9 @@
 # core holds the vocabulary every layer speaks with a kind of task (core/kind.hpp); each kind
 # (src/kinds/KIND/) implements it and registers itself, so only the programs link the kinds in.
 add_library(rarl_util STATIC util/input_error.cpp util/suggest.cpp util/text_file.cpp util/text_wrap.cpp
-                             util/yaml_reader.cpp util/atomic_file.cpp util/shared_library.cpp)
+                             util/yaml_reader.cpp util/atomic_file.cpp util/shared_library.cpp util/deep_stack.cpp)
 target_include_directories(rarl_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rarl_util PUBLIC yaml-cpp ${CMAKE_DL_LIBS})
+target_link_libraries(rarl_util PUBLIC yaml-cpp Threads::Threads ${CMAKE_DL_LIBS})
 
 # The case study is compiled in from tasks/workcell.yaml, so the file and the default agree.
 set(RARL_WORKCELL_YAML ${PROJECT_SOURCE_DIR}/tasks/workcell.yaml)

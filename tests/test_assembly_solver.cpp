@@ -3,6 +3,7 @@
 // T_nom <= T_rob(0,0) <= T_rob(K,D) <= T_worst(baseline), and plans played through the game.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -12,7 +13,10 @@
 #include "assembly_values.hpp"
 #include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
+#include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/plan.hpp"
+#include "kinds/assembly/solve/values.hpp"
+#include "util/deep_stack.hpp"
 
 namespace rarl {
 namespace {
@@ -334,6 +338,96 @@ TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {
   EXPECT_FALSE(again.exact);
   EXPECT_EQ(again.why_not, res.why_not);
   EXPECT_THROW(solver.best_robot(AssemblyGame(t)), std::runtime_error);
+}
+
+// Under simultaneous turns both agents choose at once. The nominal search orders the two choices
+// of an instant as it likes; played through the game, its human must answer the robot's choice
+// of the same instant. Here the robot starts a (2 units) and the human, answering, starts b
+// (4): T_nom = 4. A human choosing as if the robot had not chosen also picks a, loses it to the
+// robot, and starts b one unit late: 5.
+TEST(AssemblySolver, TheNominalPlanAnswersTheRobotOfTheSameInstant) {
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: two-at-once
+operations:
+  - {id: a, robot: 2, human: 4}
+  - {id: b, robot: 3, human: 4}
+rules: {turns: simultaneous}
+)");
+  SolveRequest nom;
+  nom.objective = Objective::nominal;
+  ExactSolver solver(t, nom);
+  EXPECT_EQ(solver.solve().value, 4);
+  const PlayedEpisode plan = play(planning_task(t), solver_robot(solver), solver_human(solver));
+  EXPECT_EQ(plan.end.t, 4);
+}
+
+// The nominal plan `assembly solve` prints (and the nominal-plan baseline ranks by) ends at
+// T_nom, under both turn rules, on hundreds of random tasks: through the exact programme, and
+// through the list schedule where the bounds meet.
+TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
+    std::mt19937_64 rng(seed);
+    GeneratorSettings g;
+    g.ops = 3 + static_cast<int>(rng() % 5);
+    g.order_strength = (rng() % 4) * 0.25;
+    g.max_time = 2 + static_cast<int>(rng() % 4);
+    g.seed = seed;
+    AgentAssignment who;
+    who.human_only = 0.2 * (rng() % 2);
+    who.robot_only = 0.2 * (rng() % 2);
+    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
+    who.seed = seed;
+    for (Turns turns : {Turns::alternating, Turns::simultaneous}) {
+      who.turns = turns;
+      const AssemblyTask t = to_assembly(generate_product(g), who);
+      SolveRequest nom;
+      nom.objective = Objective::nominal;
+      ExactSolver solver(t, nom);
+      const int t_nom = solver.solve().value;
+      const PlayedEpisode plan = play(planning_task(t), solver_robot(solver), solver_human(solver));
+      EXPECT_EQ(plan.end.t, t_nom) << "seed " << seed << (turns == Turns::simultaneous ? " simultaneous" : " alternating");
+      Schedule printed;
+      const ValueBounds v = nominal_makespan(t, ValueOptions{}, printed);
+      ASSERT_TRUE(v.exact());
+      EXPECT_EQ(*v.value, t_nom);
+      EXPECT_EQ(printed.end_time, t_nom) << "seed " << seed;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 300);
+}
+
+// Task times in the thousands make episodes of tens of thousands of decisions (a wait lasts one
+// unit), and the search recursed once per decision: on Scholl's ARC83 and ARC111 it outgrew
+// the 8 MB stack and the command died of SIGSEGV. Here it runs on a thread of 1 MiB and must
+// still finish, exact, continuing on stacks of its own.
+TEST(AssemblySolver, TaskTimesInTheThousandsDoNotOverflowTheStack) {
+  GeneratorSettings g;
+  g.ops = 20;
+  g.order_strength = 0.9;
+  g.min_time = 1000;
+  g.max_time = 3700;
+  g.seed = 1;
+  AgentAssignment who;
+  who.human = {0, 0};
+  const AssemblyTask t = to_assembly(generate_product(g), who);
+  SolveResult nominal_result, robust_result;
+  run_on_new_stack(size_t{1} << 20, [&] {
+    SolveRequest nom;
+    nom.objective = Objective::nominal;
+    nominal_result = ExactSolver(t, nom).solve();
+    SolveRequest rob;
+    rob.budget = {0, 0};
+    rob.max_states = 1'000'000;
+    robust_result = ExactSolver(t, rob).solve();
+  });
+  ASSERT_TRUE(nominal_result.exact) << nominal_result.why_not;
+  ASSERT_TRUE(robust_result.exact) << robust_result.why_not;
+  EXPECT_GE(nominal_result.value, critical_path_bound(t));
+  EXPECT_LE(nominal_result.value, robust_result.value);
+  EXPECT_GT(robust_result.value, 20'000);  // an episode of tens of thousands of time units
 }
 
 }  // namespace

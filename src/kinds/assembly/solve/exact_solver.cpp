@@ -8,8 +8,10 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "kinds/assembly/assembly_layout.hpp"
+#include "util/deep_stack.hpp"
 
 namespace rarl {
 namespace {
@@ -24,11 +26,14 @@ constexpr int64_t kInf = INT64_MAX / 4;
 enum Kind : uint8_t { kFree = 0, kStart, kMistake, kRework, kHold, kWait };
 
 // Thrown when the search must stop: past max_states, or nested deeper than kMaxDepth decisions
-// (the call stack's limit: very long episodes, such as a delay budget of many thousands).
+// (very long episodes: a wait lasts one time unit, so with task times in the thousands an
+// episode has tens of thousands of decisions). The recursion moves to a new stack whenever the
+// thread's is nearly used up (util/deep_stack.hpp), so its depth is bounded by memory, not by
+// the stack the program was started with; kMaxDepth bounds that memory.
 struct StateLimit {
   std::string why;
 };
-constexpr int kMaxDepth = 20'000;
+constexpr int kMaxDepth = 1'000'000;
 
 template <int W>
 struct Bits {
@@ -105,6 +110,11 @@ Key<W> pack(const State<W>& s) {
   return k;
 }
 
+double physical_memory() {
+  static const double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  return bytes;
+}
+
 // Open addressing, linear probing. An entry whose value depended on a state still being
 // computed higher up (a cycle of idle time) is released rather than memoised, and computed
 // again when met later.
@@ -152,6 +162,12 @@ class Table {
     return static_cast<size_t>(h ^ (h >> 29));
   }
   void grow(size_t capacity) {
+    // The old table and the new one live side by side while it grows: refuse to take more
+    // than 3/4 of the machine's memory rather than be killed by the system for it.
+    const double bytes = static_cast<double>(capacity + slots_.size()) * sizeof(Entry);
+    if (bytes > 0.75 * physical_memory())
+      throw StateLimit{fmt::format("{} states would take {:.1f} GB, more than this machine's memory allows: the exact programme stopped",
+                                   used_, bytes / 1e9)};
     std::vector<Entry> old = std::move(slots_);
     slots_.assign(capacity, Entry{});
     mask_ = capacity - 1;
@@ -179,7 +195,8 @@ class Core {
       : n_(t.size()), objective_(req.objective), budget_(req.budget), table_(req.max_states) {
     // The nominal problem is one controller for both agents: the order of their choices within
     // an instant changes nothing, so it uses the alternating structure whatever the turns.
-    alternating_ = objective_ == Objective::nominal || t.rules.turns == Turns::alternating;
+    simultaneous_ = t.rules.turns == Turns::simultaneous;
+    alternating_ = objective_ == Objective::nominal || !simultaneous_;
     hold_ = t.rules.robot_hold && objective_ == Objective::robust;
     if (objective_ == Objective::nominal) budget_ = {0, 0};
     if (objective_ == Objective::worst_case) {
@@ -260,7 +277,7 @@ class Core {
       e.depth = depth;
     }
     int my_low = INT_MAX;
-    const int64_t v = expand(s, depth, my_low);
+    const int64_t v = with_stack_room([&] { return expand(s, depth, my_low); });
     auto& e = table_.find(key);  // the table may have grown meanwhile
     if (my_low >= depth) {
       e.mark = Table<W>::kDone;
@@ -286,7 +303,10 @@ class Core {
   }
 
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
-    if (!alternating_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now, instant(s));
+    // Under simultaneous turns the robot has chosen at this instant too: the human answers it.
+    // (The nominal search orders the two choices of an instant as it likes, so a plan played
+    // through the game must still answer the robot's, or both may pick the same operation.)
+    if (simultaneous_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now, instant(s));
     const bool maximise = objective_ != Objective::nominal;
     AssemblyAction best;
     int64_t best_v = maximise ? -1 : kInf + 1;
@@ -511,7 +531,7 @@ class Core {
   int n_;
   Objective objective_;
   HumanBudget budget_;
-  bool alternating_ = true, hold_ = true;
+  bool simultaneous_ = false, alternating_ = true, hold_ = true;
   std::vector<Bits<W>> pred_;
   Bits<W> all_, robot_can_, human_can_;
   std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
