@@ -4,17 +4,49 @@
 // model's reference one (every operation open to both agents, the robot's time the task time)
 // and a cell with unrelated agents (the robot 1.5 times slower, 10% of the operations only the
 // human's, 10% only the robot's).
-// Run: make bench (or build/release/bench/bench_nominal [MILP_SECONDS]).
+// Run: make bench (or build/release/bench/bench_nominal [MILP_SECONDS]). Given task files
+// instead (bench_nominal FILE.yaml...), it prints each one's bounds, method and time.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
+#include <string>
+
+#include "kinds/assembly/assembly_loader.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/values.hpp"
+
+namespace {
+
+// How each given product's T_nom is found, with the bounds at the root.
+void report_files(int argc, char** argv) {
+  using namespace rarl;
+  std::printf("%-28s %4s %8s %8s %8s %8s %8s %9s %9s  %s\n", "file", "ops", "path", "load", "energy", "lower", "upper",
+              "bounds s", "seconds", "method");
+  for (int i = 1; i < argc; ++i) {
+    const AssemblyTask t = load_assembly_file(argv[i]);
+    auto begin = std::chrono::steady_clock::now();
+    const NominalBounds b = nominal_bounds(t);
+    const double bounds_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    Schedule plan;
+    begin = std::chrono::steady_clock::now();
+    const ValueBounds v = nominal_makespan(t, ValueOptions{}, plan);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    std::printf("%-28s %4d %8d %8d %8d %8d %8d %9.3f %9.3f  %s\n", argv[i], t.size(), b.critical_path, b.load, b.energetic,
+                v.lower, *v.upper, bounds_seconds, s, v.method.c_str());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace rarl;
+  if (argc > 1 && std::string(argv[1]).ends_with(".yaml")) {
+    report_files(argc, argv);
+    return 0;
+  }
   const double milp_seconds = argc > 1 ? std::atof(argv[1]) : 10;
   for (const bool unrelated : {false, true}) {
   AgentAssignment who;
@@ -39,7 +71,8 @@ int main(int argc, char** argv) {
         const auto begin = std::chrono::steady_clock::now();
         const ValueBounds v = nominal_makespan(t, o, plan);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-        const char* how = !v.exact() ? "(gap)" : v.method.rfind("bounds meet", 0) == 0 ? "bounds" : v.method.rfind("dynamic", 0) == 0 ? "DP" : "MILP";
+        const char* how = !v.exact() ? "(gap)" : v.method.rfind("bounds meet", 0) == 0 ? "bounds" : v.method.rfind("dynamic", 0) == 0 ? "DP"
+                          : v.method.rfind("branch", 0) == 0 ? "B&B" : "MILP";
         std::printf("%5d %5.1f %5llu  %-12s %8d %8d %6.1f%% %9.3f\n", ops, os, static_cast<unsigned long long>(seed), how, v.lower,
                     *v.upper, 100.0 * (*v.upper - v.lower) / *v.upper, s);
         ++total;

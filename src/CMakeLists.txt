@@ -99,7 +99,7 @@ add_library(rarl_assembly STATIC
   kinds/assembly/assembly_humans.cpp kinds/assembly/schedule.cpp kinds/assembly/assembly_script.cpp
   kinds/assembly/assembly_environment.cpp kinds/assembly/assembly_rollout.cpp
   kinds/assembly/solve/exact_solver.cpp kinds/assembly/solve/plan.cpp kinds/assembly/solve/baselines.cpp
-  kinds/assembly/solve/bounds.cpp kinds/assembly/solve/milp.cpp kinds/assembly/solve/values.cpp
+  kinds/assembly/solve/bounds.cpp kinds/assembly/solve/milp.cpp kinds/assembly/solve/nominal_search.cpp kinds/assembly/solve/values.cpp
   kinds/assembly/oracle_human.cpp kinds/assembly/assembly_eval.cpp kinds/assembly/assembly_values_text.cpp
   kinds/assembly/assembly_eval_text.cpp kinds/assembly/assembly_pictures.cpp kinds/assembly/assembly_study.cpp
   kinds/assembly/assembly_state_json.cpp kinds/assembly/assembly_service.cpp)

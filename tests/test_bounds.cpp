@@ -11,6 +11,7 @@
 #include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 #include "kinds/assembly/solve/milp.hpp"
+#include "kinds/assembly/solve/nominal_search.hpp"
 
 namespace rarl {
 namespace {
@@ -110,6 +111,50 @@ TEST(Bounds, TheMilpProvesTheOptimumWhereTheBoundsLeaveAGap) {
     ++proved;
   }
   EXPECT_GT(proved, 0) << "no task with a gap was found to test the MILP on";
+}
+
+// The branch and bound is exact: from the critical-path list schedule and no useful lower bound
+// (so that it must prove the optimum itself), it ends at the exact programme's T_nom on
+// hundreds of random tasks, with a valid schedule; with task times in the thousands too.
+TEST(NominalBranchAndBound, EqualsTheExactProgramme) {
+  int improved = 0, tasks = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const bool long_times = seed % 20 == 0;  // the exact programme walks time unit by unit: small tasks
+    AssemblyTask t = random_task(long_times ? 4 : 4 + static_cast<int>(seed % 6), 0.1 * static_cast<double>(seed % 9), seed);
+    if (long_times)
+      for (auto& op : t.operations) op.duration.robot *= 997, op.duration.human *= 1009;
+    const std::vector<int> tail = tail_lengths(t);
+    const TimedPlan first = serial_schedule(t, std::vector<double>(tail.begin(), tail.end()));
+    const NominalSearch s = nominal_branch_and_bound(t, first, 0, 50'000'000, 60);
+    ASSERT_TRUE(s.proven) << seed;
+    const int exact = nominal(t);
+    EXPECT_EQ(s.best.makespan, exact) << "seed " << seed;
+    EXPECT_EQ(s.lower, exact) << "seed " << seed;
+    expect_valid(t, s.best);
+    improved += first.makespan > exact;
+    ++tasks;
+  }
+  EXPECT_EQ(tasks, 300);
+  EXPECT_GT(improved, 10) << "too few tasks where the first schedule is not optimal: the search is hardly tested";
+}
+
+// Stopped by its node limit it proves nothing, and says so, keeping the schedule it was given
+// or a better one and the lower bound it was given.
+TEST(NominalBranchAndBound, StopsUnprovenAtItsLimit) {
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const AssemblyTask t = random_task(12, 0.2, seed);
+    const std::vector<int> tail = tail_lengths(t);
+    const TimedPlan first = serial_schedule(t, std::vector<double>(tail.begin(), tail.end()));
+    const int lower = critical_path_bound(t);
+    if (first.makespan == lower) continue;
+    const NominalSearch s = nominal_branch_and_bound(t, first, lower, 3, 60);
+    EXPECT_FALSE(s.proven);
+    EXPECT_EQ(s.lower, lower);
+    EXPECT_LE(s.best.makespan, first.makespan);
+    expect_valid(t, s.best);
+    return;
+  }
+  FAIL() << "every task's first schedule met the critical path";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -27,8 +28,8 @@ struct Cbc {
   RARL_CBC_FUNCTION(setLogLevel);
   RARL_CBC_FUNCTION(setParameter);
   RARL_CBC_FUNCTION(setMaximumSeconds);
-  RARL_CBC_FUNCTION(addCol);
-  RARL_CBC_FUNCTION(addRow);
+  RARL_CBC_FUNCTION(loadProblem);
+  RARL_CBC_FUNCTION(setInteger);
   RARL_CBC_FUNCTION(setMIPStartI);
   RARL_CBC_FUNCTION(solve);
   RARL_CBC_FUNCTION(isProvenOptimal);
@@ -44,6 +45,47 @@ const Cbc& loaded_cbc() {
   return cbc;
 }
 
+// A programme's columns and rows (each "sum of terms >= rhs"), loaded into CBC in one call.
+class MatrixBuilder {
+ public:
+  int column(double lo, double hi, double objective, bool integer) {
+    lo_.push_back(lo), hi_.push_back(hi), objective_.push_back(objective), integer_.push_back(integer);
+    return static_cast<int>(lo_.size()) - 1;
+  }
+  void row(std::initializer_list<std::pair<int, double>> terms, double rhs) {
+    for (const auto& [c, v] : terms)
+      if (v != 0) entries_.push_back({c, static_cast<int>(rhs_.size()), v});
+    rhs_.push_back(rhs);
+  }
+  int columns() const { return static_cast<int>(lo_.size()); }
+  int rows() const { return static_cast<int>(rhs_.size()); }
+
+  void load(const Cbc& cbc, Cbc_Model* m) {
+    // Column-major (CSC) arrays, as Cbc_loadProblem takes them.
+    std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.col < b.col; });
+    std::vector<CoinBigIndex> start(lo_.size() + 1, 0);
+    std::vector<int> index;
+    std::vector<double> value;
+    index.reserve(entries_.size()), value.reserve(entries_.size());
+    for (const Entry& e : entries_) ++start[e.col + 1], index.push_back(e.row), value.push_back(e.value);
+    for (size_t c = 0; c < lo_.size(); ++c) start[c + 1] += start[c];
+    const std::vector<double> row_hi(rhs_.size(), std::numeric_limits<double>::max());
+    cbc.loadProblem(m, columns(), rows(), start.data(), index.data(), value.data(), lo_.data(), hi_.data(), objective_.data(),
+                    rhs_.data(), row_hi.data());
+    for (int c = 0; c < columns(); ++c)
+      if (integer_[c]) cbc.setInteger(m, c);
+  }
+
+ private:
+  struct Entry {
+    int col, row;
+    double value;
+  };
+  std::vector<double> lo_, hi_, objective_, rhs_;
+  std::vector<bool> integer_;
+  std::vector<Entry> entries_;
+};
+
 }  // namespace
 
 MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int lower, double time_limit) {
@@ -57,34 +99,28 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
   cbc.setParameter(m, "threads", "1");
   cbc.setMaximumSeconds(m, time_limit);
 
-  // Columns: C, then S_x and y_x (1: the robot does x) per operation, then o_xz per pair.
+  // Columns: C, then S_x and y_x (1: the robot does x) per operation, then o_xz per pair. The
+  // matrix is collected here and loaded at once: CBC's addRow copies the whole matrix each
+  // time, which took minutes for the tens of thousands of rows of a 297-operation product.
   const std::vector<int> tail = tail_lengths(t);
   std::vector<int> head(n, 0);
   for (OpIndex x : t.topological_order())
     for (OpIndex q : t.op(x).after) head[x] = std::max(head[x], head[q] + t.op(q).min_duration());
-  cbc.addCol(m, "C", lower, M, 1.0, 0, 0, nullptr, nullptr);
+  MatrixBuilder b;
+  b.column(lower, M, 1.0, false);
   auto S = [](int x) { return 1 + 2 * x; };
   auto Y = [](int x) { return 2 + 2 * x; };
   for (int x = 0; x < n; ++x) {
     const Operation& op = t.op(x);
-    cbc.addCol(m, fmt::format("S{}", x).c_str(), head[x], M - (tail[x] - op.min_duration()), 0.0, 0, 0, nullptr, nullptr);
-    const double y_lo = op.can(Agent::human) ? 0 : 1, y_hi = op.can(Agent::robot) ? 1 : 0;
-    cbc.addCol(m, fmt::format("y{}", x).c_str(), y_lo, y_hi, 0.0, 1, 0, nullptr, nullptr);
+    b.column(head[x], M - (tail[x] - op.min_duration()), 0.0, false);
+    b.column(op.can(Agent::human) ? 0 : 1, op.can(Agent::robot) ? 1 : 0, 0.0, true);
   }
-  auto row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
-    std::vector<int> cols;
-    std::vector<double> coefs;
-    for (const auto& [c, v] : terms)
-      if (v != 0) cols.push_back(c), coefs.push_back(v);
-    cbc.addRow(m, "", static_cast<int>(cols.size()), cols.data(), coefs.data(), 'G', rhs);
-  };
   // p_x = h_x + (r_x - h_x) y_x; an agent without a duration is excluded by y's bounds.
   auto r_of = [&](int x) { return static_cast<double>(t.op(x).can(Agent::robot) ? t.op(x).duration.robot : 0); };
   auto h_of = [&](int x) { return static_cast<double>(t.op(x).can(Agent::human) ? t.op(x).duration.human : 0); };
-  int rows = 0;
   for (int x = 0; x < n; ++x) {
-    for (OpIndex q : t.op(x).after) row({{S(x), 1}, {S(q), -1}, {Y(q), -(r_of(q) - h_of(q))}}, h_of(q)), ++rows;
-    row({{0, 1}, {S(x), -1}, {Y(x), -(r_of(x) - h_of(x))}}, h_of(x)), ++rows;
+    for (OpIndex q : t.op(x).after) b.row({{S(x), 1}, {S(q), -1}, {Y(q), -(r_of(q) - h_of(q))}}, h_of(q));
+    b.row({{0, 1}, {S(x), -1}, {Y(x), -(r_of(x) - h_of(x))}}, h_of(x));
   }
   // Pairs the precedence leaves unordered: on the same agent, one goes first.
   const auto succ = t.successors();
@@ -99,27 +135,26 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
     int x, z, col;
   };
   std::vector<Pair> pairs;
-  int col = 1 + 2 * n;
   for (int x = 0; x < n; ++x)
     for (int z = x + 1; z < n; ++z) {
       if (before[x][z] || before[z][x]) continue;
       const bool both_robot = t.op(x).can(Agent::robot) && t.op(z).can(Agent::robot);
       const bool both_human = t.op(x).can(Agent::human) && t.op(z).can(Agent::human);
       if (!both_robot && !both_human) continue;
-      cbc.addCol(m, fmt::format("o{}_{}", x, z).c_str(), 0, 1, 0.0, 1, 0, nullptr, nullptr);
-      const int o = col++;
+      const int o = b.column(0, 1, 0.0, true);
       pairs.push_back({x, z, o});
       if (both_robot) {
-        row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), -M}, {Y(z), -M}}, r_of(x) - 3 * M);
-        row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), -M}, {Y(z), -M}}, r_of(z) - 2 * M);
-        rows += 2;
+        b.row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), -M}, {Y(z), -M}}, r_of(x) - 3 * M);
+        b.row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), -M}, {Y(z), -M}}, r_of(z) - 2 * M);
       }
       if (both_human) {
-        row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), M}, {Y(z), M}}, h_of(x) - M);
-        row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), M}, {Y(z), M}}, h_of(z));
-        rows += 2;
+        b.row({{S(z), 1}, {S(x), -1}, {o, -M}, {Y(x), M}, {Y(z), M}}, h_of(x) - M);
+        b.row({{S(x), 1}, {S(z), -1}, {o, M}, {Y(x), M}, {Y(z), M}}, h_of(z));
       }
     }
+  b.load(cbc, m);
+  const int col = b.columns();
+  const int rows = b.rows();
 
   // The list schedule as the starting solution.
   std::vector<double> value(col, 0.0);

@@ -9,6 +9,7 @@
 #include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 #include "kinds/assembly/solve/milp.hpp"
+#include "kinds/assembly/solve/nominal_search.hpp"
 #include "kinds/assembly/solve/plan.hpp"
 
 namespace rarl {
@@ -33,6 +34,17 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     v.seconds = since(begin);
     return v;
   }
+  // Branch and bound on the schedule itself: proves real products in well under a second.
+  const NominalSearch search = nominal_branch_and_bound(task, b.best, b.lower, o.search_nodes, o.search_seconds);
+  plan = search.best.schedule;
+  v.upper = search.best.makespan;
+  if (search.proven) {
+    v.value = v.lower = search.best.makespan;
+    v.method = fmt::format("branch and bound, {} nodes", search.nodes);
+    v.seconds = since(begin);
+    return v;
+  }
+  const std::string stopped = fmt::format("the branch and bound stopped after {} nodes, {:.1f} s", search.nodes, search.seconds);
   SolveRequest request;
   request.objective = Objective::nominal;
   request.max_states = o.max_states;
@@ -47,16 +59,16 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     v.seconds = since(begin);
     return v;
   }
-  const MilpResult milp = solve_nominal_milp(task, b.best, b.lower, o.milp_seconds);
+  const MilpResult milp = solve_nominal_milp(task, search.best, b.lower, o.milp_seconds);
   v.lower = milp.lower;
   v.upper = milp.upper;
   plan = milp.plan.schedule;
   if (milp.lower == milp.upper) {
     v.value = milp.upper;
-    v.method = fmt::format("MILP (CBC), optimal; the dynamic programme stopped: {}", exact.why_not);
+    v.method = fmt::format("MILP (CBC), optimal; {}; the dynamic programme stopped: {}", stopped, exact.why_not);
   } else {
-    v.method = fmt::format("bounds: MILP (CBC) {}, gap {:.1f}%; the dynamic programme stopped: {}", milp.status,
-                           100.0 * (milp.upper - milp.lower) / milp.upper, exact.why_not);
+    v.method = fmt::format("bounds: MILP (CBC) {}, gap {:.1f}%; {}; the dynamic programme stopped: {}", milp.status,
+                           100.0 * (milp.upper - milp.lower) / milp.upper, stopped, exact.why_not);
   }
   v.seconds = since(begin);
   return v;

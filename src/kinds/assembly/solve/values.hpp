@@ -34,6 +34,8 @@ struct BaselineValues {
 struct ValueOptions {
   HumanBudget budget;
   int64_t max_states = 4'000'000;
+  int64_t search_nodes = 20'000'000;  // the branch and bound for T_nom
+  double search_seconds = 5;
   double milp_seconds = 10;
 };
 
@@ -50,8 +52,8 @@ struct AssemblyValues {
 
 AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& options);
 
-// T_nom alone: the bounds; if they do not meet, the exact programme; past its state limit, the
-// MILP. `plan` receives an optimal schedule (or the best known).
+// T_nom alone: the bounds; if they do not meet, the branch and bound; if it stops unproven,
+// the exact programme; past its state limit, the MILP. `plan` receives an optimal schedule (or the best known).
 ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& options, Schedule& plan);
 
 }  // namespace rarl
