@@ -257,4 +257,97 @@ struct BruteForce {
   }
 };
 
+// The robust-then-fast robot by brute force: values are pairs (worst case, makespan with the
+// cooperative human), the robot takes the least pair, a human decision the largest worst case
+// and the cooperative human's pair's makespan. The cooperative human takes the correct start or
+// rework of lowest rank, skipping the operation the robot takes at the same instant; else it
+// waits if it may, else its action is the robot's (lost to it), else its first legal action.
+struct LexBruteForce {
+  using Pair = std::pair<int, int>;
+  const AssemblyTask& task;
+  std::vector<int> rank;  // the cooperative human's
+  int horizon;
+  std::map<std::string, Pair> memo;
+
+  LexBruteForce(const AssemblyTask& t, std::vector<int> r, int h) : task(t), rank(std::move(r)), horizon(h) {}
+
+  Act cooperative(const Game& g, const std::vector<Act>& options, const Act* robot_now) const {
+    const bool robot_takes = robot_now && robot_now->verb != 0;
+    Act best{0, -1};
+    int best_rank = INT_MAX;
+    for (const Act& a : options) {
+      if (a.verb == 0 || a.verb == 3 || (robot_takes && a.op == robot_now->op)) continue;
+      const bool correct = a.verb == 2 || (a.verb == 1 && g.preds_done(a.op));
+      if (correct && rank[a.op] < best_rank) best = a, best_rank = rank[a.op];
+    }
+    if (best_rank < INT_MAX) return best;
+    for (const Act& a : options)
+      if (a.verb == 0) return a;
+    if (robot_takes) {
+      const Act same{robot_now->verb == 2 ? 2 : 1, robot_now->op};
+      if (std::find(options.begin(), options.end(), same) != options.end()) return same;
+    }
+    return options.front();
+  }
+
+  Pair value(const Game& g) {
+    if (g.complete()) return {0, 0};
+    if (g.t >= horizon) return {kInf, kInf};
+    const std::string key = g.key();
+    if (auto it = memo.find(key); it != memo.end()) return it->second;
+    const bool rf = g.robot.kind == free_, hf = g.human.kind == free_;
+    auto after = [&](Game next) {
+      next.tick();
+      const Pair v = value(next);
+      return v.first >= kInf ? Pair{kInf, kInf} : Pair{1 + v.first, 1 + v.second};
+    };
+    auto robot_options = [](const Game& at) { return at.legal_actions(false, false); };
+    // A human decision: the worst case over its options, the makespan of the cooperative one.
+    auto human_decides = [&](const std::vector<Act>& options, const Act* robot_now, auto value_of) {
+      const Act coop = cooperative(g, options, robot_now);
+      int worst = -1, coop_makespan = kInf;
+      for (const Act& h : options) {
+        const Pair v = value_of(h);
+        worst = std::max(worst, v.first);
+        if (h == coop) coop_makespan = v.second;
+      }
+      return worst >= kInf || coop_makespan >= kInf ? Pair{kInf, kInf} : Pair{worst, coop_makespan};
+    };
+    Pair best{kInf, kInf};
+    if (!rf && !hf) {
+      best = after(g);
+    } else if (task.rules.turns == Turns::simultaneous && rf && hf) {
+      const std::vector<Act> options = g.legal_actions(true, g.human_open());
+      for (const Act& r : robot_options(g))
+        best = std::min(best, human_decides(options, &r, [&](const Act& h) {
+                          Game next = g;
+                          next.decide(&r, &h);
+                          return after(next);
+                        }));
+    } else if (hf) {
+      const bool open0 = g.human_open();
+      best = human_decides(g.legal_actions(true, open0), nullptr, [&](const Act& h) {
+        Game mid = g;
+        mid.apply(true, h, open0);
+        if (!rf) return after(mid);
+        Pair v{kInf, kInf};
+        for (const Act& r : robot_options(mid)) {
+          Game next = mid;
+          next.apply(false, r, open0);
+          v = std::min(v, after(next));
+        }
+        return v;
+      });
+    } else {
+      for (const Act& r : robot_options(g)) {
+        Game next = g;
+        next.apply(false, r, false);
+        best = std::min(best, after(next));
+      }
+    }
+    memo[key] = best;
+    return best;
+  }
+};
+
 }  // namespace rarl::reference

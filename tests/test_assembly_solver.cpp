@@ -228,6 +228,25 @@ TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
   EXPECT_LE(t_nom, t_rob);
   EXPECT_LE(t_rob, t_worst);
 
+  // The robust-then-fast robot: the brute force's pair, and played through the game with the
+  // cooperative human it ends at its makespan, never after the plain robust robot.
+  {
+    SolveRequest r;
+    r.budget = {c.k, c.d};
+    ExactSolver solver(c.task, r);
+    const SolveResult res = solver.solve();
+    ASSERT_TRUE(res.fastest_cooperative.has_value());
+    reference::LexBruteForce lex(c.task, cooperative_human_rule(c.task).rank, h);
+    const auto [lex_worst, lex_cooperative] = lex.value(start);
+    EXPECT_EQ(lex_worst, t_rob);
+    EXPECT_EQ(*res.fastest_cooperative, lex_cooperative);
+    const Chooser coop = rule_chooser(cooperative_human_rule(c.task), Agent::human);
+    const PlayedEpisode fast = play(c.task, solver_robot(solver, ExactSolver::RobustTies::fastest), coop);
+    EXPECT_EQ(fast.end.t, *res.fastest_cooperative);
+    EXPECT_LE(fast.end.t, play(c.task, solver_robot(solver), coop).end.t);
+    EXPECT_LE(fast.end.t, t_rob);
+  }
+
   // The same rule seen through the robot's observation and mask, as a learned policy is asked:
   // the solver builds the observation from its own state, and the value must not move.
   EXPECT_EQ(worst_of_observed(c.task, rule, c.k, c.d), t_worst);

@@ -56,6 +56,7 @@ Json values_json(const AssemblyTask& t, const AssemblyValues& v) {
   for (const auto& b : v.baselines) baselines[b.name] = {{"nominal", b.nominal}, {"worst", value_json(b.worst)}};
   j["baselines"] = baselines;
   j["robust_robot"] = {{"nominal", value_json(v.robust_cooperative)}, {"worst", value_json(v.robust.value)}};
+  j["robust_fast_robot"] = {{"nominal", value_json(v.fastest_cooperative)}, {"worst", value_json(v.robust.value)}};
   j["max_time"] = t.rules.max_time;
   return j;
 }
@@ -78,6 +79,8 @@ std::string values_text(const AssemblyTask& t, const AssemblyValues& v, const st
     out += fmt::format("  {:<14} {:>8}  {:>12}\n", b.name, b.nominal, b.worst ? std::to_string(*b.worst) : "? (too many states)");
   if (v.robust_cooperative)
     out += fmt::format("  {:<14} {:>8}  {:>12}\n", "robust (exact)", *v.robust_cooperative, *v.robust.value);
+  if (v.fastest_cooperative)
+    out += fmt::format("  {:<14} {:>8}  {:>12}\n", "robust, fast", *v.fastest_cooperative, *v.robust.value);
   for (const auto& r : extra) out += fmt::format("  {:<14} {:>8}  {:>12}\n", r.name, r.nominal, r.worst);
   out += "(nominal: with the cooperative human, who takes the open operation of longest remaining path and never\n"
          " dawdles; worst: against the worst human within the budgets)\n";

@@ -34,6 +34,7 @@ struct StateLimit {
   std::string why;
 };
 constexpr int kMaxDepth = 1'000'000;
+constexpr int64_t kMaxPackedValue = (int64_t{1} << 29) - 1;  // either half of a robust value pair
 
 template <int W>
 struct Bits {
@@ -198,6 +199,11 @@ class Core {
     simultaneous_ = t.rules.turns == Turns::simultaneous;
     alternating_ = objective_ == Objective::nominal || !simultaneous_;
     hold_ = t.rules.robot_hold && objective_ == Objective::robust;
+    if (objective_ == Objective::robust) {
+      lexicographic_ = true;
+      unit_ = (int64_t{1} << 32) + 1;
+      cooperative_rank_ = critical_path_ranks(t);
+    }
     if (objective_ == Objective::nominal) budget_ = {0, 0};
     if (objective_ == Objective::worst_case) {
       if (req.policy) {
@@ -224,6 +230,16 @@ class Core {
   }
 
   int64_t states() const { return memoised_; }
+
+  // The robust objective's values are pairs, packed into one integer so that the programme's
+  // comparisons order them lexicographically: (worst case, makespan with the cooperative human)
+  // as worst << 32 | cooperative. A robot decision takes the least pair, so among the moves
+  // that keep the worst case it takes the one soonest done with the cooperative human; a human
+  // decision takes the largest worst case and the cooperative human's move's makespan. Other
+  // objectives have plain values.
+  int64_t worst_of(int64_t v) const { return v >= kInf ? kInf : lexicographic_ ? v >> 32 : v; }
+  int64_t cooperative_of(int64_t v) const { return v >= kInf ? kInf : lexicographic_ ? v & 0xFFFFFFFF : v; }
+  bool lexicographic() const { return lexicographic_; }
 
   State<W> start() const {
     State<W> s;
@@ -290,14 +306,16 @@ class Core {
     return v;
   }
 
-  // The best action of the deciding side at a game state, with the value it leads to.
-  AssemblyAction best_robot(const State<W>& s) {
+  // The best action of the deciding side at a game state. The robust robot's ties: the first
+  // move tried, or (fastest) the one soonest done with the cooperative human.
+  AssemblyAction best_robot(const State<W>& s, bool fastest) {
     AssemblyAction best;
     int64_t best_v = kInf + 1;
     int low = INT_MAX;
     for_robot_moves(s, [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
       const int64_t v = to_pending ? value(child, 1, low) : advance(child, 1, low);
-      if (v < best_v) best_v = v, best = a;
+      const int64_t key = fastest ? v : worst_of(v);
+      if (key < best_v) best_v = key, best = a;
     });
     return best;
   }
@@ -313,7 +331,7 @@ class Core {
     int low = INT_MAX;
     for_human_moves(s, [&](const HumanMove& m) {
       const State<W> child = human_applied(s, m);
-      const int64_t v = (alternating_ && child.r.kind == kFree) ? value(child, 1, low) : advance(child, 1, low);
+      const int64_t v = worst_of((alternating_ && child.r.kind == kFree) ? value(child, 1, low) : advance(child, 1, low));
       if (maximise ? v > best_v : v < best_v) best_v = v, best = m.action;
     });
     return best;
@@ -501,10 +519,13 @@ class Core {
       }
       *j = Job{};
     }
-    if (s.done == all_) return delta;
+    if (s.done == all_) return delta * unit_;
     canonical(s);
     const int64_t rest = value(s, depth + 1, low);
-    return rest >= kInf ? kInf : delta + rest;
+    if (rest >= kInf) return kInf;
+    if (worst_of(rest) + delta >= kMaxPackedValue)
+      throw StateLimit{fmt::format("makespans beyond {} time units: the exact programme stopped", kMaxPackedValue)};
+    return delta * unit_ + rest;
   }
 
   int64_t expand(const State<W>& s, int depth, int& low) {
@@ -514,12 +535,27 @@ class Core {
       // The human decides (first, under alternating turns; knowing the robot's choice, under
       // simultaneous turns). After it, the robot decides at the same instant if it is free.
       int64_t best = maximise ? -1 : kInf;
+      int64_t cooperative = kInf;  // the value of the cooperative human's move
+      int cooperative_rank = INT_MAX;
       for_human_moves(s, [&](const HumanMove& m) {
         const State<W> child = human_applied(s, m);
         const int64_t v = (!s.pending && robot_free) ? value(child, depth + 1, low) : advance(child, depth, low);
-        best = maximise ? std::max(best, v) : std::min(best, v);
+        if (!lexicographic_) {
+          best = maximise ? std::max(best, v) : std::min(best, v);
+          return;
+        }
+        best = std::max(best, worst_of(v));
+        // The cooperative human: the correct start or rework of the longest remaining path,
+        // else its one way to wait (priority_action, in the game).
+        if (m.kind == kStart || m.kind == kRework) {
+          const int r = cooperative_rank_[m.action.op];
+          if (r < cooperative_rank) cooperative_rank = r, cooperative = v;
+        } else if (m.kind == kWait && cooperative_rank == INT_MAX) {
+          cooperative = v;
+        }
       });
-      return best;
+      if (!lexicographic_) return best;
+      return best >= kInf || cooperative >= kInf ? kInf : best << 32 | cooperative_of(cooperative);
     }
     int64_t best = kInf;
     for_robot_moves(s, [&](const AssemblyAction&, const State<W>& child, bool to_pending) {
@@ -532,6 +568,9 @@ class Core {
   Objective objective_;
   HumanBudget budget_;
   bool simultaneous_ = false, alternating_ = true, hold_ = true;
+  bool lexicographic_ = false;  // robust: values are (worst, cooperative) pairs
+  int64_t unit_ = 1;            // one time unit as a value
+  std::vector<int> cooperative_rank_;
   std::vector<Bits<W>> pred_;
   Bits<W> all_, robot_can_, human_can_;
   std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
@@ -555,9 +594,11 @@ class Core {
 // The four sizes of state, behind one virtual interface.
 struct AnyCore {
   virtual ~AnyCore() = default;
-  virtual int64_t value_from_start() = 0;
+  // The objective's value and, for the robust one, the cooperative human's makespan with the
+  // robust-then-fast robot (else kInf); each kInf when unbounded.
+  virtual std::pair<int64_t, int64_t> value_from_start() = 0;
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
-  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual int64_t states() const = 0;
 };
@@ -565,16 +606,17 @@ struct AnyCore {
 template <int W>
 struct CoreOf final : AnyCore {
   CoreOf(const AssemblyTask& t, const SolveRequest& r) : core(t, r) {}
-  int64_t value_from_start() override {
+  std::pair<int64_t, int64_t> value_from_start() override {
     int low = INT_MAX;
-    return core.value(core.start(), 0, low);
+    const int64_t v = core.value(core.start(), 0, low);
+    return {core.worst_of(v), core.lexicographic() ? core.cooperative_of(v) : kInf};
   }
   int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
     int low = INT_MAX;
-    return core.value(core.from_state(ep, view), 0, low);
+    return core.worst_of(core.value(core.from_state(ep, view), 0, low));
   }
-  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view) override {
-    return core.best_robot(core.from_state(ep, view));
+  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) override {
+    return core.best_robot(core.from_state(ep, view), fastest);
   }
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
@@ -636,9 +678,10 @@ SolveResult ExactSolver::solve() {
   SolveResult r;
   const auto begin = std::chrono::steady_clock::now();
   try {
-    const int64_t v = impl_->guarded([&] { return impl_->core->value_from_start(); });
+    const auto [v, cooperative] = impl_->guarded([&] { return impl_->core->value_from_start(); });
     r.exact = true;
     r.value = v >= kInf ? kUnbounded : static_cast<int>(v);
+    if (impl_->request.objective == Objective::robust && v < kInf) r.fastest_cooperative = static_cast<int>(cooperative);
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();
   }
@@ -653,8 +696,8 @@ int ExactSolver::value_of(const AssemblyGame& game) {
   return v >= kInf ? kUnbounded : static_cast<int>(v);
 }
 
-AssemblyAction ExactSolver::best_robot(const AssemblyGame& game) {
-  return impl_->guarded([&] { return impl_->core->best_robot(game.state(), game.view()); });
+AssemblyAction ExactSolver::best_robot(const AssemblyGame& game, RobustTies ties) {
+  return impl_->guarded([&] { return impl_->core->best_robot(game.state(), game.view(), ties == RobustTies::fastest); });
 }
 
 AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {

@@ -3,7 +3,9 @@
 // game (docs/assembly-model.md, section 4), memoised, with the number of states reported:
 //   nominal     T_nom: both agents controlled together, no mistakes, no delay
 //   robust      T_rob(K, D): the least makespan a robot policy guarantees against every human
-//               within the budgets (the human also chooses freely among correct work)
+//               within the budgets (the human also chooses freely among correct work); and,
+//               by the same programme, the robust-then-fast robot: among the moves that keep
+//               the guarantee, the one soonest done with the cooperative human
 //   worst_case  T_worst(pi): for a fixed robot rule, the largest makespan a human within the
 //               budgets can force
 // Values are time-to-go from a decision instant; they ignore max_time. The solver plays the
@@ -13,7 +15,9 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "kinds/assembly/assembly_game.hpp"
@@ -48,6 +52,9 @@ struct SolveResult {
   bool exact = false;    // false: the state limit was reached (or the task is too large)
   int value = 0;         // time units; kUnbounded when the robot cannot guarantee completion
   int64_t states = 0;    // decision states explored (memoised)
+  // robust: the makespan of the robust-then-fast robot with the cooperative human (its worst
+  // case is `value`); empty when unbounded or for other objectives
+  std::optional<int> fastest_cooperative;
   double seconds = 0;
   std::string why_not;   // when not exact
 };
@@ -71,7 +78,10 @@ class ExactSolver {
   // turns answers the robot's action of the same instant (the human knows it). Each throws
   // std::runtime_error when the task is too large or a search has reached the state limit.
   int value_of(const AssemblyGame& game);
-  AssemblyAction best_robot(const AssemblyGame& game);
+  // The robust robot breaks ties between moves of equal worst case by taking the first tried
+  // (work, then waiting, then holding), or the one soonest done with the cooperative human.
+  enum class RobustTies { first, fastest };
+  AssemblyAction best_robot(const AssemblyGame& game, RobustTies ties = RobustTies::first);
   AssemblyAction best_human(const AssemblyGame& game, AssemblyAction robot_now = {});
   // The same at a state held in other buffers (a batched game's).
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});

@@ -23,8 +23,8 @@ PlayedEpisode play(const AssemblyTask& task, const Chooser& robot, const Chooser
   return out;
 }
 
-Chooser solver_robot(ExactSolver& solver) {
-  return [&solver](const AssemblyGame& g, AssemblyAction) { return solver.best_robot(g); };
+Chooser solver_robot(ExactSolver& solver, ExactSolver::RobustTies ties) {
+  return [&solver, ties](const AssemblyGame& g, AssemblyAction) { return solver.best_robot(g, ties); };
 }
 
 Chooser solver_human(ExactSolver& solver) {

@@ -23,7 +23,7 @@ struct PlayedEpisode {
 
 PlayedEpisode play(const AssemblyTask& task, const Chooser& robot, const Chooser& human);
 
-Chooser solver_robot(ExactSolver& solver);
+Chooser solver_robot(ExactSolver& solver, ExactSolver::RobustTies ties = ExactSolver::RobustTies::first);
 Chooser solver_human(ExactSolver& solver);
 
 // `agent` following the rule: among the operations open to it (a correct start or a rework),

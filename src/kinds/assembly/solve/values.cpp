@@ -121,6 +121,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
     out.robust_line = play(task, solver_robot(solver), solver_human(solver)).schedule;
     // The cooperative human never dawdles nor errs, so the task's own budgets do not bind it.
     out.robust_cooperative = play(task, solver_robot(solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
+    out.fastest_cooperative = robust.fastest_cooperative;
   } else {
     // T_rob >= T_nom, and no worse than what any robot rule guarantees.
     out.robust.lower = out.nominal.lower;

@@ -46,6 +46,7 @@ struct AssemblyValues {
   Schedule nominal_plan;                // an optimal nominal schedule (or the best known)
   std::optional<Schedule> robust_line;  // the robust robot against its worst human, when exact
   std::optional<int> robust_cooperative;  // the robust robot's makespan with the cooperative human
+  std::optional<int> fastest_cooperative;  // the same for the robust-then-fast robot (worst case T_rob too)
   double seconds = 0;
   bool exact() const { return nominal.exact() && robust.exact(); }
 };
