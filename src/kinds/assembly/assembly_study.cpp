@@ -147,6 +147,7 @@ Table certification_table(const std::vector<ProductResult>& results) {
   t.head = {"product", "trained", "seed", "ops", "T_nom", "T_rob", "learned: cooperative", "vs T_nom", "learned: T_worst", "vs T_rob"};
   for (const auto& b : results.front().values.baselines) t.head.push_back(b.name + " (coop / worst)");
   t.head.push_back("robust robot (coop / worst)");
+  t.head.push_back("robust, then fast (coop / worst)");
   for (const auto& p : results)
     for (const auto& r : p.runs) {
       std::vector<std::string> row = {p.product->name, r.recipe, std::to_string(r.seed), std::to_string(p.ops()),
@@ -163,6 +164,7 @@ Table certification_table(const std::vector<ProductResult>& results) {
         row.push_back(fmt::format("{} / {}", b.nominal, worst));
       }
       row.push_back(p.values.robust_cooperative ? fmt::format("{} / {}", *p.values.robust_cooperative, num(p.t_rob())) : "–");
+      row.push_back(p.values.fastest_cooperative ? fmt::format("{} / {}", *p.values.fastest_cooperative, num(p.t_rob())) : "–");
       t.rows.push_back(row);
     }
   return t;
@@ -456,6 +458,8 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     pj["baselines"] = baselines;
     pj["robust_robot"] = {{"nominal", p.values.robust_cooperative ? Json(*p.values.robust_cooperative) : Json(nullptr)},
                           {"worst", p.t_rob() ? Json(*p.t_rob()) : Json(nullptr)}};
+    pj["robust_fast_robot"] = {{"nominal", p.values.fastest_cooperative ? Json(*p.values.fastest_cooperative) : Json(nullptr)},
+                               {"worst", p.t_rob() ? Json(*p.t_rob()) : Json(nullptr)}};
     Json runs = Json::array();
     for (const auto& r : p.runs) runs.push_back(run_json(p, r));
     pj["runs"] = runs;
