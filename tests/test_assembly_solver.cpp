@@ -228,6 +228,15 @@ TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
   EXPECT_LE(t_nom, t_rob);
   EXPECT_LE(t_rob, t_worst);
 
+  // The root value alone, by threshold search between T_nom and the rule's worst case.
+  {
+    SolveRequest r;
+    r.budget = {c.k, c.d};
+    if (t_worst < kUnbounded) {
+      EXPECT_EQ(ExactSolver(c.task, r).robust_value_between(t_nom, t_worst).value, t_rob);
+    }
+  }
+
   // The robust-then-fast robot: the brute force's pair, and played through the game with the
   // cooperative human it ends at its makespan, never after the plain robust robot.
   {
@@ -416,6 +425,48 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
     }
   }
   EXPECT_EQ(checked, 300);
+}
+
+// The threshold search's T_rob equals the full programme's on hundreds of random tasks of
+// 4 to 7 operations, every rule setting, searched between T_nom and the critical-path rule's
+// worst case, with fewer states.
+TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
+  int checked = 0;
+  int64_t full_states = 0, threshold_states = 0;
+  for (uint64_t seed = 1; seed <= 240; ++seed) {
+    std::mt19937_64 rng(seed * 7919);
+    GeneratorSettings g;
+    g.ops = 4 + static_cast<int>(rng() % 4);
+    g.order_strength = 0.15 * static_cast<double>(rng() % 5);
+    g.max_time = 2 + static_cast<int>(rng() % 4);
+    g.seed = seed;
+    AgentAssignment who;
+    who.human_only = 0.2 * (rng() % 2);
+    who.robot_only = 0.2 * (rng() % 2);
+    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
+    who.turns = rng() % 2 ? Turns::simultaneous : Turns::alternating;
+    who.seed = seed;
+    AssemblyTask t = to_assembly(generate_product(g), who);
+    t.rules.robot_hold = rng() % 3 != 0;
+    t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+    const HumanBudget budget{static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+    SolveRequest r;
+    r.budget = budget;
+    ExactSolver full(t, r);
+    const SolveResult exact = full.solve();
+    ASSERT_TRUE(exact.exact) << exact.why_not;
+    const PriorityRule rule = critical_path_rule(t);
+    const int upper = worst(t, rule, budget.mistakes, budget.delay);
+    if (upper == kUnbounded) continue;
+    const SolveResult root = ExactSolver(t, r).robust_value_between(nominal(t), upper);
+    ASSERT_TRUE(root.exact) << root.why_not;
+    EXPECT_EQ(root.value, exact.value) << "seed " << seed;
+    full_states += exact.states;
+    threshold_states += root.states;
+    ++checked;
+  }
+  EXPECT_GE(checked, 200);
+  EXPECT_LT(threshold_states, full_states);
 }
 
 // Task times in the thousands make episodes of tens of thousands of decisions (a wait lasts one

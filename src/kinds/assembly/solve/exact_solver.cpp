@@ -193,7 +193,7 @@ template <int W>
 class Core {
  public:
   Core(const AssemblyTask& t, const SolveRequest& req)
-      : n_(t.size()), objective_(req.objective), budget_(req.budget), table_(req.max_states) {
+      : n_(t.size()), objective_(req.objective), budget_(req.budget), known_(req.max_states), table_(req.max_states) {
     // The nominal problem is one controller for both agents: the order of their choices within
     // an instant changes nothing, so it uses the alternating structure whatever the turns.
     simultaneous_ = t.rules.turns == Turns::simultaneous;
@@ -215,6 +215,18 @@ class Core {
         rank_ = req.robot->rank;
       }
     }
+    topological_ = t.topological_order();
+    const std::vector<int> tail = tail_lengths(t);
+    for (int x = 0; x < n_; ++x) {
+      const Operation& op = t.op(x);
+      int rework = INT_MAX;
+      for (Agent a : kAgents)
+        if (op.can(a)) rework = std::min(rework, op.rework_time(a));
+      fastest_.push_back(op.min_duration());
+      fastest_rework_.push_back(rework);
+      tail_after_.push_back(tail[x] - op.min_duration());
+    }
+    end_.assign(n_, 0);
     pred_.resize(n_);
     for (int x = 0; x < n_; ++x) {
       const Operation& op = t.op(x);
@@ -336,6 +348,26 @@ class Core {
     });
     return best;
   }
+
+  // The root value by threshold search, for the robust objective: "can the robot guarantee
+  // to finish within B?" answered for B between the bounds given (bisected), each answer cut
+  // short as soon as it is known (one robot move that succeeds, one human move that defeats it),
+  // and cut at once where a lower bound on the time to go exceeds the budget. Each state keeps
+  // the interval its value is known to lie in, across the bisection's steps. Only the worst case
+  // is searched (not the cooperative makespan), and no table of values is left to play from.
+  // `upper` must be a value the robot is known to guarantee (a rule's exact worst case).
+  int64_t threshold_value(int64_t lower, int64_t upper) {
+    const State<W> s0 = start();
+    int64_t lo = std::max(lower, lower_bound(s0)), hi = upper;
+    if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
+    while (lo < hi) {
+      const int64_t mid = lo + (hi - lo) / 2;
+      if (within(s0, mid, 0)) hi = mid;
+      else lo = mid + 1;
+    }
+    return lo;
+  }
+  int64_t threshold_states() const { return known_.used(); }
 
  private:
   Bits<W> worked(const State<W>& s) const {
@@ -502,8 +534,8 @@ class Core {
     return c;
   }
 
-  // Every agent is busy: time runs to the next instant at which one is free.
-  int64_t advance(State<W> s, int depth, int& low) {
+  // Every agent is busy: time runs to the next instant at which one is free. Returns how long.
+  int32_t run_to_next_instant(State<W>& s) const {
     const int32_t delta = std::min(s.r.rem, s.h.rem);
     s.held = -1;
     s.pending = s.open0 = s.free_wait = false;
@@ -519,13 +551,93 @@ class Core {
       }
       *j = Job{};
     }
+    if (s.done != all_) canonical(s);
+    return delta;
+  }
+
+  int64_t advance(State<W> s, int depth, int& low) {
+    const int32_t delta = run_to_next_instant(s);
     if (s.done == all_) return delta * unit_;
-    canonical(s);
     const int64_t rest = value(s, depth + 1, low);
     if (rest >= kInf) return kInf;
     if (worst_of(rest) + delta >= kMaxPackedValue)
       throw StateLimit{fmt::format("makespans beyond {} time units: the exact programme stopped", kMaxPackedValue)};
     return delta * unit_ + rest;
+  }
+
+  // A state's known interval [lower, upper] of the worst case's time to go, in one integer.
+  static int64_t interval(int64_t lower, int64_t upper) { return lower << 32 | upper; }
+  static constexpr int64_t kNoUpper = 0xFFFFFFFF;
+
+  bool within(const State<W>& s, int64_t budget, int depth) {
+    if (budget < 0) return false;
+    if (depth > kMaxDepth)
+      throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
+    const Key<W> key = pack(s);
+    auto* e = &known_.insert(key);
+    if (e->mark != Table<W>::kDone) e->mark = Table<W>::kDone, e->value = interval(lower_bound(s), kNoUpper);
+    if ((e->value & kNoUpper) <= budget) return true;
+    if ((e->value >> 32) > budget) return false;
+    const bool ok = with_stack_room([&] { return within_expand(s, budget, depth); });
+    e = &known_.find(key);  // the table may have grown meanwhile
+    int64_t lower = e->value >> 32, upper = e->value & kNoUpper;
+    if (ok) upper = std::min(upper, budget);
+    else lower = std::max(lower, budget + 1);
+    e->value = interval(lower, upper);
+    return ok;
+  }
+
+  bool within_after(State<W> s, int64_t budget, int depth) {
+    const int32_t delta = run_to_next_instant(s);
+    if (s.done == all_) return delta <= budget;
+    return within(s, budget - delta, depth + 1);
+  }
+
+  // The decisions of expand(), asked a yes-or-no question.
+  bool within_expand(const State<W>& s, int64_t budget, int depth) {
+    const bool robot_free = s.r.kind == kFree, human_free = s.h.kind == kFree;
+    if (human_free && (s.pending || alternating_ || !robot_free)) {
+      bool all = true;
+      for_human_moves(s, [&](const HumanMove& m) {
+        if (!all) return;
+        const State<W> child = human_applied(s, m);
+        all = (!s.pending && robot_free) ? within(child, budget, depth + 1) : within_after(child, budget, depth);
+      });
+      return all;
+    }
+    bool any = false;
+    for_robot_moves(s, [&](const AssemblyAction&, const State<W>& child, bool to_pending) {
+      if (!any) any = to_pending ? within(child, budget, depth + 1) : within_after(child, budget, depth);
+    });
+    return any;
+  }
+
+  // A lower bound on the time to go from s whatever either side does: each operation not done
+  // ends no sooner than its predecessors, plus the work it still needs at its faster agent's
+  // pace (a defective one: its rework first); every operation's end is followed by its longest
+  // path to the end; and the work left, over two agents.
+  int64_t lower_bound(const State<W>& s) {
+    int64_t lb = 0, work = 0;
+    for (int x : topological_) {
+      if (s.done.test(x)) {
+        end_[x] = 0;
+        continue;
+      }
+      int64_t after = 0;
+      pred_[x].each([&](int p) { after = std::max(after, end_[p]); });
+      const Job* j = s.r.op == x && s.r.kind != kWait && s.r.kind != kHold ? &s.r
+                     : s.h.op == x && s.h.kind != kWait                    ? &s.h
+                                                                           : nullptr;
+      int64_t end;
+      if (j && j->kind == kStart) end = j->rem, work += j->rem;
+      else if (j && j->kind == kRework) end = std::max<int64_t>(j->rem, after) + fastest_[x], work += j->rem + fastest_[x];
+      else if (j && j->kind == kMistake) end = std::max<int64_t>(j->rem + fastest_rework_[x], after) + fastest_[x], work += j->rem + fastest_rework_[x] + fastest_[x];
+      else if (s.bad.test(x)) end = std::max<int64_t>(fastest_rework_[x], after) + fastest_[x], work += fastest_rework_[x] + fastest_[x];
+      else end = after + fastest_[x], work += fastest_[x];
+      end_[x] = end;
+      lb = std::max(lb, end + tail_after_[x]);
+    }
+    return std::max(lb, (work + 1) / 2);
   }
 
   int64_t expand(const State<W>& s, int depth, int& low) {
@@ -569,6 +681,11 @@ class Core {
   HumanBudget budget_;
   bool simultaneous_ = false, alternating_ = true, hold_ = true;
   bool lexicographic_ = false;  // robust: values are (worst, cooperative) pairs
+  // The threshold search's lower bound: a topological order, each operation's fastest time, its
+  // fastest rework, the longest path after it; scratch for the ends; the known intervals.
+  std::vector<OpIndex> topological_;
+  std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
+  Table<W> known_;
   int64_t unit_ = 1;            // one time unit as a value
   std::vector<int> cooperative_rank_;
   std::vector<Bits<W>> pred_;
@@ -600,6 +717,8 @@ struct AnyCore {
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
+  virtual int64_t threshold_value(int64_t lower, int64_t upper) = 0;
+  virtual int64_t threshold_states() const = 0;
   virtual int64_t states() const = 0;
 };
 
@@ -621,6 +740,8 @@ struct CoreOf final : AnyCore {
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
   }
+  int64_t threshold_value(int64_t lower, int64_t upper) override { return core.threshold_value(lower, upper); }
+  int64_t threshold_states() const override { return core.threshold_states(); }
   int64_t states() const override { return core.states(); }
   Core<W> core;
 };
@@ -706,6 +827,21 @@ AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction 
 
 AssemblyAction ExactSolver::best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now) {
   return impl_->guarded([&] { return impl_->core->best_human(ep, view, robot_now); });
+}
+
+SolveResult ExactSolver::robust_value_between(int lower, int upper) {
+  SolveResult r;
+  const auto begin = std::chrono::steady_clock::now();
+  try {
+    if (impl_->request.objective != Objective::robust) throw std::logic_error("the threshold search is for the robust objective");
+    r.value = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper); }));
+    r.exact = true;
+  } catch (const std::runtime_error& e) {
+    r.why_not = e.what();
+  }
+  r.states = impl_->core ? impl_->core->threshold_states() : 0;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return r;
 }
 
 int64_t ExactSolver::states() const { return impl_->core ? impl_->core->states() : 0; }

@@ -86,6 +86,11 @@ class ExactSolver {
   // The same at a state held in other buffers (a batched game's).
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
 
+  // T_rob alone (robust objective), by threshold search between a lower bound and a value
+  // some robot is known to guarantee (a rule's exact worst case): often far fewer states than
+  // solve(), which computes every state's value. The solver's other answers do not use it.
+  SolveResult robust_value_between(int lower, int upper);
+
   int64_t states() const;
 
  private:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -111,24 +112,36 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   SolveRequest request;
   request.budget = o.budget;
   request.max_states = o.max_states;
-  ExactSolver solver(task, request);
-  const SolveResult robust = solver.solve();
+  auto solver = std::make_unique<ExactSolver>(task, request);
+  const SolveResult robust = solver->solve();
   out.robust.states = robust.states;
   if (robust.exact) {
     out.robust.value = out.robust.lower = robust.value;
     out.robust.upper = robust.value;
     out.robust.method = "dynamic programme";
-    out.robust_line = play(task, solver_robot(solver), solver_human(solver)).schedule;
+    out.robust_line = play(task, solver_robot(*solver), solver_human(*solver)).schedule;
     // The cooperative human never dawdles nor errs, so the task's own budgets do not bind it.
-    out.robust_cooperative = play(task, solver_robot(solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
+    out.robust_cooperative = play(task, solver_robot(*solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
     out.fastest_cooperative = robust.fastest_cooperative;
   } else {
     // T_rob >= T_nom, and no worse than what any robot rule guarantees.
     out.robust.lower = out.nominal.lower;
     for (const auto& b : out.baselines)
       if (b.worst && (!out.robust.upper || *b.worst < *out.robust.upper)) out.robust.upper = b.worst;
-    out.robust.method = "bounds: below, T_nom's lower bound; above, the best baseline's worst case; the dynamic programme stopped: " +
-                        robust.why_not;
+    std::string why = "the dynamic programme stopped: " + robust.why_not;
+    if (out.robust.upper && robust.why_not.find("states") != std::string::npos) {
+      // The root value alone, between those bounds, by threshold search.
+      solver = std::make_unique<ExactSolver>(task, request);
+      const SolveResult root = solver->robust_value_between(out.robust.lower, *out.robust.upper);
+      out.robust.states += root.states;
+      if (root.exact) {
+        out.robust.value = out.robust.lower = *out.robust.upper = root.value;
+        out.robust.method = fmt::format("threshold search, {} states; {}", root.states, why);
+      } else {
+        why += "; the threshold search stopped: " + root.why_not;
+      }
+    }
+    if (!out.robust.exact()) out.robust.method = "bounds: below, T_nom's lower bound; above, the best baseline's worst case; " + why;
   }
   out.robust.seconds = since(robust_begin);
   out.seconds = since(begin);
