@@ -7,6 +7,8 @@
 //   BM_RobustSolve       T_rob(1, 2) of a 21-operation product by the exact programme (Scholl's
 //                        MITCHELL has 21 tasks and order strength 0.71); counters: states and
 //                        states per second.
+//   BM_RobustThreshold   the same T_rob by threshold search between T_nom and the critical-path
+//                        rule's worst case (the root value alone); counters: states.
 //   BM_ImportAndBounds   a 297-operation graph (the size of Scholl's largest, SCHOLL) read from
 //                        .IN2 text and given its nominal bounds and list schedule.
 #include <benchmark/benchmark.h>
@@ -19,6 +21,7 @@
 
 #include "kinds/assembly/assembly_vec_game.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/bounds.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 
@@ -80,6 +83,30 @@ void BM_RobustSolve(benchmark::State& state) {
   state.SetLabel(fmt::format("T_rob(1,2) = {}", value));
 }
 BENCHMARK(BM_RobustSolve)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+void BM_RobustThreshold(benchmark::State& state) {
+  const AssemblyTask task = product(21, 0.71, 13, static_cast<uint64_t>(state.range(0)));
+  SolveRequest nominal, worst;
+  nominal.objective = Objective::nominal;
+  const int t_nom = ExactSolver(task, nominal).solve().value;
+  const PriorityRule rule = critical_path_rule(task);
+  worst.objective = Objective::worst_case;
+  worst.budget = {1, 2};
+  worst.robot = &rule;
+  const int upper = ExactSolver(task, worst).solve().value;
+  int64_t states = 0;
+  int value = 0;
+  for (auto _ : state) {
+    SolveRequest r;
+    r.budget = {1, 2};
+    const SolveResult res = ExactSolver(task, r).robust_value_between(t_nom, upper);
+    states = res.states;
+    value = res.value;
+  }
+  state.counters["states"] = static_cast<double>(states);
+  state.SetLabel(fmt::format("T_rob(1,2) = {} in [{}, {}]", value, t_nom, upper));
+}
+BENCHMARK(BM_RobustThreshold)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // A 297-operation product as the text of an .IN2 file, CRLF and all.
 std::string in2_text(int ops) {

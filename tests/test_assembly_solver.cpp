@@ -429,9 +429,10 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
 
 // The threshold search's T_rob equals the full programme's on hundreds of random tasks of
 // 4 to 7 operations, every rule setting, searched between T_nom and the critical-path rule's
-// worst case, with fewer states.
+// worst case, with fewer states; and stopped by the state limit half-way, the interval it
+// proved holds T_rob.
 TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
-  int checked = 0;
+  int checked = 0, stopped = 0, stronger = 0;
   int64_t full_states = 0, threshold_states = 0;
   for (uint64_t seed = 1; seed <= 240; ++seed) {
     std::mt19937_64 rng(seed * 7919);
@@ -461,12 +462,26 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     const SolveResult root = ExactSolver(t, r).robust_value_between(nominal(t), upper);
     ASSERT_TRUE(root.exact) << root.why_not;
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
+    // Stopped part-way by the state limit, it still proves an interval around T_rob.
+    SolveRequest small = r;
+    small.max_states = std::max<int64_t>(2, root.states / 2);
+    const SolveResult part = ExactSolver(t, small).robust_value_between(nominal(t), upper);
+    if (!part.exact) {
+      EXPECT_LE(part.lower, exact.value) << "seed " << seed;
+      EXPECT_GE(part.upper, exact.value) << "seed " << seed;
+      EXPECT_GE(part.lower, nominal(t));
+      EXPECT_LE(part.upper, upper);
+      ++stopped;
+      stronger += part.lower > nominal(t);
+    }
     full_states += exact.states;
     threshold_states += root.states;
     ++checked;
   }
   EXPECT_GE(checked, 200);
   EXPECT_LT(threshold_states, full_states);
+  EXPECT_GT(stopped, 100);
+  EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
 }
 
 // Task times in the thousands make episodes of tens of thousands of decisions (a wait lasts one

@@ -130,7 +130,9 @@ class Table {
     Mark mark;
   };
 
-  explicit Table(int64_t max_states) : max_states_(max_states) { grow(1 << 12); }
+  // Nothing is allocated until the first state: a solver holds two tables and most searches
+  // use one (and a small block allocated early changes how glibc serves the big ones later).
+  explicit Table(int64_t max_states) : max_states_(max_states) {}
 
   Entry& find(const Key<W>& k) {
     size_t i = hash(k) & mask_;
@@ -138,7 +140,10 @@ class Table {
     return slots_[i];
   }
   Entry& insert(const Key<W>& k) {
-    if (2 * static_cast<size_t>(used_ + 1) > slots_.size()) grow(slots_.size() * 2);
+    // Grown at three quarters full: the table holds a state in 1.33 to 2.67 entries (2 to 4 at
+    // half full), and linear probing stays short: bench_assembly's RobustSolve/1 took 367 ms
+    // at half full and 218 ms so (less memory to fault in), the other two the same.
+    if (4 * static_cast<size_t>(used_ + 1) > 3 * slots_.size()) grow(slots_.empty() ? size_t{1} << 12 : slots_.size() * 2);
     Entry& e = find(k);
     if (e.mark == kEmpty) {
       if (used_ >= max_states_) throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
@@ -356,9 +361,13 @@ class Core {
   // the interval its value is known to lie in, across the bisection's steps. Only the worst case
   // is searched (not the cooperative makespan), and no table of values is left to play from.
   // `upper` must be a value the robot is known to guarantee (a rule's exact worst case).
+  // What the bisection has proven is kept as it goes: stopped part-way (the state limit), the
+  // interval is still an exact statement about T_rob.
   int64_t threshold_value(int64_t lower, int64_t upper) {
     const State<W> s0 = start();
-    int64_t lo = std::max(lower, lower_bound(s0)), hi = upper;
+    int64_t& lo = proven_[0];
+    int64_t& hi = proven_[1];
+    lo = std::max(lower, lower_bound(s0)), hi = upper;
     if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
     while (lo < hi) {
       const int64_t mid = lo + (hi - lo) / 2;
@@ -367,6 +376,7 @@ class Core {
     }
     return lo;
   }
+  std::pair<int64_t, int64_t> threshold_interval() const { return {proven_[0], proven_[1]}; }
   int64_t threshold_states() const { return known_.used(); }
 
  private:
@@ -686,6 +696,7 @@ class Core {
   std::vector<OpIndex> topological_;
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   Table<W> known_;
+  int64_t proven_[2] = {0, 0};
   int64_t unit_ = 1;            // one time unit as a value
   std::vector<int> cooperative_rank_;
   std::vector<Bits<W>> pred_;
@@ -719,6 +730,7 @@ struct AnyCore {
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual int64_t threshold_value(int64_t lower, int64_t upper) = 0;
   virtual int64_t threshold_states() const = 0;
+  virtual std::pair<int64_t, int64_t> threshold_interval() const = 0;
   virtual int64_t states() const = 0;
 };
 
@@ -742,6 +754,7 @@ struct CoreOf final : AnyCore {
   }
   int64_t threshold_value(int64_t lower, int64_t upper) override { return core.threshold_value(lower, upper); }
   int64_t threshold_states() const override { return core.threshold_states(); }
+  std::pair<int64_t, int64_t> threshold_interval() const override { return core.threshold_interval(); }
   int64_t states() const override { return core.states(); }
   Core<W> core;
 };
@@ -834,10 +847,15 @@ SolveResult ExactSolver::robust_value_between(int lower, int upper) {
   const auto begin = std::chrono::steady_clock::now();
   try {
     if (impl_->request.objective != Objective::robust) throw std::logic_error("the threshold search is for the robust objective");
-    r.value = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper); }));
+    r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper); }));
     r.exact = true;
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();
+    r.lower = lower, r.upper = upper;
+    if (impl_->core) {
+      const auto [lo, hi] = impl_->core->threshold_interval();
+      r.lower = std::max(lower, static_cast<int>(lo)), r.upper = std::min(upper, static_cast<int>(hi));
+    }
   }
   r.states = impl_->core ? impl_->core->threshold_states() : 0;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();

@@ -55,6 +55,8 @@ struct SolveResult {
   // robust: the makespan of the robust-then-fast robot with the cooperative human (its worst
   // case is `value`); empty when unbounded or for other objectives
   std::optional<int> fastest_cooperative;
+  // robust_value_between: the interval proven for T_rob (both ends the value when exact)
+  int lower = 0, upper = 0;
   double seconds = 0;
   std::string why_not;   // when not exact
 };

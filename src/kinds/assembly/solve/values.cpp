@@ -138,10 +138,14 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
         out.robust.value = out.robust.lower = *out.robust.upper = root.value;
         out.robust.method = fmt::format("threshold search, {} states; {}", root.states, why);
       } else {
-        why += "; the threshold search stopped: " + root.why_not;
+        why += fmt::format("; the threshold search proved [{}, {}], then stopped: {}", root.lower, root.upper, root.why_not);
+        out.robust.lower = root.lower;
+        out.robust.upper = root.upper;
       }
     }
-    if (!out.robust.exact()) out.robust.method = "bounds: below, T_nom's lower bound; above, the best baseline's worst case; " + why;
+    if (!out.robust.exact())
+      out.robust.method = "bounds: below, T_nom's lower bound (or the threshold search's); above, the best baseline's worst case "
+                          "(or the threshold search's); " + why;
   }
   out.robust.seconds = since(robust_begin);
   out.seconds = since(begin);
