@@ -19,6 +19,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+constexpr int kLongestForTheProgramme = 5000;  // T_nom's lower bound, in time units
+
 }  // namespace
 
 ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
@@ -35,22 +37,30 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     v.seconds = since(begin);
     return v;
   }
-  // Branch and bound on the schedule itself: proves real products in well under a second.
-  const NominalSearch search = nominal_branch_and_bound(task, b.best, b.lower, o.search_nodes, o.search_seconds);
-  plan = search.best.schedule;
-  v.upper = search.best.makespan;
-  if (search.proven) {
+  // Branch and bound on the schedule itself, a first second of it: it proves most products
+  // whose bounds leave a gap at once, where the exact programme may take seconds (task times in
+  // the hundreds) or stop; on the others the programme is tried, then the rest of the search.
+  auto proven = [&](const NominalSearch& search, const char* which) {
+    plan = search.best.schedule;
+    v.upper = search.best.makespan;
+    if (!search.proven) return false;
     v.value = v.lower = search.best.makespan;
-    v.method = fmt::format("branch and bound, {} nodes", search.nodes);
+    v.method = fmt::format("branch and bound{}, {} nodes", which, search.nodes);
     v.seconds = since(begin);
-    return v;
-  }
-  const std::string stopped = fmt::format("the branch and bound stopped after {} nodes, {:.1f} s", search.nodes, search.seconds);
+    return true;
+  };
+  const double first_seconds = std::min(1.0, o.search_seconds);
+  const NominalSearch first = nominal_branch_and_bound(task, b.best, b.lower, o.search_nodes, first_seconds);
+  if (proven(first, "")) return v;
+  // The programme walks time one unit at a time: with makespans of thousands of units it only
+  // fills its table (tens of seconds) before it stops, and is not tried.
   SolveRequest request;
   request.objective = Objective::nominal;
   request.max_states = o.max_states;
   ExactSolver solver(task, request);
-  const SolveResult exact = solver.solve();
+  SolveResult exact;
+  if (b.lower <= kLongestForTheProgramme) exact = solver.solve();
+  else exact.why_not = fmt::format("not tried past {} time units", kLongestForTheProgramme);
   v.states = exact.states;
   if (exact.exact) {
     v.value = v.lower = exact.value;
@@ -60,6 +70,11 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     v.seconds = since(begin);
     return v;
   }
+  const NominalSearch search = o.search_seconds > first_seconds
+                                   ? nominal_branch_and_bound(task, first.best, b.lower, o.search_nodes, o.search_seconds - first_seconds)
+                                   : first;
+  if (proven(search, " (continued)")) return v;
+  const std::string stopped = fmt::format("the branch and bound stopped after {:.1f} s", first.seconds + search.seconds);
   const MilpResult milp = solve_nominal_milp(task, search.best, b.lower, o.milp_seconds);
   v.lower = milp.lower;
   v.upper = milp.upper;
