@@ -484,6 +484,47 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
 }
 
+// Past the state limit a rule's worst case is bounded, not searched: the bound is never below
+// the exact T_worst (hundreds of random tasks, limits from one state to half of those needed),
+// and with room enough the search is exact as before.
+TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
+  int bounded = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed * 104729);
+    GeneratorSettings g;
+    g.ops = 4 + static_cast<int>(rng() % 4);
+    g.order_strength = 0.2 * static_cast<double>(rng() % 4);
+    g.max_time = 2 + static_cast<int>(rng() % 4);
+    g.seed = seed;
+    AgentAssignment who;
+    who.human_only = 0.2 * (rng() % 2);
+    who.robot_only = 0.2 * (rng() % 2);
+    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
+    who.turns = rng() % 2 ? Turns::simultaneous : Turns::alternating;
+    who.seed = seed;
+    AssemblyTask t = to_assembly(generate_product(g), who);
+    t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+    const PriorityRule rule = critical_path_rule(t);
+    SolveRequest r;
+    r.objective = Objective::worst_case;
+    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+    r.robot = &rule;
+    r.bound_past_limit = true;
+    const SolveResult exact = ExactSolver(t, r).solve();
+    ASSERT_TRUE(exact.exact) << exact.why_not;
+    for (int64_t limit : {int64_t{1}, exact.states / 4, exact.states / 2}) {
+      if (limit < 1 || limit >= exact.states) continue;
+      SolveRequest small = r;
+      small.max_states = limit;
+      const SolveResult b = ExactSolver(t, small).solve();
+      ASSERT_FALSE(b.exact) << "seed " << seed;
+      EXPECT_GE(b.upper, exact.value) << "seed " << seed << ", limit " << limit;
+      ++bounded;
+    }
+  }
+  EXPECT_GT(bounded, 200);
+}
+
 // Task times in the thousands make episodes of tens of thousands of decisions (a wait lasts one
 // unit), and the search recursed once per decision: on Scholl's ARC83 and ARC111 it outgrew
 // the 8 MB stack and the command died of SIGSEGV. Here it runs on a thread of 1 MiB and must

@@ -159,7 +159,10 @@ Table certification_table(const std::vector<ProductResult>& results) {
         std::string worst = num(b.worst);
         if (!b.worst) {
           auto it = p.baseline_found.find(b.name);
-          if (it != p.baseline_found.end() && it->second.value) worst = fmt::format("≥ {}", *it->second.value);
+          const bool found = it != p.baseline_found.end() && it->second.value;
+          if (found && b.worst_upper) worst = fmt::format("{}–{}", *it->second.value, *b.worst_upper);
+          else if (found) worst = fmt::format("≥ {}", *it->second.value);
+          else if (b.worst_upper) worst = fmt::format("≤ {}", *b.worst_upper);
         }
         row.push_back(fmt::format("{} / {}", b.nominal, worst));
       }
@@ -453,6 +456,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       auto it = p.baseline_found.find(b.name);
       baselines[b.name] = {{"nominal", b.nominal},
                            {"worst", b.worst ? Json(*b.worst) : Json(nullptr)},
+                           {"worst_at_most", b.worst ? Json(*b.worst) : b.worst_upper ? Json(*b.worst_upper) : Json(nullptr)},
                            {"worst_found", it != p.baseline_found.end() && it->second.value ? Json(*it->second.value) : Json(nullptr)}};
     }
     pj["baselines"] = baselines;

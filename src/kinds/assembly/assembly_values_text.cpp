@@ -53,7 +53,8 @@ Json values_json(const AssemblyTask& t, const AssemblyValues& v) {
   j["seconds"] = v.seconds;
   j["bounds"] = {{"nominal", bounds_json(v.nominal)}, {"robust", bounds_json(v.robust)}};
   Json baselines = Json::object();
-  for (const auto& b : v.baselines) baselines[b.name] = {{"nominal", b.nominal}, {"worst", value_json(b.worst)}};
+  for (const auto& b : v.baselines)
+    baselines[b.name] = {{"nominal", b.nominal}, {"worst", value_json(b.worst)}, {"worst_at_most", value_json(b.worst ? b.worst : b.worst_upper)}};
   j["baselines"] = baselines;
   j["robust_robot"] = {{"nominal", value_json(v.robust_cooperative)}, {"worst", value_json(v.robust.value)}};
   j["robust_fast_robot"] = {{"nominal", value_json(v.fastest_cooperative)}, {"worst", value_json(v.robust.value)}};
@@ -76,7 +77,10 @@ std::string values_text(const AssemblyTask& t, const AssemblyValues& v, const st
                        100.0 * (*v.robust.value - *v.nominal.value) / *v.nominal.value);
   out += fmt::format("\n{:<16} {:>8}  {:>12}\n", "robot", "nominal", fmt::format("worst ({}, {})", K, D));
   for (const auto& b : v.baselines)
-    out += fmt::format("  {:<14} {:>8}  {:>12}\n", b.name, b.nominal, b.worst ? std::to_string(*b.worst) : "? (too many states)");
+    out += fmt::format("  {:<14} {:>8}  {:>12}\n", b.name, b.nominal,
+                       b.worst         ? std::to_string(*b.worst)
+                       : b.worst_upper ? fmt::format("<= {} (bound)", *b.worst_upper)
+                                       : "? (too many states)");
   if (v.robust_cooperative)
     out += fmt::format("  {:<14} {:>8}  {:>12}\n", "robust (exact)", *v.robust_cooperative, *v.robust.value);
   if (v.fastest_cooperative)

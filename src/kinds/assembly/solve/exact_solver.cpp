@@ -154,6 +154,14 @@ class Table {
     return e;
   }
   int64_t used() const { return used_; }
+  bool full() const { return used_ >= max_states_; }
+  // The entry of a state already in the table, else null (nothing is inserted).
+  const Entry* lookup(const Key<W>& k) const {
+    if (slots_.empty()) return nullptr;
+    size_t i = hash(k) & mask_;
+    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
+    return slots_[i].mark == kEmpty ? nullptr : &slots_[i];
+  }
 
  private:
   static size_t hash(const Key<W>& k) {
@@ -218,6 +226,7 @@ class Core {
         throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
       } else {
         rank_ = req.robot->rank;
+        bound_past_limit_ = req.bound_past_limit;
       }
     }
     topological_ = t.topological_order();
@@ -229,6 +238,13 @@ class Core {
         if (op.can(a)) rework = std::min(rework, op.rework_time(a));
       fastest_.push_back(op.min_duration());
       fastest_rework_.push_back(rework);
+      int slow = 0, slow_rework = 0;
+      for (Agent a : kAgents)
+        if (op.can(a)) slow = std::max(slow, op.duration[a]), slow_rework = std::max(slow_rework, op.rework_time(a));
+      slowest_.push_back(slow);
+      slowest_rework_.push_back(slow_rework);
+      if (op.can(Agent::human)) longest_mistake_ = std::max<int64_t>(longest_mistake_, op.duration.human);
+      longest_rework_ = std::max<int64_t>(longest_rework_, slow_rework);
       tail_after_.push_back(tail[x] - op.min_duration());
     }
     end_.assign(n_, 0);
@@ -257,6 +273,7 @@ class Core {
   int64_t worst_of(int64_t v) const { return v >= kInf ? kInf : lexicographic_ ? v >> 32 : v; }
   int64_t cooperative_of(int64_t v) const { return v >= kInf ? kInf : lexicographic_ ? v & 0xFFFFFFFF : v; }
   bool lexicographic() const { return lexicographic_; }
+  int64_t leaf_bounds() const { return leaf_bounds_; }
 
   State<W> start() const {
     State<W> s;
@@ -299,6 +316,10 @@ class Core {
     if (depth > kMaxDepth)
       throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
     const Key<W> key = pack(s);
+    if (bound_past_limit_ && table_.full() && !table_.lookup(key)) {
+      ++leaf_bounds_;  // past the limit: a bound instead of a search
+      return work_bound(s);
+    }
     {
       auto& e = table_.insert(key);
       if (e.mark == Table<W>::kDone) return e.value;
@@ -575,6 +596,29 @@ class Core {
     return delta * unit_ + rest;
   }
 
+  // An upper bound on the time to go of a robot rule (worst_case) against any human: the rule
+  // never holds and never waits while an operation is open to it, so at every time unit until
+  // the end an agent works or the human spends delay (were both idle with nothing under way,
+  // the first operation not done in precedence order would be open to an agent that can do it).
+  // So the time left is at most the work left, every job at its slower agent's time: the jobs
+  // under way (and the human's wait), a start of every operation not done, a rework of every
+  // defective one, a mistake and its rework for each mistake left; plus the delay left.
+  int64_t work_bound(const State<W>& s) const {
+    int64_t work = s.d + s.k * (longest_mistake_ + longest_rework_);
+    for (const Job* j : {&s.r, &s.h})
+      if (j->kind == kStart || j->kind == kMistake || j->kind == kRework) work += j->rem;
+    if (s.h.kind == kWait) work += s.h.rem;  // a unit of delay already spent but still running
+    for (int x = 0; x < n_; ++x) {
+      if (s.done.test(x)) continue;
+      const bool starting = (s.r.kind == kStart && s.r.op == x) || (s.h.kind == kStart && s.h.op == x);
+      const bool erring = s.h.kind == kMistake && s.h.op == x;
+      const bool reworking = (s.r.kind == kRework && s.r.op == x) || (s.h.kind == kRework && s.h.op == x);
+      if (!starting) work += slowest_[x];
+      if (erring || (s.bad.test(x) && !reworking)) work += slowest_rework_[x];
+    }
+    return work;
+  }
+
   // A state's known interval [lower, upper] of the worst case's time to go, in one integer.
   static int64_t interval(int64_t lower, int64_t upper) { return lower << 32 | upper; }
   static constexpr int64_t kNoUpper = 0xFFFFFFFF;
@@ -696,6 +740,11 @@ class Core {
   std::vector<OpIndex> topological_;
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   Table<W> known_;
+  // worst_case past the state limit: each operation's slower time and rework, the longest
+  // mistake and rework, and how many bounds stood in for searches.
+  bool bound_past_limit_ = false;
+  std::vector<int64_t> slowest_, slowest_rework_;
+  int64_t longest_mistake_ = 0, longest_rework_ = 0, leaf_bounds_ = 0;
   int64_t proven_[2] = {0, 0};
   int64_t unit_ = 1;            // one time unit as a value
   std::vector<int> cooperative_rank_;
@@ -730,6 +779,7 @@ struct AnyCore {
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual int64_t threshold_value(int64_t lower, int64_t upper) = 0;
   virtual int64_t threshold_states() const = 0;
+  virtual int64_t leaf_bounds() const = 0;
   virtual std::pair<int64_t, int64_t> threshold_interval() const = 0;
   virtual int64_t states() const = 0;
 };
@@ -754,6 +804,7 @@ struct CoreOf final : AnyCore {
   }
   int64_t threshold_value(int64_t lower, int64_t upper) override { return core.threshold_value(lower, upper); }
   int64_t threshold_states() const override { return core.threshold_states(); }
+  int64_t leaf_bounds() const override { return core.leaf_bounds(); }
   std::pair<int64_t, int64_t> threshold_interval() const override { return core.threshold_interval(); }
   int64_t states() const override { return core.states(); }
   Core<W> core;
@@ -815,6 +866,15 @@ SolveResult ExactSolver::solve() {
     const auto [v, cooperative] = impl_->guarded([&] { return impl_->core->value_from_start(); });
     r.exact = true;
     r.value = v >= kInf ? kUnbounded : static_cast<int>(v);
+    if (const int64_t bounded = impl_->core->leaf_bounds(); bounded > 0) {
+      // Past the limit the search stood bounds in for values: the result is a bound, and the
+      // table holds bounds, so the solver answers nothing more.
+      r.exact = false;
+      r.upper = r.value;
+      r.lower = 0;
+      r.why_not = impl_->stopped = fmt::format(
+          "more than {} states: past them, {} states were bounded by the work left (an upper bound)", impl_->request.max_states, bounded);
+    }
     if (impl_->request.objective == Objective::robust && v < kInf) r.fastest_cooperative = static_cast<int>(cooperative);
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();

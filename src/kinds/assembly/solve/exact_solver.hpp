@@ -44,6 +44,9 @@ struct SolveRequest {
   const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
+  // worst_case with a rule: past max_states, states not yet met are bounded instead of
+  // searched (the work left, see work_bound), so the result is an upper bound (`upper`).
+  bool bound_past_limit = false;
 };
 
 inline constexpr int kUnbounded = std::numeric_limits<int>::max();
@@ -55,7 +58,8 @@ struct SolveResult {
   // robust: the makespan of the robust-then-fast robot with the cooperative human (its worst
   // case is `value`); empty when unbounded or for other objectives
   std::optional<int> fastest_cooperative;
-  // robust_value_between: the interval proven for T_rob (both ends the value when exact)
+  // When not exact, what is proven: robust_value_between's interval for T_rob; worst_case with
+  // bound_past_limit: `upper` (a makespan the rule never exceeds; kUnbounded: none found)
   int lower = 0, upper = 0;
   double seconds = 0;
   std::string why_not;   // when not exact

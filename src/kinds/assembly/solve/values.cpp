@@ -102,8 +102,10 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
   request.budget = o.budget;
   request.robot = &rule;
   request.max_states = o.max_states;
+  request.bound_past_limit = true;
   const SolveResult worst = ExactSolver(task, request).solve();
   if (worst.exact) b.worst = worst.value;
+  else if (worst.upper > 0 && worst.upper < kUnbounded) b.worst_upper = worst.upper;
   b.states = worst.states;
   b.seconds = since(begin);
   return b;
@@ -142,9 +144,11 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
     // T_rob >= T_nom, and no worse than what any robot rule guarantees.
     out.robust.lower = out.nominal.lower;
     for (const auto& b : out.baselines)
-      if (b.worst && (!out.robust.upper || *b.worst < *out.robust.upper)) out.robust.upper = b.worst;
+      if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!out.robust.upper || *w < *out.robust.upper)) out.robust.upper = w;
     std::string why = "the dynamic programme stopped: " + robust.why_not;
-    if (out.robust.upper && robust.why_not.find("states") != std::string::npos) {
+    const bool exact_upper = std::any_of(out.baselines.begin(), out.baselines.end(),
+                                         [&](const BaselineValues& b) { return b.worst && *b.worst == *out.robust.upper; });
+    if (out.robust.upper && exact_upper && robust.why_not.find("states") != std::string::npos) {
       // The root value alone, between those bounds, by threshold search.
       solver = std::make_unique<ExactSolver>(task, request);
       const SolveResult root = solver->robust_value_between(out.robust.lower, *out.robust.upper);

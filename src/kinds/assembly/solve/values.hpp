@@ -27,6 +27,7 @@ struct BaselineValues {
   std::string name;           // "critical-path", "nominal-plan"
   int nominal = 0;            // both agents following the rule
   std::optional<int> worst;   // T_worst of the robot's rule; empty past the state limit
+  std::optional<int> worst_upper;  // past it: a makespan the rule never exceeds (proven)
   int64_t states = 0;
   double seconds = 0;
 };
