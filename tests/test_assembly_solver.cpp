@@ -368,6 +368,26 @@ TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {
   EXPECT_THROW(solver.best_robot(AssemblyGame(t)), std::runtime_error);
 }
 
+// A random task of 4 to 7 operations under any rule setting (turns, holds, who can do what,
+// a rework time), for the checks of one search against another on hundreds of tasks.
+AssemblyTask random_rules_task(std::mt19937_64& rng, uint64_t seed) {
+  GeneratorSettings g;
+  g.ops = 4 + static_cast<int>(rng() % 4);
+  g.order_strength = 0.15 * static_cast<double>(rng() % 5);
+  g.max_time = 2 + static_cast<int>(rng() % 4);
+  g.seed = seed;
+  AgentAssignment who;
+  who.human_only = 0.2 * (rng() % 2);
+  who.robot_only = 0.2 * (rng() % 2);
+  who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
+  who.turns = rng() % 2 ? Turns::simultaneous : Turns::alternating;
+  who.seed = seed;
+  AssemblyTask t = to_assembly(generate_product(g), who);
+  t.rules.robot_hold = rng() % 3 != 0;
+  t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+  return t;
+}
+
 // Under simultaneous turns both agents choose at once. The nominal search orders the two choices
 // of an instant as it likes; played through the game, its human must answer the robot's choice
 // of the same instant. Here the robot starts a (2 units) and the human, answering, starts b
@@ -397,19 +417,10 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
   int checked = 0;
   for (uint64_t seed = 1; seed <= 150; ++seed) {
     std::mt19937_64 rng(seed);
-    GeneratorSettings g;
-    g.ops = 3 + static_cast<int>(rng() % 5);
-    g.order_strength = (rng() % 4) * 0.25;
-    g.max_time = 2 + static_cast<int>(rng() % 4);
-    g.seed = seed;
-    AgentAssignment who;
-    who.human_only = 0.2 * (rng() % 2);
-    who.robot_only = 0.2 * (rng() % 2);
-    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
-    who.seed = seed;
+    const AssemblyTask task = random_rules_task(rng, seed);
     for (Turns turns : {Turns::alternating, Turns::simultaneous}) {
-      who.turns = turns;
-      const AssemblyTask t = to_assembly(generate_product(g), who);
+      AssemblyTask t = task;
+      t.rules.turns = turns;
       SolveRequest nom;
       nom.objective = Objective::nominal;
       ExactSolver solver(t, nom);
@@ -436,20 +447,7 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   int64_t full_states = 0, threshold_states = 0;
   for (uint64_t seed = 1; seed <= 240; ++seed) {
     std::mt19937_64 rng(seed * 7919);
-    GeneratorSettings g;
-    g.ops = 4 + static_cast<int>(rng() % 4);
-    g.order_strength = 0.15 * static_cast<double>(rng() % 5);
-    g.max_time = 2 + static_cast<int>(rng() % 4);
-    g.seed = seed;
-    AgentAssignment who;
-    who.human_only = 0.2 * (rng() % 2);
-    who.robot_only = 0.2 * (rng() % 2);
-    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
-    who.turns = rng() % 2 ? Turns::simultaneous : Turns::alternating;
-    who.seed = seed;
-    AssemblyTask t = to_assembly(generate_product(g), who);
-    t.rules.robot_hold = rng() % 3 != 0;
-    t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+    const AssemblyTask t = random_rules_task(rng, seed);
     const HumanBudget budget{static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
     SolveRequest r;
     r.budget = budget;
@@ -491,19 +489,7 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
   int bounded = 0;
   for (uint64_t seed = 1; seed <= 400; ++seed) {
     std::mt19937_64 rng(seed * 104729);
-    GeneratorSettings g;
-    g.ops = 4 + static_cast<int>(rng() % 4);
-    g.order_strength = 0.2 * static_cast<double>(rng() % 4);
-    g.max_time = 2 + static_cast<int>(rng() % 4);
-    g.seed = seed;
-    AgentAssignment who;
-    who.human_only = 0.2 * (rng() % 2);
-    who.robot_only = 0.2 * (rng() % 2);
-    who.robot_factor = std::array{0.5, 1.0, 1.5}[rng() % 3];
-    who.turns = rng() % 2 ? Turns::simultaneous : Turns::alternating;
-    who.seed = seed;
-    AssemblyTask t = to_assembly(generate_product(g), who);
-    t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
+    const AssemblyTask t = random_rules_task(rng, seed);
     const PriorityRule rule = critical_path_rule(t);
     SolveRequest r;
     r.objective = Objective::worst_case;
