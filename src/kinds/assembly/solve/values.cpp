@@ -146,10 +146,12 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
     for (const auto& b : out.baselines)
       if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!out.robust.upper || *w < *out.robust.upper)) out.robust.upper = w;
     std::string why = "the dynamic programme stopped: " + robust.why_not;
-    const bool exact_upper = std::any_of(out.baselines.begin(), out.baselines.end(),
-                                         [&](const BaselineValues& b) { return b.worst && *b.worst == *out.robust.upper; });
-    if (out.robust.upper && exact_upper && robust.why_not.find("states") != std::string::npos) {
-      // The root value alone, between those bounds, by threshold search.
+    // The root value alone, between those bounds, by threshold search: its upper end must be a
+    // worst case some rule is proven to achieve (not only bounded).
+    const bool exact_upper = out.robust.upper && std::any_of(out.baselines.begin(), out.baselines.end(), [&](const BaselineValues& b) {
+                               return b.worst == out.robust.upper;
+                             });
+    if (exact_upper) {
       solver = std::make_unique<ExactSolver>(task, request);
       const SolveResult root = solver->robust_value_between(out.robust.lower, *out.robust.upper);
       out.robust.states += root.states;
