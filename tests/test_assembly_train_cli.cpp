@@ -125,6 +125,27 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& tr
   }
 }
 
+// A robot warm-started from a run on a product of another size: the network's shapes differ.
+// torch loads the policy without complaint and the first forward pass failed ("internal error
+// ... This is a bug in rarl", exit 1); it is a located error, exit 2, and nothing is trained.
+TEST(AssemblyTrainCli, AWarmStartFromAProductOfAnotherSizeIsALocatedError) {
+  const fs::path dir = fresh_dir("warm_other_size");
+  const std::string small = (dir / "pair.yaml").string(), large = (dir / "gearbox.yaml").string();
+  const std::string source = (dir / "source").string(), warm = (dir / "warm").string();
+  std::ofstream(small) << testing::kRobotThenHuman;
+  std::ofstream(large) << testing::kGearboxAssembly;
+  const auto t = run_rarl({"train", "--task", small, "--out", source, "--set", "train.total_steps=512", "--set",
+                           "train.num_games=8", "--set", "train.rollout_steps=32"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const auto w = run_rarl({"train", "--task", large, "--out", warm, "--set", "train.total_steps=512", "--set",
+                           "train.num_games=8", "--set", "train.rollout_steps=32", "--set", "train.robot_init=" + source});
+  EXPECT_EQ(w.exit_code, 2) << w.err;
+  EXPECT_NE(w.err.find("policy.ckpt: the policy does not fit this network"), std::string::npos) << w.err;
+  EXPECT_NE(w.err.find("another size"), std::string::npos) << w.err;
+  EXPECT_EQ(w.err.find("internal error"), std::string::npos) << w.err;
+  EXPECT_FALSE(fs::exists(fs::path(warm) / "policy.ckpt"));
+}
+
 TEST(AssemblyTrainCli, ResumeAfterSigkillAtRandomMomentsEqualsTheUninterruptedRun) {
   kill_and_resume("kill_grid", {"train", "--set", "train.total_steps=40960", "--set", "train.checkpoint_every=4"}, 3);
   const std::string gearbox = std::string(RARL_SOURCE_DIR) + "/tasks/gearbox_assembly.yaml";

@@ -428,13 +428,45 @@ std::string TorchLearner::save_policy() const {
   return archive_bytes(archive);
 }
 
+namespace {
+
+std::string shape_text(c10::IntArrayRef sizes) {
+  std::string s = "[";
+  for (size_t i = 0; i < sizes.size(); ++i) s += (i ? ", " : "") + std::to_string(sizes[i]);
+  return s + "]";
+}
+
+// torch's Module::load puts each tensor read in place of the network's, whatever its shape: a
+// policy trained on a task of another size loads without complaint and fails at the first
+// forward pass ("internal error"). So the shapes are compared with the network's own first.
+template <class Net>
+void load_checked(Net& net, torch::serialize::InputArchive& archive) {
+  std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
+  for (const auto& p : net->named_parameters()) expected.emplace_back(p.key(), p.value().sizes().vec());
+  for (const auto& b : net->named_buffers()) expected.emplace_back(b.key(), b.value().sizes().vec());
+  net->load(archive);
+  const auto params = net->named_parameters();
+  const auto buffers = net->named_buffers();
+  for (const auto& [key, sizes] : expected) {
+    const torch::Tensor* now = params.find(key);
+    if (!now) now = buffers.find(key);
+    if (now && now->sizes().vec() != sizes)
+      throw std::runtime_error("its '" + key + "' has shape " + shape_text(now->sizes()) + ", this network's " + shape_text(sizes) +
+                               " (it was trained on a task of another size or kind)");
+  }
+}
+
+}  // namespace
+
 void TorchLearner::load_policy(std::string_view bytes) {
   try {
     torch::serialize::InputArchive archive;
     read_archive(archive, bytes);
-    impl_->net->load(archive);
+    load_checked(impl_->net, archive);
   } catch (const c10::Error& e) {
     throw std::runtime_error(std::string("the policy does not fit this network: ") + e.what_without_backtrace());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("the policy does not fit this network: ") + e.what());
   }
 }
 
@@ -456,11 +488,13 @@ void TorchLearner::load(std::string_view bytes) {
     archive.read("optimizer", optimizer);
     torch::Tensor state;
     archive.read("generator", state);
-    impl_->net->load(net);
+    load_checked(impl_->net, net);
     impl_->optimizer.load(optimizer);
     impl_->generator.set_state(state);
   } catch (const c10::Error& e) {
     throw std::runtime_error(std::string("the learner state does not fit this network: ") + e.what_without_backtrace());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("the learner state does not fit this network: ") + e.what());
   }
 }
 
