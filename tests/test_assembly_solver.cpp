@@ -11,6 +11,7 @@
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
 #include "assembly_values.hpp"
+#include "kinds/assembly/assembly_eval.hpp"
 #include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/bounds.hpp"
@@ -349,6 +350,26 @@ TEST(AssemblySolver, TheRobustRobotFinishesByTRobAgainstAnyHuman) {
         EXPECT_TRUE(cooperative.end.terminated);
         EXPECT_LE(cooperative.end.t, t_rob);
       }
+}
+
+// Past the exact programme a robot's worst case is looked for by playing humans against it. A
+// robot that does not finish against one of them is said so (the episode cut off at max_time),
+// where only the finished episodes used to count, giving an "at least" figure of the others.
+TEST(AssemblySolver, AnEpisodeCutOffAtMaxTimeIsReportedAsNotFinished) {
+  AssemblyTask t = assembly_from(testing::kGearboxAssembly);
+  t.rules.max_time = 60;
+  const Chooser cooperative = rule_chooser(cooperative_human_rule(t), Agent::human);
+  const Chooser idle_robot = [](const AssemblyGame&, AssemblyAction) { return AssemblyAction{}; };  // only it can do the shaft
+  const std::vector<NamedChooser> humans{{"cooperative", cooperative, 1}};
+  const WorstFound stalled = worst_found(t, idle_robot, humans);
+  EXPECT_FALSE(stalled.value.has_value());
+  ASSERT_TRUE(stalled.cut_off_at.has_value());
+  EXPECT_EQ(*stalled.cut_off_at, 60);
+  EXPECT_EQ(stalled.cut_off_by, "cooperative");
+  const WorstFound working = worst_found(t, rule_chooser(critical_path_rule(t), Agent::robot), humans);
+  EXPECT_FALSE(working.cut_off_at.has_value());
+  ASSERT_TRUE(working.value.has_value());
+  EXPECT_EQ(*working.value, cooperative_makespan(t, critical_path_rule(t)));
 }
 
 TEST(AssemblySolver, ReportsWhenTheStateLimitIsReached) {

@@ -80,6 +80,7 @@ WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std
     for (int e = 0; e < h.episodes; ++e) {
       const PlayedEpisode p = play(task, robot, h.choose);
       if (p.end.terminated && (!w.value || p.end.t > *w.value)) w.value = p.end.t, w.by = h.name;
+      if (!p.end.terminated && !w.cut_off_at) w.cut_off_at = p.end.t, w.cut_off_by = h.name;
     }
   return w;
 }
@@ -162,6 +163,8 @@ Certificate certify(TrainedRun& run, const AssemblyValues& values, const ValueOp
     const WorstFound w = worst_found(task, robot, humans);
     c.learned_worst_found = w.value;
     c.learned_worst_found_by = w.by;
+    c.learned_cut_off_at = w.cut_off_at;
+    c.learned_cut_off_by = w.cut_off_by;
   }
   return c;
 }

@@ -62,6 +62,8 @@ struct Certificate {
   // reached against the robot, a lower bound on its T_worst.
   std::optional<int> learned_worst_found;
   std::string learned_worst_found_by;
+  std::optional<int> learned_cut_off_at;  // one of them kept it from finishing by max_time
+  std::string learned_cut_off_by;
 };
 Certificate certify(TrainedRun& run, const ValueOptions& options);
 // The same with the task's values already computed (a study certifies several seeds at once).
@@ -80,8 +82,12 @@ struct NamedChooser {
   int episodes = 1;
 };
 struct WorstFound {
-  std::optional<int> value;
-  std::string by;  // the human that reached it
+  std::optional<int> value;  // of the episodes that finished
+  std::string by;            // the human that reached it
+  // An episode that reached the task's max_time unfinished: the robot did not finish against
+  // that human, which no "at least" figure may hide.
+  std::optional<int> cut_off_at;
+  std::string cut_off_by;
 };
 WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans);
 

@@ -38,8 +38,10 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
                     {"worst_seconds", w.seconds}};
     if (!w.value && !w.unbounded) {
       learned["worst_why_not"] = w.why_not;
-      learned["worst_found"] = value_json(c.learned_worst_found);
+      learned["worst_found"] = c.learned_cut_off_at ? Json(nullptr) : value_json(c.learned_worst_found);
       learned["worst_found_by"] = c.learned_worst_found_by;
+      learned["worst_cut_off_at"] = value_json(c.learned_cut_off_at);
+      learned["worst_cut_off_by"] = c.learned_cut_off_by;
     }
     // learned right after exact, as the table orders them.
     Json ordered;
@@ -53,6 +55,7 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
   }
   const std::string worst = w.value ? std::to_string(*w.value)
                             : w.unbounded            ? "unbounded"
+                            : c.learned_cut_off_at  ? fmt::format("did not finish ({}: cut off at {})", c.learned_cut_off_by, *c.learned_cut_off_at)
                             : c.learned_worst_found ? fmt::format(">= {} ({})", *c.learned_worst_found, c.learned_worst_found_by)
                                                     : "?";
   out << "certification of " << run.folder.dir.string() << " (the learned robot plays greedily)\n\n";

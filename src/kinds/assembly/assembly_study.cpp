@@ -82,6 +82,7 @@ std::string worst_text(const RunResult& r) {
   const WorstCase& w = r.cert.learned_worst;
   if (w.value) return std::to_string(*w.value);
   if (w.unbounded) return "unbounded";
+  if (r.cert.learned_cut_off_at) return fmt::format("did not finish ({})", r.cert.learned_cut_off_by);
   return r.cert.learned_worst_found ? fmt::format("≥ {}", *r.cert.learned_worst_found) : "?";
 }
 
@@ -200,8 +201,9 @@ std::string recipe_finding(const std::vector<ProductResult>& results, const Reci
         ++exact_runs;  // unbounded: counted, and not within the goal
       }
       std::optional<int> mine = learned_worst(r);
-      if (!mine && !p.t_rob() && !r.cert.learned_worst.unbounded) mine = r.cert.learned_worst_found;
-      if (best_baseline && (mine || r.cert.learned_worst.unbounded)) {
+      const bool never_done = r.cert.learned_worst.unbounded || r.cert.learned_cut_off_at.has_value();
+      if (!mine && !p.t_rob() && !never_done) mine = r.cert.learned_worst_found;
+      if (best_baseline && (mine || never_done)) {
         ++compared;
         below += mine && *mine < *best_baseline;
       }
@@ -258,8 +260,10 @@ Json run_json(const ProductResult& p, const RunResult& r) {
                   {"worst", w.value ? Json(*w.value) : Json(nullptr)},
                   {"worst_exact", w.value.has_value() || w.unbounded},
                   {"worst_unbounded", w.unbounded},
-                  {"worst_found", r.cert.learned_worst_found ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
+                  {"worst_found", r.cert.learned_worst_found && !r.cert.learned_cut_off_at ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
                   {"worst_found_by", r.cert.learned_worst_found_by},
+                  {"worst_cut_off_at", r.cert.learned_cut_off_at ? Json(*r.cert.learned_cut_off_at) : Json(nullptr)},
+                  {"worst_cut_off_by", r.cert.learned_cut_off_by},
                   {"worst_states", w.states}};
   const auto g = w.value ? gap(*w.value, p.t_rob()) : std::nullopt;
   j["gap_to_robust"] = g ? Json(*g) : Json(nullptr);
