@@ -619,6 +619,12 @@ class Core {
     return work;
   }
 
+  // Whether the human decides at s: first, under alternating turns; knowing the robot's choice,
+  // under simultaneous turns; alone, when the robot is busy.
+  bool human_decides(const State<W>& s) const {
+    return s.h.kind == kFree && (s.pending || alternating_ || s.r.kind != kFree);
+  }
+
   // A state's known interval [lower, upper] of the worst case's time to go, in one integer.
   static int64_t interval(int64_t lower, int64_t upper) { return lower << 32 | upper; }
   static constexpr int64_t kNoUpper = 0xFFFFFFFF;
@@ -649,8 +655,8 @@ class Core {
 
   // The decisions of expand(), asked a yes-or-no question.
   bool within_expand(const State<W>& s, int64_t budget, int depth) {
-    const bool robot_free = s.r.kind == kFree, human_free = s.h.kind == kFree;
-    if (human_free && (s.pending || alternating_ || !robot_free)) {
+    const bool robot_free = s.r.kind == kFree;
+    if (human_decides(s)) {
       bool all = true;
       for_human_moves(s, [&](const HumanMove& m) {
         if (!all) return;
@@ -695,9 +701,9 @@ class Core {
   }
 
   int64_t expand(const State<W>& s, int depth, int& low) {
-    const bool robot_free = s.r.kind == kFree, human_free = s.h.kind == kFree;
+    const bool robot_free = s.r.kind == kFree;
     const bool maximise = objective_ != Objective::nominal;
-    if (human_free && (s.pending || alternating_ || !robot_free)) {
+    if (human_decides(s)) {
       // The human decides (first, under alternating turns; knowing the robot's choice, under
       // simultaneous turns). After it, the robot decides at the same instant if it is free.
       int64_t best = maximise ? -1 : kInf;
