@@ -172,7 +172,7 @@ void add_assembly_commands(CLI::App& app, std::vector<Command>& commands) {
   solve->add_option("--delay", so->delay, "the human's delay budget D (default: the task's)")->check(CLI::Range(0, kMaxBudget));
   solve->add_flag("--json", so->json, "print JSON: nominal, robust, exact, states, seconds, baselines, bounds");
   solve->add_flag("--plan", so->plan, "also print the plans: the nominal one, and the robust robot against its worst human");
-  solve->add_option("--max-states", so->max_states, "give up the exact programme past this many states (a million take 0.2-0.4 GB, more with more operations); default 4000000")
+  solve->add_option("--max-states", so->max_states, "give up the exact programme past this many states (a million take at most 0.2-0.4 GB, more with more operations); default 4000000")
       ->check(CLI::Range(int64_t{1}, int64_t{1'000'000'000}));
   solve->add_option("--milp-seconds", so->milp_seconds, "time limit of the MILP for T_nom past the exact programme; default 10")
       ->check(CLI::Range(0.1, 86400.0));
