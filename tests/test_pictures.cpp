@@ -8,8 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "kinds/grid/grid_frames.hpp"
 #include "kinds/grid/grid_pictures.hpp"
+#include "report/canvas.hpp"
 #include "report/returns_plot.hpp"
 #include "temp_folder.hpp"
 #include "test_tasks.hpp"
@@ -107,6 +110,25 @@ TEST(GridPictures, GifHasAFramePerStep) {
   EXPECT_EQ(c.Red, kRobotColour.r);
   EXPECT_EQ(c.Green, kRobotColour.g);
   DGifCloseFile(g, &error);
+  // Readable by others as every picture is (giflib alone made it 0600).
+  const mode_t old_mask = umask(022);
+  write_gif(t, frames, gif);
+  umask(old_mask);
+  EXPECT_EQ(fs::status(gif).permissions() & fs::perms::all, fs::perms(0644));
+}
+
+// Axis ticks are whole multiples of their step: none reads "-0" (an axis starting just below
+// zero printed one) or drifts by the rounding errors of adding the step up.
+TEST(Charts, TicksAreWholeMultiplesOfTheirStep) {
+  auto labels = [](const std::vector<double>& t) {
+    std::vector<std::string> out;
+    for (double x : t) out.push_back(fmt::format("{:g}", x));
+    return out;
+  };
+  EXPECT_EQ(labels(ticks(-0.4, 1.0)), (std::vector<std::string>{"0", "0.5", "1"}));
+  EXPECT_EQ(labels(ticks(-3.0, 0.0)), (std::vector<std::string>{"-3", "-2", "-1", "0"}));
+  EXPECT_EQ(labels(ticks(0.0, 3.0, 30)), (std::vector<std::string>{"0", "0.2", "0.4", "0.6", "0.8", "1", "1.2", "1.4", "1.6",
+                                                                    "1.8", "2", "2.2", "2.4", "2.6", "2.8", "3"}));
 }
 
 TEST(GridPictures, Figure3DrawsBothAgentsColours) {

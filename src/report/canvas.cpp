@@ -56,8 +56,9 @@ std::vector<double> ticks(double lo, double hi, int target) {
   const double raw = (hi - lo) / target;
   const double mag = std::pow(10, std::floor(std::log10(raw)));
   const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+  // Whole multiples of the step, so that no tick drifts (0.30000000000000004) and none is -0.
   std::vector<double> out;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9; t += step) out.push_back(t);
+  for (auto k = static_cast<long long>(std::ceil(lo / step - 1e-9)); k * step <= hi + 1e-9; ++k) out.push_back(k == 0 ? 0.0 : k * step);
   return out;
 }
 

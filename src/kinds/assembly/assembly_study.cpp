@@ -229,9 +229,10 @@ std::string recipe_finding(const std::vector<ProductResult>& results, const Reci
     return s.empty() ? std::string("none") : s;
   };
   std::string s = fmt::format(
-      "Trained {} ({}): on {} of {} products with exact values, T_worst is within 5% of T_rob for all {} seeds "
+      "Trained {} ({}): on {} of {} products with exact values, T_worst is within 5% of T_rob for {} "
       "({} of {} runs; median gap {}, largest {}).",
-      recipe.what, join(trained_on), robust_products, exact_products, seeds, robust_runs, exact_runs,
+      recipe.what, join(trained_on), robust_products, exact_products, seeds == 1 ? std::string("its one seed") : fmt::format("all {} seeds", seeds),
+      robust_runs, exact_runs,
       gaps.empty() ? "–" : pct(gaps[gaps.size() / 2]), gaps.empty() ? "–" : pct(gaps.back()));
   if (unbounded)
     s += fmt::format(" {} of {} of these robots can be stalled for ever by a human within the budgets (T_worst "

@@ -1,7 +1,9 @@
 #include "kinds/grid/grid_pictures.hpp"
 
 #include <cairo.h>
+#include <fcntl.h>
 #include <gif_lib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -124,7 +126,11 @@ void write_gif(const GridTask& task, const std::vector<GridFrame>& frames, const
   ColorMapObject* map = GifMakeMapObject(static_cast<int>(colours.size()), colours.data());
   const std::string tmp = path.string() + ".tmp";
   int error = 0;
-  GifFileType* gif = EGifOpenFileName(tmp.c_str(), false, &error);
+  // giflib's EGifOpenFileName creates the file with mode 0600; opened here, it gets the usual
+  // 0666 less the umask, as every other picture does.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  GifFileType* gif = fd < 0 ? nullptr : EGifOpenFileHandle(fd, &error);
+  if (fd >= 0 && !gif) ::close(fd);
   if (!gif) {
     GifFreeMapObject(map);
     throw std::runtime_error("cannot write " + path.string() + ": " + GifErrorString(error));
