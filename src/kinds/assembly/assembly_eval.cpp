@@ -161,7 +161,7 @@ Certificate certify(TrainedRun& run, const AssemblyValues& values, const ValueOp
     if (run.human) humans.push_back({"trained", learned_chooser(*run.human, Agent::human, true), 1});
     for (const char* m : {"random", "sloppy", "slow"}) humans.push_back({m, scripted_chooser(m, task, 1, "certify"), 20});
     const WorstFound w = worst_found(task, robot, humans);
-    c.learned_worst_found = w.value;
+    if (!w.cut_off_at) c.learned_worst_found = w.value;  // a figure of finished episodes would hide it
     c.learned_worst_found_by = w.by;
     c.learned_cut_off_at = w.cut_off_at;
     c.learned_cut_off_by = w.cut_off_by;

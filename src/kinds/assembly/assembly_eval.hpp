@@ -59,7 +59,7 @@ struct Certificate {
   bool learned_nominal_complete = true;
   WorstCase learned_worst;
   // Past the solver: the largest makespan the scripted humans and the trained adversary
-  // reached against the robot, a lower bound on its T_worst.
+  // reached against the robot, a lower bound on its T_worst (none when one of them cut it off).
   std::optional<int> learned_worst_found;
   std::string learned_worst_found_by;
   std::optional<int> learned_cut_off_at;  // one of them kept it from finishing by max_time

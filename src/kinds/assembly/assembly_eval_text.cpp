@@ -38,7 +38,7 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
                     {"worst_seconds", w.seconds}};
     if (!w.value && !w.unbounded) {
       learned["worst_why_not"] = w.why_not;
-      learned["worst_found"] = c.learned_cut_off_at ? Json(nullptr) : value_json(c.learned_worst_found);
+      learned["worst_found"] = value_json(c.learned_worst_found);
       learned["worst_found_by"] = c.learned_worst_found_by;
       learned["worst_cut_off_at"] = value_json(c.learned_cut_off_at);
       learned["worst_cut_off_by"] = c.learned_cut_off_by;

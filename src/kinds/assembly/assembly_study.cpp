@@ -202,7 +202,7 @@ std::string recipe_finding(const std::vector<ProductResult>& results, const Reci
       }
       std::optional<int> mine = learned_worst(r);
       const bool never_done = r.cert.learned_worst.unbounded || r.cert.learned_cut_off_at.has_value();
-      if (!mine && !p.t_rob() && !never_done) mine = r.cert.learned_worst_found;
+      if (!mine && !p.t_rob()) mine = r.cert.learned_worst_found;  // none when never done
       if (best_baseline && (mine || never_done)) {
         ++compared;
         below += mine && *mine < *best_baseline;
@@ -261,7 +261,7 @@ Json run_json(const ProductResult& p, const RunResult& r) {
                   {"worst", w.value ? Json(*w.value) : Json(nullptr)},
                   {"worst_exact", w.value.has_value() || w.unbounded},
                   {"worst_unbounded", w.unbounded},
-                  {"worst_found", r.cert.learned_worst_found && !r.cert.learned_cut_off_at ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
+                  {"worst_found", r.cert.learned_worst_found ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
                   {"worst_found_by", r.cert.learned_worst_found_by},
                   {"worst_cut_off_at", r.cert.learned_cut_off_at ? Json(*r.cert.learned_cut_off_at) : Json(nullptr)},
                   {"worst_cut_off_by", r.cert.learned_cut_off_by},

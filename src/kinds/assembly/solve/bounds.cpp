@@ -129,11 +129,7 @@ class SerialScheduler {
       for (OpIndex s : succ_[x])
         if (--missing_[s] == 0) ready_.push_back(s);
     }
-    std::sort(plan.schedule.work.begin(), plan.schedule.work.end(), [](const ScheduledWork& a, const ScheduledWork& b) {
-      return a.start < b.start || (a.start == b.start && a.agent < b.agent);
-    });
-    plan.schedule.complete = true;
-    plan.schedule.end_time = plan.makespan;
+    finish_plan(plan);
   }
 
  private:
@@ -144,6 +140,14 @@ class SerialScheduler {
 };
 
 }  // namespace
+
+void finish_plan(TimedPlan& plan) {
+  std::sort(plan.schedule.work.begin(), plan.schedule.work.end(), [](const ScheduledWork& a, const ScheduledWork& b) {
+    return a.start < b.start || (a.start == b.start && a.agent < b.agent);
+  });
+  plan.schedule.complete = true;
+  plan.schedule.end_time = plan.makespan;
+}
 
 TimedPlan serial_schedule(const AssemblyTask& t, const std::vector<double>& priority, const std::vector<Agent>* agents) {
   TimedPlan plan;

@@ -24,6 +24,10 @@ struct TimedPlan {
   int makespan = 0;
 };
 
+// A plan whose work is all placed and whose makespan is set: its work sorted as schedules are
+// (by start, the robot's first), and marked complete at the makespan.
+void finish_plan(TimedPlan& plan);
+
 // A serial list schedule: operations in priority order (highest first among those whose
 // predecessors are placed), each at the earliest time its predecessors are done and an agent
 // has a gap long enough: the agent that finishes it first, or `agents[x]` when given.

@@ -134,11 +134,7 @@ class Table {
   // use one (and a small block allocated early changes how glibc serves the big ones later).
   explicit Table(int64_t max_states) : max_states_(max_states) {}
 
-  Entry& find(const Key<W>& k) {
-    size_t i = hash(k) & mask_;
-    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
-    return slots_[i];
-  }
+  Entry& find(const Key<W>& k) { return slots_[slot_of(k)]; }
   Entry& insert(const Key<W>& k) {
     // Grown at three quarters full: the table holds a state in 1.33 to 2.67 entries (2 to 4 at
     // half full), and linear probing stays short: bench_assembly's RobustSolve/1 took 367 ms
@@ -158,12 +154,17 @@ class Table {
   // The entry of a state already in the table, else null (nothing is inserted).
   const Entry* lookup(const Key<W>& k) const {
     if (slots_.empty()) return nullptr;
-    size_t i = hash(k) & mask_;
-    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
-    return slots_[i].mark == kEmpty ? nullptr : &slots_[i];
+    const Entry& e = slots_[slot_of(k)];
+    return e.mark == kEmpty ? nullptr : &e;
   }
 
  private:
+  // The slot holding k, or the empty one where it would go.
+  size_t slot_of(const Key<W>& k) const {
+    size_t i = hash(k) & mask_;
+    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
+    return i;
+  }
   static size_t hash(const Key<W>& k) {
     uint64_t h = 0x9E3779B97F4A7C15ull;
     auto mix = [&h](uint64_t v) {
@@ -591,7 +592,7 @@ class Core {
     if (s.done == all_) return delta * unit_;
     const int64_t rest = value(s, depth + 1, low);
     if (rest >= kInf) return kInf;
-    if (worst_of(rest) + delta >= kMaxPackedValue)
+    if (lexicographic_ && worst_of(rest) + delta >= kMaxPackedValue)
       throw StateLimit{fmt::format("makespans beyond {} time units: the exact programme stopped", kMaxPackedValue)};
     return delta * unit_ + rest;
   }

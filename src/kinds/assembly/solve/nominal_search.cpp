@@ -41,6 +41,7 @@ class Search {
     start_of_.assign(n_, 0);
     for (int x = 0; x < n_; ++x)
       if (missing_[x] == 0) ready_.push_back(x);
+    children_.resize(n_);
   }
 
   bool run() {
@@ -128,8 +129,7 @@ class Search {
   void dfs(int t_last, int last_agent) {
     if (++nodes_ > max_nodes_ || ((nodes_ & 1023) == 0 && Clock::now() > deadline_)) throw Stop{};
     if (placed_ == n_) {
-      int makespan = 0;
-      for (int x = 0; x < n_; ++x) makespan = std::max(makespan, finish_[x]);
+      const int makespan = std::max(free_[0], free_[1]);  // each agent's last operation ends last
       if (makespan < best_.makespan) record(makespan);
       if (best_.makespan <= lower_) throw Proven{};  // nothing can be shorter
       return;
@@ -137,10 +137,8 @@ class Search {
     if (bound(t_last) >= best_.makespan) return;
     if (seen_.size() < kMaxSeen && !seen_.insert(key(t_last, last_agent)).second) return;
 
-    struct Child {
-      int x, a, s;
-    };
-    std::vector<Child> children;
+    std::vector<Child>& children = children_[placed_];  // this depth's buffer, kept across nodes
+    children.clear();
     for (int x : ready_) {
       int e = 0;
       for (OpIndex p : t_.op(x).after) e = std::max(e, finish_[p]);
@@ -209,14 +207,14 @@ class Search {
     best_.schedule = {};
     for (int x = 0; x < n_; ++x)
       best_.schedule.work.push_back({kAgents[agent_of_[x]], Work::start, static_cast<OpIndex>(x), start_of_[x], finish_[x]});
-    std::sort(best_.schedule.work.begin(), best_.schedule.work.end(), [](const ScheduledWork& p, const ScheduledWork& q) {
-      return p.start < q.start || (p.start == q.start && p.agent < q.agent);
-    });
-    best_.schedule.complete = true;
-    best_.schedule.end_time = makespan;
+    finish_plan(best_);
   }
 
   static constexpr size_t kMaxSeen = 4'000'000;  // about 200 MB of remembered nodes at most
+
+  struct Child {
+    int x, a, s;  // start x on agent a at s
+  };
 
   const AssemblyTask& t_;
   int n_, lower_;
@@ -232,6 +230,7 @@ class Search {
   Clock::time_point deadline_;
   TimedPlan best_;
   std::unordered_set<std::pair<uint64_t, uint64_t>, PairHash> seen_;
+  std::vector<std::vector<Child>> children_;  // by the number of operations placed
 };
 
 }  // namespace
