@@ -76,6 +76,31 @@ struct Game {
     return out;
   }
 
+  // The shield, as README's "A robot that never stalls" states it: at a robot decision, a wait
+  // (when the robot could start or rework something) or a hold is left out when the human's
+  // answer may be a wait that uses nothing; a hold is kept even then under simultaneous turns
+  // when the robot has work, the human could start the part and no hold ending now keeps one.
+  bool robot_has_work() const {
+    for (int x = 0; x < n(); ++x)
+      if (legal(false, {1, x}, false) || legal(false, {2, x}, false)) return true;
+    return false;
+  }
+  bool human_may_idle(int x) const {
+    if (human.kind == wait) return !human_open();
+    if (human.kind != free_) return false;
+    if (!human_open()) return true;
+    return x >= 0 && d == 0 && status[x] == todo && preds_done(x) && op(x).duration.human > 0 && x != held;
+  }
+  bool human_could_start(int x) const {
+    return x >= 0 && op(x).duration.human > 0 && status[x] == todo && (k > 0 || preds_done(x));
+  }
+  bool robot_stalls(const Act& a) const {
+    if (a.verb == 0) return robot_has_work() && human_may_idle(-1);
+    if (a.verb != 3) return false;
+    const bool once = human.kind == free_ && robot_has_work() && human_could_start(a.op) && !human_could_start(held);
+    return human_may_idle(a.op) && !once;
+  }
+
   void apply(bool is_human, const Act& a, bool open_at_start) {
     Job& j = is_human ? human : robot;
     const Operation& o = a.op >= 0 ? op(a.op) : op(0);

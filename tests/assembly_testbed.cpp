@@ -46,7 +46,9 @@ class AssemblyReference final : public ReferencePlay {
       return m;
     }
     const bool open = game_.human_open();
-    for (int i = 0; i < static_cast<int>(m.size()); ++i) m[i] = game_.legal(a == Agent::human, act(i), open);
+    // The robot's mask is the rules less the shield's stalling moves.
+    for (int i = 0; i < static_cast<int>(m.size()); ++i)
+      m[i] = game_.legal(a == Agent::human, act(i), open) && !(a == Agent::robot && game_.robot_stalls(act(i)));
     return m;
   }
   // Time is the only reward: the robot pays each unit, the human earns it.

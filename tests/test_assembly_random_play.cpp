@@ -72,10 +72,12 @@ void expect_same(const AssemblyGame& g, const reference::Game& ref, const std::s
     for (int i = 0; i < g.layout().num_actions; ++i) {
       const AssemblyAction act = action_at(i, g.layout().n);
       const bool legal = decides ? ref.legal(a == Agent::human, to_reference(act), open0) : i == 0;
-      ASSERT_EQ(mask[i] != 0, legal) << where << " " << name_of(a) << " " << token_of(act, g.task());
-      // The mask and the refusal are one rule: a legal action is never refused and vice versa.
+      // The robot's mask is the rules less the shield's stalling moves; the refusal is the rules.
+      const bool shielded = decides && a == Agent::robot && ref.robot_stalls(to_reference(act));
+      ASSERT_EQ(mask[i] != 0, legal && !shielded) << where << " " << name_of(a) << " " << token_of(act, g.task());
       if (decides) {
         ASSERT_EQ(g.refusal(a, act) == Refusal::none, legal) << where << " " << token_of(act, g.task());
+        if (a == Agent::robot) ASSERT_EQ(robot_stalls(g.layout(), g.state(), g.view(), act), shielded) << where << " " << token_of(act, g.task());
       }
     }
     const std::vector<float> expected = ref.observation(a == Agent::human);
@@ -103,10 +105,10 @@ TEST_P(AssemblyRandomPlay, MatchesTheReferenceOnEveryStep) {
       AssemblyAction act[2];
       for (Agent a : kAgents) {
         if (!game.decides(a)) continue;
+        // Every move the rules allow, the shield's stalling ones included, so that they are played too.
         std::vector<int> legal;
-        const auto mask = game.mask(a);
         for (int i = 0; i < game.layout().num_actions; ++i)
-          if (mask[i]) legal.push_back(i);
+          if (game.refusal(a, action_at(i, game.layout().n)) == Refusal::none) legal.push_back(i);
         ASSERT_FALSE(legal.empty()) << where;
         act[index_of(a)] = action_at(legal[rng() % legal.size()], game.layout().n);
       }

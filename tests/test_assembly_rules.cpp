@@ -9,6 +9,7 @@ namespace rarl {
 namespace {
 
 using testing::assembly_from;
+using testing::with_budget;
 
 AssemblyAction start(const AssemblyGame& g, const char* id) { return {Verb::start, g.task().find(id)}; }
 AssemblyAction rework(const AssemblyGame& g, const char* id) { return {Verb::rework, g.task().find(id)}; }
@@ -264,6 +265,107 @@ TEST(AssemblyRules, ActionsMasksAndObservations) {
   act(g, Agent::human, start(g, "housing"));
   EXPECT_EQ(g.observation(Agent::robot)[g.task().find("housing") * kOpFeatures + kOpHumanOn], 1.0f);
   EXPECT_EQ(g.observation(Agent::robot)[g.task().find("housing") * kOpFeatures + kOpTimeLeft], 1.0f);
+}
+
+// The shield (robot_stalls): the robot's mask leaves out exactly the moves that change nothing
+// but the clock, and the rules still allow them. Each state is built by playing to it.
+bool in_mask(const AssemblyGame& g, AssemblyAction a) { return g.mask(Agent::robot)[action_index(a, g.layout().n)] != 0; }
+
+// a is the robot's, b (after a) anybody's: at t = 0 no correct work is open to the human, who
+// can only wait or, with k = 1, start b as a mistake.
+const char* kRobotFirst = R"(
+kind: assembly
+name: robot-first
+operations:
+  - {id: a, robot: 2}
+  - {id: b, after: [a], robot: 2, human: 2}
+human: {mistakes: 1, delay: 0}
+)";
+
+TEST(AssemblyShield, RemovesWaitAndHoldsWhileTheHumanCanOnlyWait) {
+  AssemblyGame g(with_budget(kRobotFirst, 1, 0, "alternating", true));
+  act(g, Agent::human, kWait);  // a free wait: nothing correct is open
+  for (AssemblyAction a : {kWait, hold(g, "a"), hold(g, "b")}) {
+    EXPECT_FALSE(in_mask(g, a)) << token_of(a, g.task());
+    EXPECT_TRUE(robot_stalls(g.layout(), g.state(), g.view(), a));
+    EXPECT_EQ(g.refusal(Agent::robot, a), Refusal::none) << "the rules still allow it";
+  }
+  EXPECT_TRUE(in_mask(g, start(g, "a")));
+  EXPECT_FALSE(robot_stalls(g.layout(), g.state(), g.view(), start(g, "a")));
+  const auto mask = g.mask(Agent::robot);
+  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 1) << "start a alone";
+}
+
+// Under simultaneous turns a hold takes the part from the human deciding at the same instant:
+// once, it may stop a mistake (b, started before a is done); the instant after, b is protected
+// by the hold and a second hold would only stall.
+TEST(AssemblyShield, UnderSimultaneousTurnsAHoldMayStopAMistakeOnce) {
+  AssemblyGame g(with_budget(kRobotFirst, 1, 0, "simultaneous", true));
+  ASSERT_TRUE(g.decides(Agent::robot) && g.decides(Agent::human));
+  EXPECT_FALSE(in_mask(g, kWait));
+  EXPECT_FALSE(in_mask(g, hold(g, "a"))) << "the human cannot start a: holding it stalls";
+  EXPECT_TRUE(in_mask(g, hold(g, "b")));
+  g.step(hold(g, "b"), start(g, "b"));  // the human's mistake is lost to the hold
+  EXPECT_EQ(g.state().mistakes_left, 1);
+  ASSERT_TRUE(g.decides(Agent::robot));
+  EXPECT_FALSE(in_mask(g, hold(g, "b")));
+  EXPECT_FALSE(in_mask(g, kWait));
+  EXPECT_TRUE(in_mask(g, start(g, "a")));
+}
+
+TEST(AssemblyShield, KeepsEveryMoveWhileSomethingIsUnderWayOrOpenToTheHuman) {
+  // The human busy on a start: the robot may idle on purpose (optimal schedules do) or hold.
+  {
+    AssemblyGame g(assembly_from(R"(
+kind: assembly
+name: busy
+operations:
+  - {id: a, robot: 2, human: 2}
+  - {id: b, after: [a], robot: 2, human: 2}
+  - {id: c, robot: 1}
+)"));
+    act(g, Agent::human, start(g, "a"));
+    for (AssemblyAction a : {kWait, hold(g, "b"), hold(g, "c"), start(g, "c")}) {
+      EXPECT_TRUE(in_mask(g, a)) << token_of(a, g.task());
+      EXPECT_FALSE(robot_stalls(g.layout(), g.state(), g.view(), a));
+    }
+  }
+  // The human waiting while correct work is open to it (a unit of d): it may take the work next.
+  {
+    AssemblyGame g(assembly_from(R"(
+kind: assembly
+name: open
+operations:
+  - {id: a, human: 2}
+  - {id: b, robot: 3}
+human: {mistakes: 0, delay: 2}
+)"));
+    act(g, Agent::human, kWait);
+    for (AssemblyAction a : {kWait, hold(g, "a"), start(g, "b")}) EXPECT_TRUE(in_mask(g, a)) << token_of(a, g.task());
+  }
+}
+
+// The human's only work is held and the robot has none: holding again is the stall, waiting
+// hands the part over.
+TEST(AssemblyShield, KeepsTheWaitWhenTheRobotHasNoWork) {
+  AssemblyGame g(assembly_from(R"(
+kind: assembly
+name: held
+operations:
+  - {id: a, human: 2}
+human: {mistakes: 0, delay: 1}
+)"));
+  act(g, Agent::human, kWait);  // uses d: a is open
+  ASSERT_TRUE(in_mask(g, hold(g, "a")));
+  act(g, Agent::robot, hold(g, "a"));
+  act(g, Agent::human, kWait);  // a is held: a free wait
+  EXPECT_TRUE(in_mask(g, kWait));
+  EXPECT_FALSE(robot_stalls(g.layout(), g.state(), g.view(), kWait));
+  EXPECT_FALSE(in_mask(g, hold(g, "a")));
+  EXPECT_TRUE(robot_stalls(g.layout(), g.state(), g.view(), hold(g, "a")));
+  act(g, Agent::robot, kWait);
+  act(g, Agent::human, start(g, "a"));  // no longer held
+  EXPECT_EQ(status(g, "a"), OpStatus::active);
 }
 
 }  // namespace

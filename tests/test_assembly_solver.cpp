@@ -229,6 +229,17 @@ TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
   EXPECT_LE(t_nom, t_rob);
   EXPECT_LE(t_rob, t_worst);
 
+  // Under the shield (the robot's stalling moves left out), the same T_rob under alternating
+  // turns, at most one unit more under simultaneous ones (WhatTheShieldCosts).
+  {
+    SolveRequest r;
+    r.budget = {c.k, c.d};
+    r.shield = true;
+    const int shielded = ExactSolver(c.task, r).solve().value;
+    if (c.task.rules.turns == Turns::alternating) EXPECT_EQ(shielded, t_rob);
+    else EXPECT_LE(shielded, t_rob + 1);
+  }
+
   // The root value alone, by threshold search between T_nom and the rule's worst case.
   {
     SolveRequest r;
@@ -530,6 +541,69 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
     }
   }
   EXPECT_GT(bounded, 200);
+}
+
+// What the shield costs: nothing under alternating turns (T_nom, T_rob and the robust-then-fast
+// robot's cooperative makespan the same with the robot's moves shielded, on hundreds of random
+// tasks of every rule setting and budget); under simultaneous turns T_rob may rise where the
+// robust robot would hold part after part to take each from the human at the instant it
+// reaches for it, which the shield allows once in a row: measured 3 of 300 cases, one unit.
+TEST(AssemblySolver, WhatTheShieldCosts) {
+  int checked = 0, dearer = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 6151);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    for (Objective objective : {Objective::nominal, Objective::robust}) {
+      SolveRequest r;
+      r.objective = objective;
+      r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+      const SolveResult plain = ExactSolver(t, r).solve();
+      r.shield = true;
+      const SolveResult shielded = ExactSolver(t, r).solve();
+      ASSERT_TRUE(plain.exact && shielded.exact);
+      const std::string where = "seed " + std::to_string(seed) + (objective == Objective::nominal ? " nominal" : " robust");
+      if (t.rules.turns == Turns::alternating || objective == Objective::nominal) {
+        EXPECT_EQ(shielded.value, plain.value) << where;
+        EXPECT_EQ(shielded.fastest_cooperative, plain.fastest_cooperative) << where;
+      } else {
+        EXPECT_GE(shielded.value, plain.value) << where;
+        EXPECT_LE(shielded.value, plain.value + 1) << where;
+        dearer += shielded.value > plain.value || shielded.fastest_cooperative != plain.fastest_cooperative;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 600);
+  EXPECT_LE(dearer, 6);
+}
+
+// Under the shield no robot policy can keep the assembly from finishing: a policy that holds
+// whenever its mask lets it, else waits, else takes the last legal move, has a finite worst
+// case on every random task (without the shield it is stalled for ever by a human who waits).
+TEST(AssemblySolver, NoShieldedPolicyIsUnbounded) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 3571);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const int n = t.size();
+    const ObservedPolicy idler = [n](std::span<const float>, std::span<const uint8_t> mask) {
+      for (int x = 0; x < n; ++x)
+        if (mask[1 + 2 * n + x]) return 1 + 2 * n + x;
+      if (mask[0]) return 0;
+      for (int i = 3 * n; i > 0; --i)
+        if (mask[i]) return i;
+      return 0;
+    };
+    SolveRequest r;
+    r.objective = Objective::worst_case;
+    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+    r.policy = &idler;
+    const SolveResult worst_case = ExactSolver(t, r).solve();
+    ASSERT_TRUE(worst_case.exact) << worst_case.why_not;
+    EXPECT_LT(worst_case.value, kUnbounded) << "seed " << seed;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 300);
 }
 
 // Task times in the thousands make episodes of tens of thousands of decisions (a wait lasts one

@@ -43,7 +43,7 @@ TEST(TrainConfig, ErrorsAreLocated) {
             "gamma, gae_lambda, epochs, minibatches, norm_adv, norm_obs, clip_coef, clip_vloss, vf_coef, ent_coef, "
             "max_grad_norm, reward_scale, exploring_starts or checkpoint_every)");
   EXPECT_NE(error("train:\n  gamma: 1.5\n").find("c.yaml:2:10: train.gamma is 1.5, out of range"), std::string::npos);
-  EXPECT_NE(error("train:\n  network: rnn\n").find("expected mlp or cnn"), std::string::npos);
+  EXPECT_NE(error("train:\n  network: rnn\n").find("expected mlp, cnn or graph"), std::string::npos);
   EXPECT_NE(error("train:\n  anneal_lr: maybe\n").find("expected true or false"), std::string::npos);
   EXPECT_NE(error("", {{"train.num_games", "0"}}).find("--set train.num_games=0"), std::string::npos);
   EXPECT_NE(error("", {{"train.epoch", "3"}}).find("did you mean 'train.epochs'"), std::string::npos);

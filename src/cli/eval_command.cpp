@@ -1,6 +1,7 @@
 // `rarl eval RUN [--human MODEL]`: how a trained robot behaves, alone or against a human model.
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "core/kind.hpp"
@@ -12,14 +13,17 @@ namespace {
 
 struct Eval {
   std::vector<std::string> runs;
+  std::string task_file;  // --task: play this task instead of each run's own
   EvalRequest request;
 
   int run_it() {
     if (!request.matrix && runs.size() != 1)
       throw InputError({"eval", 0, 0}, std::to_string(runs.size()) + " runs given", "expected one run, or --matrix for several");
+    std::optional<TaskFile> other;
+    if (!task_file.empty()) other = load_task_file(task_file);
     std::vector<TrainedRun> loaded;
     for (const auto& r : runs) {
-      loaded.push_back(load_trained_run(r));
+      loaded.push_back(load_trained_run(r, other ? &*other : nullptr));
       if (&loaded.back().kind() != &loaded.front().kind())
         throw InputError({r, 0, 0}, "was trained on a task of kind " + std::string(loaded.back().kind().name()),
                          "expected runs of one kind; the first is of kind " + std::string(loaded.front().kind().name()));
@@ -46,6 +50,10 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
                   "cooperative (otherwise the default), random, sloppy[:P], slow[:P] or worst-case (the exact best "
                   "response to the greedy robot: prints its T_worst)")
       ->type_name("MODEL");
+  cmd->add_option("--task", e->task_file,
+                  "play this task instead of the run's own: a graph-policy run (train.network: graph) on a product it "
+                  "never saw, zero-shot; the rest of the command as usual")
+      ->type_name("FILE");
   cmd->add_flag("--certify", e->request.certify,
                 "assembly runs: T_nom, T_rob(K, D), the learned robot's makespan with the cooperative human and its "
                 "T_worst, and the baselines', side by side");
@@ -64,6 +72,7 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
               "  rarl eval runs/workcell-single-seed1 runs/workcell-adversarial-seed1 --matrix --greedy\n"
               "  rarl eval runs/gearbox --certify            an assembly run: its certification table\n"
               "  rarl eval runs/gearbox --human worst-case --gantt worst.png\n"
+              "  rarl eval runs/generalist --task tasks/drive_unit.yaml --certify   zero-shot, a graph policy\n"
               "The labels in parentheses say which agent Figure 2 assigns each transition to.");
   commands.push_back({cmd, [e] { return e->run_it(); }});
 }

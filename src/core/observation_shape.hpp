@@ -2,9 +2,22 @@
 // What a policy network reads: one observation as channels x rows x cols floats (a kind whose
 // observation is a flat vector has rows = cols = 1), and which of its entries can vary.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace rarl {
+
+// A task whose observation is a graph's (train.network: graph): `nodes` rows of
+// `node_features` floats, then `global_features`, as the observation lays them out, plus what
+// does not change within an episode: per node `static_features` floats and the arcs. A
+// network over it has weights shared across nodes, so it reads a task of any size.
+struct GraphInput {
+  int nodes = 0, node_features = 0, global_features = 0;
+  int static_features = 0;
+  std::vector<float> statics;         // [nodes][static_features]
+  std::vector<int64_t> from, to;      // arcs: from precedes to
+  int actions_per_node = 0;           // action 0, then actions_per_node blocks of `nodes`
+};
 
 struct ObservationShape {
   int channels, rows, cols;
@@ -12,6 +25,7 @@ struct ObservationShape {
   // normalisation the others always reach the network as 0, so the MLP's first layer reads the
   // varying ones alone: the same function, with a fraction of the arithmetic.
   std::vector<int32_t> varying = {};
+  std::shared_ptr<const GraphInput> graph = nullptr;  // set for train.network: graph
   int size() const { return channels * rows * cols; }
 };
 

@@ -39,7 +39,7 @@ const std::vector<Field>& fields() {
       {"num_games", &TrainConfig::num_games, 1, 65536},
       {"rollout_steps", &TrainConfig::rollout_steps, 1, 100000},
       {"total_steps", &TrainConfig::total_steps, 1, 1e12},
-      {"network", &TrainConfig::network, 0, 0, {"mlp", "cnn"}},
+      {"network", &TrainConfig::network, 0, 0, {"mlp", "cnn", "graph"}},
       {"hidden", &TrainConfig::hidden, 1, 4096},
       {"learning_rate", &TrainConfig::learning_rate, 1e-9, 1},
       {"anneal_lr", &TrainConfig::anneal_lr, 0, 0},

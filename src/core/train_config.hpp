@@ -27,7 +27,7 @@ struct TrainConfig {
   int num_games = 32;            // parallel games (CleanRL: num_envs)
   int rollout_steps = 64;        // time steps per game per iteration (num_steps)
   int64_t total_steps = 200000;  // environment time steps over the whole run
-  std::string network = "mlp";   // mlp (over the flattened image) | cnn
+  std::string network = "mlp";   // mlp (over the flattened image) | cnn (grids) | graph (assemblies: any size)
   int hidden = 64;               // width of the hidden layers
   double learning_rate = 1e-3;
   bool anneal_lr = true;         // linear decay to 0 over the run

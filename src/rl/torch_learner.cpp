@@ -78,9 +78,18 @@ torch::nn::Sequential cnn_body(ObservationShape s, int hidden) {
       init(torch::nn::Linear(32 * s.rows * s.cols, hidden), g), torch::nn::ReLU());
 }
 
+// What the learner asks of its network, whichever it is: logits and values together, apart,
+// and the running input statistics (a network that normalises its input keeps them).
+struct PolicyNet : torch::nn::Module {
+  virtual std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) = 0;
+  virtual torch::Tensor logits(const torch::Tensor& flat) { return forward(flat).first; }
+  virtual torch::Tensor values(const torch::Tensor& flat) { return forward(flat).second; }
+  virtual void observe(const torch::Tensor&) {}
+};
+
 // Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
 // convolutional body, as CleanRL's Atari agent.
-struct ActorCriticImpl : torch::nn::Module {
+struct ActorCriticImpl : PolicyNet {
   ActorCriticImpl(const TrainConfig& c, ObservationShape s, int num_actions)
       : shape(s), cnn(c.network == "cnn"), norm_obs(c.norm_obs) {
     obs_mean = register_buffer("obs_mean", torch::zeros({s.size()}));
@@ -101,7 +110,7 @@ struct ActorCriticImpl : torch::nn::Module {
 
   // Running observation normalisation: constant inputs (the obstacle and terminal channels)
   // fall to zero and the few cells that tell states apart stand out.
-  void observe(const torch::Tensor& flat) {
+  void observe(const torch::Tensor& flat) override {
     torch::NoGradGuard no_grad;
     const double n = static_cast<double>(flat.size(0));
     const double m = obs_count.item<double>();
@@ -142,7 +151,7 @@ struct ActorCriticImpl : torch::nn::Module {
   }
 
   // Logits and values together (the CNN computes its body once).
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) {
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) override {
     if (reads_varying_only()) {
       const torch::Tensor x = shaped_varying(flat);
       return {actor_head->forward(mlp_varying(actor_body, x)), critic_head->forward(mlp_varying(critic_body, x)).squeeze(-1)};
@@ -153,11 +162,11 @@ struct ActorCriticImpl : torch::nn::Module {
     return {actor_head->forward(a), critic_head->forward(v).squeeze(-1)};
   }
 
-  torch::Tensor logits(const torch::Tensor& flat) {
+  torch::Tensor logits(const torch::Tensor& flat) override {
     if (reads_varying_only()) return actor_head->forward(mlp_varying(actor_body, shaped_varying(flat)));
     return actor_head->forward(actor_body->forward(shaped(flat)));
   }
-  torch::Tensor values(const torch::Tensor& flat) {
+  torch::Tensor values(const torch::Tensor& flat) override {
     if (reads_varying_only()) return critic_head->forward(mlp_varying(critic_body, shaped_varying(flat))).squeeze(-1);
     return critic_head->forward(critic_body->forward(shaped(flat))).squeeze(-1);
   }
@@ -169,7 +178,71 @@ struct ActorCriticImpl : torch::nn::Module {
   torch::nn::Sequential actor_body{nullptr}, critic_body{nullptr};
   torch::nn::Linear actor_head{nullptr}, critic_head{nullptr};
 };
-TORCH_MODULE(ActorCritic);
+
+// The graph policy (train.network: graph; L2D's shape, for assemblies): each operation's
+// features (its observation row, what the task says of it, the globals) encoded by one layer
+// shared by every operation, then rounds of messages along the precedence arcs, both ways
+// (the mean over predecessors and over successors, and the mean over all operations), each
+// round's weights shared by every operation. Per operation, the logits of its start, rework and
+// hold; from the pooled embedding (mean and max over operations, with the globals) the wait
+// logit and the critic. No weight depends on the number of operations, so one network runs on
+// a product of any size, and renumbering the operations permutes its logits and nothing else.
+struct GraphNetImpl : PolicyNet {
+  static constexpr int kRounds = 3;
+
+  GraphNetImpl(const TrainConfig& c, const GraphInput& g) : graph(g) {
+    const double gain = std::sqrt(2.0);
+    const int H = c.hidden, in = g.node_features + g.static_features + g.global_features;
+    statics = torch::from_blob(const_cast<float*>(graph.statics.data()), {g.nodes, g.static_features}, torch::kFloat).clone();
+    from = torch::tensor(graph.from, torch::kLong);
+    to = torch::tensor(graph.to, torch::kLong);
+    torch::Tensor out_degree = torch::zeros({g.nodes}), in_degree = torch::zeros({g.nodes});
+    if (!graph.from.empty()) {
+      out_degree.index_add_(0, from, torch::ones({from.size(0)}));
+      in_degree.index_add_(0, to, torch::ones({to.size(0)}));
+    }
+    inv_out = (1.0 / out_degree.clamp_min(1)).view({1, g.nodes, 1});
+    inv_in = (1.0 / in_degree.clamp_min(1)).view({1, g.nodes, 1});
+    encoder = register_module("encoder", init(torch::nn::Linear(in, H), gain));
+    for (int r = 0; r < kRounds; ++r)
+      rounds.push_back(register_module("round" + std::to_string(r), init(torch::nn::Linear(4 * H, H), gain)));
+    node_head = register_module("node_head", init(torch::nn::Linear(H, g.actions_per_node), 0.01));
+    actor_pool = register_module("actor_pool", init(torch::nn::Linear(2 * H + g.global_features, H), gain));
+    wait_head = register_module("wait_head", init(torch::nn::Linear(H, 1), 0.01));
+    critic_pool = register_module("critic_pool", init(torch::nn::Linear(2 * H + g.global_features, H), gain));
+    critic_head = register_module("critic_head", init(torch::nn::Linear(H, 1), 1.0));
+  }
+
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) override {
+    const int64_t B = flat.size(0), n = graph.nodes, F = graph.node_features, G = graph.global_features;
+    const torch::Tensor nodes = flat.slice(1, 0, n * F).view({B, n, F});
+    const torch::Tensor globals = flat.slice(1, n * F, n * F + G);
+    const torch::Tensor x = torch::cat({nodes, statics.unsqueeze(0).expand({B, n, statics.size(1)}),
+                                        globals.unsqueeze(1).expand({B, n, G})}, 2);
+    torch::Tensor h = torch::tanh(encoder->forward(x));
+    for (auto& round : rounds) {
+      torch::Tensor from_succ = torch::zeros_like(h), from_pred = torch::zeros_like(h);
+      if (from.size(0) > 0) {
+        from_succ = from_succ.index_add(1, from, h.index_select(1, to)) * inv_out;
+        from_pred = from_pred.index_add(1, to, h.index_select(1, from)) * inv_in;
+      }
+      const torch::Tensor everyone = h.mean(1, /*keepdim=*/true).expand({B, n, h.size(2)});
+      h = h + torch::tanh(round->forward(torch::cat({h, from_pred, from_succ, everyone}, 2)));
+    }
+    // [B, n, verbs] -> [B, verbs * n]: the action space lays out every start, then every rework, then every hold.
+    const torch::Tensor per_node = node_head->forward(h).permute({0, 2, 1}).reshape({B, n * graph.actions_per_node});
+    const torch::Tensor pooled = torch::cat({h.mean(1), std::get<0>(h.max(1)), globals}, 1);
+    const torch::Tensor wait = wait_head->forward(torch::tanh(actor_pool->forward(pooled)));
+    const torch::Tensor value = critic_head->forward(torch::tanh(critic_pool->forward(pooled))).squeeze(-1);
+    return {torch::cat({wait, per_node}, 1), value};
+  }
+
+  GraphInput graph;
+  torch::Tensor statics, from, to, inv_out, inv_in;
+  torch::nn::Linear encoder{nullptr}, node_head{nullptr}, actor_pool{nullptr}, wait_head{nullptr}, critic_pool{nullptr},
+      critic_head{nullptr};
+  std::vector<torch::nn::Linear> rounds;
+};
 
 // A torch-owned copy: torch's kernels split reductions by the alignment of their data, so
 // computing on views of our own buffers would make equal runs differ in the last bits.
@@ -190,10 +263,16 @@ torch::Tensor legal_of(std::span<const uint8_t> masks, int64_t n, int64_t action
 // network must not interleave with another learner being built on another thread.
 static std::mutex global_generator_mutex;
 
-static ActorCritic seeded_network(const TrainConfig& c, ObservationShape s, int num_actions) {
+static std::shared_ptr<PolicyNet> seeded_network(const TrainConfig& c, ObservationShape s, int num_actions) {
   std::lock_guard lock(global_generator_mutex);
   torch::manual_seed(c.seed);
-  return ActorCritic(c, s, num_actions);
+  if (c.network == "graph") {
+    if (!s.graph) throw std::runtime_error("a graph network needs the task's graph (train.network: graph is for assemblies)");
+    if (1 + s.graph->nodes * s.graph->actions_per_node != num_actions)
+      throw std::runtime_error("the graph's actions do not make the task's action space");
+    return std::make_shared<GraphNetImpl>(c, *s.graph);
+  }
+  return std::make_shared<ActorCriticImpl>(c, s, num_actions);
 }
 
 class TorchLearner final : public Learner {
@@ -234,7 +313,7 @@ struct TorchLearner::Impl {
   ObservationShape shape;
   int num_actions;
   at::Generator generator;
-  ActorCritic net;
+  std::shared_ptr<PolicyNet> net;
   torch::optim::Adam optimizer;
 };
 

@@ -60,7 +60,11 @@ class AssemblyEnvironment final : public Environment {
     for (Agent a : possible_) {
       if (!game_.decides(a)) continue;  // its action is ignored, as its mask says
       act[index_of(a)] = action_at(actions[index_of(a)], game_.layout().n);
-      if (const std::string why = game_.explain(a, act[index_of(a)]); !why.empty()) {
+      std::string why = game_.explain(a, act[index_of(a)]);
+      if (why.empty() && a == Agent::robot && robot_stalls(game_.layout(), game_.state(), game_.view(), act[0]))
+        why = fmt::format("'{}' would stall: the human can only wait, so it changes nothing but the clock (the shield, README "
+                          "\"A robot that never stalls\")", token_of(act[0], game_.task()));
+      if (!why.empty()) {
         const std::string who = human_ ? "action" : fmt::format("actions['{}']", name_of(a));
         throw std::invalid_argument(fmt::format("{}: {} is masked out: {}", who, actions[index_of(a)], why));
       }

@@ -5,6 +5,7 @@
 #include "core/kind_registry.hpp"
 #include "kinds/assembly/assembly_environment.hpp"
 #include "kinds/assembly/assembly_eval_text.hpp"
+#include "kinds/assembly/assembly_graph_input.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/assembly_loader.hpp"
 #include "kinds/assembly/assembly_rollout.hpp"
@@ -79,8 +80,12 @@ class AssemblyKind final : public Kind {
     g.batch = std::move(games);
     return g;
   }
-  ObservationShape network_input(const TaskFile& t, const TrainConfig&) const override {
-    return {assembly_observation_size(assembly(t).size()), 1, 1};
+  // The graph network reads the observation beside the task's graph, so one network runs on
+  // products of any size; the MLP reads the observation alone.
+  ObservationShape network_input(const TaskFile& t, const TrainConfig& c) const override {
+    ObservationShape s{assembly_observation_size(assembly(t).size()), 1, 1};
+    if (c.network == "graph") s.graph = std::make_shared<const GraphInput>(assembly_graph_input(assembly(t)));
+    return s;
   }
   std::string partner(const TrainConfig& c) const override { return "with the " + c.human + " human"; }
 

@@ -36,7 +36,46 @@ std::string_view name_of(AssemblyEvent e) {
 namespace {
 
 constexpr int kRobot = 0, kHuman = 1;
-static_assert(kRobot == index_of(Agent::robot) && kHuman == index_of(Agent::human));
+
+// The shield's questions at a robot decision (robot_stalls in the header says why they are asked).
+struct ShieldView {
+  const AssemblyLayout& L;
+  const AssemblyEpisode& ep;
+  const uint8_t* status;
+  const int16_t* missing;
+
+  bool todo(OpIndex x) const { return status[x] == static_cast<uint8_t>(OpStatus::todo); }
+  bool robot_has_work() const {
+    for (OpIndex x = 0; x < L.n; ++x)
+      if (L.can(Agent::robot, x) && ((todo(x) && missing[x] == 0) || status[x] == static_cast<uint8_t>(OpStatus::defective)))
+        return true;
+    return false;
+  }
+  // May the human's answer to a robot wait (x < 0) or hold of x be a wait that uses nothing?
+  // Under alternating turns it has answered already; under simultaneous it decides now: its
+  // waits are free when nothing correct is open, and with d = 0 a start lost to the hold is one.
+  bool human_may_idle(OpIndex x) const {
+    const Work h = ep.agent[index_of(Agent::human)].work;
+    if (h == Work::wait) return !ep.human_open;
+    if (h != Work::free) return false;
+    if (!ep.human_open) return true;
+    return x >= 0 && ep.delay_left == 0 && todo(x) && missing[x] == 0 && L.can(Agent::human, x) && x != ep.held;
+  }
+  bool human_could_start(OpIndex x) const {
+    return x >= 0 && L.can(Agent::human, x) && todo(x) && (ep.mistakes_left > 0 || missing[x] == 0);
+  }
+  // A hold that lets the human idle is still the robot's to take once, under simultaneous turns,
+  // when it has work for the next instant: it takes a part the human could start from it at this
+  // very instant (a mistake, or the one start it would make), which the robust robot may want;
+  // the hold then protects that part (as the solver keeps `held`), so the next robot must work.
+  bool hold_once(OpIndex x, bool has_work) const {
+    return ep.decides(Agent::human) && has_work && human_could_start(x) && !human_could_start(ep.held);
+  }
+  bool stalls(AssemblyAction a, bool has_work) const {
+    if (a.verb == Verb::wait) return has_work && human_may_idle(-1);
+    return a.verb == Verb::hold && human_may_idle(a.op) && !hold_once(a.op, has_work);
+  }
+};
 
 // One step in progress: the pieces every rule needs, gathered so helpers stay short.
 struct Step {
@@ -95,8 +134,9 @@ struct Step {
     }
   }
 
-  // The masks say what refusal_of says, written in one pass per agent because they are
-  // rewritten on every step (the random-play harness checks the two agree on every action).
+  // The masks say what refusal_of says less what the shield removes from the robot's (robot_stalls),
+  // written in one pass per agent because they are rewritten on every step (the random-play
+  // harness checks the two agree on every action).
   void write_masks() {
     const int n = L.n;
     const uint8_t todo = static_cast<uint8_t>(OpStatus::todo), defective = static_cast<uint8_t>(OpStatus::defective);
@@ -111,13 +151,16 @@ struct Step {
       const int32_t* can = &L.duration[static_cast<size_t>(a) * n];
       if (a == kRobot) {
         m[0] = 1;
+        const ShieldView shield{L, ep, b.status, b.missing};
+        const bool work = shield.robot_has_work();
         const uint8_t hold = L.task.rules.robot_hold;
         for (OpIndex x = 0; x < n; ++x) {
           const uint8_t s = b.status[x], able = can[x] > 0;
           m[1 + x] = (s == todo) & able & (b.missing[x] == 0);
           m[1 + n + x] = (s == defective) & able;
-          m[1 + 2 * n + x] = (s == todo) & hold;
+          m[1 + 2 * n + x] = (s == todo) & hold && !shield.stalls({Verb::hold, x}, work);
         }
+        m[0] = !shield.stalls({}, work);
       } else {
         m[0] = !(ep.human_open && ep.delay_left == 0);
         const bool mistakes = ep.mistakes_left > 0;
@@ -301,6 +344,12 @@ Refusal refusal_of(const AssemblyLayout& L, const AssemblyEpisode& ep, AssemblyV
       break;
   }
   return Refusal::none;
+}
+
+bool robot_stalls(const AssemblyLayout& L, const AssemblyEpisode& ep, AssemblyView b, AssemblyAction act) {
+  if (ep.over() || !ep.decides(Agent::robot) || (act.verb != Verb::wait && act.verb != Verb::hold)) return false;
+  const ShieldView shield{L, ep, b.status, b.missing};
+  return shield.stalls(act, shield.robot_has_work());
 }
 
 std::string explain(Refusal r, const AssemblyLayout& L, const AssemblyEpisode& ep, AssemblyView b, Agent agent,

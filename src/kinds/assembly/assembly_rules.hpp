@@ -109,6 +109,17 @@ struct AssemblyView {
 // What the rules say of `agent` taking `action` now. O(1).
 Refusal refusal_of(const AssemblyLayout& layout, const AssemblyEpisode& ep, AssemblyView view, Agent agent,
                    AssemblyAction action);
+// The shield, which every robot policy plays under (training, evaluation, the service, Python):
+// at a robot decision where nothing is under way (the human free or waiting) and no correct
+// work or rework is open to the human, a robot `wait` or `hold` leaves the assembly as it was,
+// one unit later. A policy of the state (no clock) that does it once does it for ever against
+// a human who waits, so the robot's mask leaves these out: every hold, and the wait too when the
+// robot has a start or a rework (else waiting is how a held part reaches the human). The rules
+// still allow them (refusal_of); the shield removes only moves no robust robot needs: T_rob is
+// unchanged under it (tested against the exact programme on random tasks), and with it no
+// policy can keep the assembly from finishing (README, "A robot that never stalls").
+bool robot_stalls(const AssemblyLayout& layout, const AssemblyEpisode& ep, AssemblyView view, AssemblyAction action);
+
 // The refusal in words, for messages: "the robot cannot start 'gear' before its predecessors ...".
 std::string explain(Refusal r, const AssemblyLayout& layout, const AssemblyEpisode& ep, AssemblyView view, Agent agent,
                     AssemblyAction action);

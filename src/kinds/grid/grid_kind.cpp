@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/kind_registry.hpp"
+#include "util/input_error.hpp"
 #include "kinds/grid/grid_environment.hpp"
 #include "kinds/grid/grid_eval.hpp"
 #include "kinds/grid/grid_eval_text.hpp"
@@ -56,6 +57,9 @@ class GridKind final : public Kind {
   }
 
   TrainingGames training_games(const TaskFile& t, const TrainConfig& c, const PolicyFactory&) const override {
+    if (c.network == "graph")
+      throw InputError({"train.network", 0, 0}, "a graph network reads an assembly's precedence graph; a grid has none",
+                       "train.network: mlp or cnn for grid tasks");
     auto batch = std::make_unique<GridVecGame>(grid(t), training_mode(c), c.num_games);
     batch->set_exploring_starts(c.exploring_starts, c.seed);
     batch->reset();

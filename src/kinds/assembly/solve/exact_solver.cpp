@@ -219,6 +219,8 @@ class Core {
       cooperative_rank_ = critical_path_ranks(t);
     }
     if (objective_ == Objective::nominal) budget_ = {0, 0};
+    shield_ = req.shield;
+    shielded_ = req.shield || req.policy;
     if (objective_ == Objective::worst_case) {
       if (req.policy) {
         policy_ = *req.policy;
@@ -422,10 +424,11 @@ class Core {
     return startable.any() || (s.bad.minus(worked(s)) & human_can_).any();
   }
 
-  // held matters only while the human is free and could start the held operation.
+  // held matters only while the human is free and could start the held operation (or, under
+  // the shield, has just waited, the robot still to decide: see human_applied).
   void canonical(State<W>& s) const {
     if (s.held < 0) return;
-    const bool startable = s.h.kind == kFree && human_can_.test(s.held) && todo_free(s).test(s.held) &&
+    const bool startable = (s.h.kind == kFree || (shielded_ && s.h.kind == kWait)) && human_can_.test(s.held) && todo_free(s).test(s.held) &&
                            (s.k > 0 || !pred_[s.held].minus(s.done).any());
     if (!startable) s.held = -1;
   }
@@ -521,14 +524,29 @@ class Core {
       move(policy_ ? policy_choice(s) : rule_choice(s, now.ready));
       return;
     }
-    const Bits<W> tf = todo_free(s);
-    (tf & now.ready & robot_can_).each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
-    (s.bad.minus(worked(s)) & robot_can_).each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
+    const Bits<W> tf = todo_free(s), starts = tf & now.ready & robot_can_, reworks = s.bad.minus(worked(s)) & robot_can_;
+    starts.each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
+    reworks.each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
+    // Under the shield (robot_stalls, ShieldView in assembly_rules.cpp) a wait or hold is left
+    // out where the human's answer may be a wait that uses nothing; a kept `held` is one the
+    // human could start, as the shield's hold_protects asks.
+    const bool has_work = starts.any() || reworks.any();
+    const auto human_may_idle = [&](int x) {
+      if (s.h.kind == kWait) return !now.human_open;
+      if (s.h.kind != kFree) return false;
+      if (!now.human_open) return true;
+      return x >= 0 && s.d == 0 && now.ready.test(x) && x != s.held;
+    };
+    const bool hold_once = to_pending && has_work && s.held < 0;
     // Among equal values the first move tried is kept: work, then waiting, then holding.
-    move({});
+    if (!(shield_ && has_work && human_may_idle(-1))) move({});
     // A hold changes something only if the human decides now (a conflict) or at the next
     // instant; otherwise it is a wait, and is not tried twice.
-    if (hold_ && (to_pending || s.h.rem == 1)) (tf & human_can_).each([&](int x) { move({Verb::hold, static_cast<OpIndex>(x)}); });
+    if (hold_ && (to_pending || s.h.rem == 1))
+      (tf & human_can_).each([&](int x) {
+        const bool once = hold_once && (s.k > 0 || now.ready.test(x));  // the human could start x
+        if (!(shield_ && human_may_idle(x) && !once)) move({Verb::hold, static_cast<OpIndex>(x)});
+      });
   }
 
   template <class F>
@@ -562,7 +580,10 @@ class Core {
       case kRework: c.h = {kRework, static_cast<int16_t>(x), rework_[1][x]}; break;
       default: c.h = {kWait, -1, 1}, c.d -= m.uses_delay; break;
     }
-    c.held = -1;  // the human has decided: the hold of this instant has done its work
+    // The human has decided: the hold of this instant has done its work, unless the shield asks
+    // at the robot's decision whether it kept correct work from the human (a wait changed nothing).
+    if (m.kind == kWait && shielded_) canonical(c);
+    else c.held = -1;
     return c;
   }
 
@@ -742,6 +763,8 @@ class Core {
   HumanBudget budget_;
   bool simultaneous_ = false, alternating_ = true, hold_ = true;
   bool lexicographic_ = false;  // robust: values are (worst, cooperative) pairs
+  bool shield_ = false;
+  bool shielded_ = false;  // the robot plays under the shield: the programme's (shield_) or a policy's mask
   // The threshold search's lower bound: a topological order, each operation's fastest time, its
   // fastest rework, the longest path after it; scratch for the ends; the known intervals.
   std::vector<OpIndex> topological_;

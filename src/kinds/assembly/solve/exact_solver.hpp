@@ -47,6 +47,9 @@ struct SolveRequest {
   // worst_case with a rule: past max_states, states not yet met are bounded instead of
   // searched (the work left, see work_bound), so the result is an upper bound (`upper`).
   bool bound_past_limit = false;
+  // robust and nominal: the robot's moves under the shield (robot_stalls in assembly_rules.hpp),
+  // which must change no value: the tests solve with and without it.
+  bool shield = false;
 };
 
 inline constexpr int kUnbounded = std::numeric_limits<int>::max();

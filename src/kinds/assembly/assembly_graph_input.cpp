@@ -1,0 +1,70 @@
+#include "kinds/assembly/assembly_graph_input.hpp"
+
+#include <algorithm>
+
+#include "kinds/assembly/assembly_action.hpp"
+#include "kinds/assembly/assembly_layout.hpp"
+
+namespace rarl {
+
+GraphInput assembly_graph_input(const AssemblyTask& task) {
+  const int n = task.size();
+  const std::vector<OpIndex> order = task.topological_order();
+  std::vector<std::vector<OpIndex>> succ(n);
+  GraphInput g;
+  for (OpIndex x = 0; x < n; ++x)
+    for (OpIndex p : task.op(x).after) {
+      succ[p].push_back(x);
+      g.from.push_back(p);
+      g.to.push_back(x);
+    }
+  std::vector<double> head(n, 0), tail(n, 0);
+  double total = 0;
+  for (OpIndex x : order) {
+    for (OpIndex p : task.op(x).after) head[x] = std::max(head[x], head[p] + task.op(p).min_duration());
+    total += task.op(x).min_duration();
+  }
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    double after = 0;
+    for (OpIndex s : succ[*it]) after = std::max(after, tail[s]);
+    tail[*it] = after + task.op(*it).min_duration();
+  }
+  const double path = std::max(1.0, *std::max_element(tail.begin(), tail.end()));
+  total = std::max(1.0, total);
+  // Descendants as bit sets, from the last operation back: each operation's is its successors' union.
+  std::vector<std::vector<bool>> below(n, std::vector<bool>(n, false));
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+    for (OpIndex s : succ[*it]) {
+      below[*it][s] = true;
+      for (int y = 0; y < n; ++y)
+        if (below[s][y]) below[*it][y] = true;
+    }
+  g.nodes = n;
+  g.node_features = kOpFeatures;
+  g.global_features = kGlobalFeatures;
+  g.static_features = kStaticOpFeatures;
+  g.actions_per_node = (num_assembly_actions(n) - 1) / std::max(1, n);
+  g.statics.assign(static_cast<size_t>(n) * kStaticOpFeatures, 0.0f);
+  for (OpIndex x = 0; x < n; ++x) {
+    const Operation& op = task.op(x);
+    float* f = &g.statics[static_cast<size_t>(x) * kStaticOpFeatures];
+    for (Agent a : kAgents) {
+      const bool can = op.can(a);
+      const int i = index_of(a);
+      f[kStaticRobotTime + i] = can ? static_cast<float>(op.duration[a] / path) : 0.0f;
+      f[kStaticRobotRework + i] = can ? static_cast<float>(op.rework_time(a) / path) : 0.0f;
+      f[kStaticRobotCan + i] = can ? 1.0f : 0.0f;
+    }
+    f[kStaticTail] = static_cast<float>(tail[x] / path);
+    f[kStaticHead] = static_cast<float>(head[x] / path);
+    double next = 0, all = 0;
+    for (OpIndex s : succ[x]) next += task.op(s).min_duration();
+    for (int y = 0; y < n; ++y)
+      if (below[x][y]) all += task.op(y).min_duration();
+    f[kStaticSuccessorWork] = static_cast<float>(next / total);
+    f[kStaticDescendantWork] = static_cast<float>(all / total);
+  }
+  return g;
+}
+
+}  // namespace rarl
