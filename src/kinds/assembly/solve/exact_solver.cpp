@@ -529,7 +529,7 @@ class Core {
     reworks.each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
     // Under the shield (robot_stalls, ShieldView in assembly_rules.cpp) a wait or hold is left
     // out where the human's answer may be a wait that uses nothing; a kept `held` is one the
-    // human could start, as the shield's hold_protects asks.
+    // human could start, as the shield asks of a hold ending now (ShieldView::hold_once).
     const bool has_work = starts.any() || reworks.any();
     const auto human_may_idle = [&](int x) {
       if (s.h.kind == kWait) return !now.human_open;
