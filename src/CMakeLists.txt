@@ -94,7 +94,7 @@ if(NOT RARL_CBC_LIBRARY)
 endif()
 add_library(rarl_assembly STATIC
   kinds/assembly/assembly_task.cpp kinds/assembly/assembly_loader.cpp kinds/assembly/product_import.cpp
-  kinds/assembly/assembly_text.cpp kinds/assembly/assembly_action.cpp kinds/assembly/assembly_layout.cpp kinds/assembly/assembly_graph_input.cpp
+  kinds/assembly/assembly_text.cpp kinds/assembly/assembly_action.cpp kinds/assembly/assembly_layout.cpp kinds/assembly/assembly_graph_input.cpp kinds/assembly/training_products.cpp kinds/assembly/assembly_teacher.cpp
   kinds/assembly/assembly_rules.cpp kinds/assembly/assembly_game.cpp kinds/assembly/assembly_vec_game.cpp
   kinds/assembly/assembly_humans.cpp kinds/assembly/schedule.cpp kinds/assembly/assembly_script.cpp
   kinds/assembly/assembly_environment.cpp kinds/assembly/assembly_rollout.cpp

@@ -14,6 +14,7 @@
 #include "kinds/assembly/assembly_eval.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "rl/learner.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
@@ -169,6 +170,40 @@ TEST(AssemblyTraining, AgainstTheWorstCaseHumanTheRobotReachesTRob) {
   const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
   ASSERT_TRUE(w.value) << w.why_not;
   EXPECT_EQ(*w.value, t_rob);
+}
+
+// The exact programme as a teacher (train.teach, DAgger): against the worst-case human, with the
+// robust-then-fast robot's moves as labels on the states the learner meets, 40,960 steps bring
+// a generated 12-operation product's robot within 5% of T_rob (measured 57 against T_rob 56;
+// the critical-path rule 59); the same run without the teacher stays far above (measured 68).
+TEST(AssemblyTraining, TheExactTeacherBringsTheRobotNearTRob) {
+  GeneratorSettings g;
+  g.ops = 12;
+  g.order_strength = 0.4;
+  g.seed = 5;
+  AgentAssignment who;
+  who.seed = 5;
+  const AssemblyTask task = to_assembly(generate_product(g), who);
+  SolveRequest robust;
+  robust.budget = task.human;
+  const int t_rob = ExactSolver(task, robust).solve().value;
+  ASSERT_EQ(t_rob, 56);
+  int worst[2] = {0, 0};
+  for (int teach : {0, 1}) {
+    TrainConfig c = assembly_config("single", 40960, 2);
+    c.human = "worst-case";
+    c.oracle_every = 2;
+    c.teach = teach;
+    c.teach_until = 1;
+    const fs::path dir = fresh_dir("teacher" + std::to_string(teach));
+    Trainer(c, testing::file_of(task), dir).run();
+    TrainedRun run = load_trained_run(dir);
+    const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
+    ASSERT_TRUE(w.value) << w.why_not;
+    worst[teach] = *w.value;
+  }
+  EXPECT_LE(worst[1], 1.05 * t_rob);
+  EXPECT_LT(worst[1], worst[0]);
 }
 
 TEST(AssemblyTraining, ResumeEqualsTheUninterruptedRun) {

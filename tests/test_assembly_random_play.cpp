@@ -77,7 +77,9 @@ void expect_same(const AssemblyGame& g, const reference::Game& ref, const std::s
       ASSERT_EQ(mask[i] != 0, legal && !shielded) << where << " " << name_of(a) << " " << token_of(act, g.task());
       if (decides) {
         ASSERT_EQ(g.refusal(a, act) == Refusal::none, legal) << where << " " << token_of(act, g.task());
-        if (a == Agent::robot) ASSERT_EQ(robot_stalls(g.layout(), g.state(), g.view(), act), shielded) << where << " " << token_of(act, g.task());
+        if (a == Agent::robot) {
+          ASSERT_EQ(robot_stalls(g.layout(), g.state(), g.view(), act), shielded) << where << " " << token_of(act, g.task());
+        }
       }
     }
     const std::vector<float> expected = ref.observation(a == Agent::human);

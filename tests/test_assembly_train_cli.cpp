@@ -23,6 +23,35 @@ using testing::run_rarl;
 
 fs::path fresh_dir(const std::string& name) { return testing::fresh_dir("rarl_asmcli_" + name); }
 
+// Across products from the command line: --generate trains the graph network on the task and
+// generated products, `eval --task` plays it on another product with the same JSON keys, and
+// the settings it cannot take are located errors, exit 2.
+TEST(AssemblyTrainCli, AGeneralistFromTheCommandLine) {
+  const fs::path dir = fresh_dir("generalist");
+  const std::string task = (dir / "pair.yaml").string(), run = (dir / "run").string();
+  std::ofstream(task) << testing::kRobotThenHuman;
+  const auto t = run_rarl({"train", "--task", task, "--generate", "ops=3..6,order-strength=0.3,count=4", "--out", run,
+                           "--set", "train.total_steps=2048", "--set", "train.num_games=16", "--set", "train.rollout_steps=32"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.err.find("the products of --products/--generate"), std::string::npos) << t.err;
+  const auto r = run_rarl({"eval", run, "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/drive_unit.yaml").string(), "--greedy",
+                           "--certify", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["task"], "drive-unit");
+  EXPECT_FALSE(j["learned"]["worst_unbounded"].get<bool>());
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"train", "--task", task, "--generate", "ops=3..6", "--out", (dir / "b1").string()},
+           {"train", "--task", task, "--generate", "ops=3..6,order-strength=0.3", "--set", "train.network=mlp", "--out",
+            (dir / "b2").string()},
+           {"train", "--task", task, "--products", (dir / "missing.yaml").string(), "--out", (dir / "b3").string()},
+           {"eval", run, "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/workcell.yaml").string()}}) {
+    const auto e = run_rarl(bad);
+    EXPECT_EQ(e.exit_code, 2) << bad[3] << ": " << e.err;
+    EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
+  }
+}
+
 TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {
   const fs::path dir = fresh_dir("certify");
   const std::string task = (dir / "pair.yaml").string(), run = (dir / "run").string();

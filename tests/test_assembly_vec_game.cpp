@@ -10,7 +10,9 @@
 #include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_game.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
+#include "kinds/assembly/assembly_teacher.hpp"
 #include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl {
 namespace {
@@ -76,6 +78,116 @@ void expect_batch_equals_singles(const AssemblyTask& task) {
     }
   }
   EXPECT_GT(episodes, 50);
+}
+
+// A batch of several products: each game draws a product per episode and plays it as a single
+// game of that product would, its rows laid out as the largest product (padding 0 in the
+// observation and the mask, the product's index last), actions given in the padded layout.
+std::vector<float> padded_observation(const AssemblyGame& g, Agent a, int width, int product) {
+  const int n = g.layout().n;
+  const auto o = g.observation(a);
+  std::vector<float> out(static_cast<size_t>(width) * kOpFeatures + kGlobalFeatures + 1, 0.0f);
+  std::copy_n(o.begin(), n * kOpFeatures, out.begin());
+  std::copy_n(o.begin() + n * kOpFeatures, kGlobalFeatures, out.begin() + width * kOpFeatures);
+  out.back() = static_cast<float>(product);
+  return out;
+}
+
+TEST(AssemblyVecGame, SeveralProductsEachPlayLikeASingleGame) {
+  const std::vector<AssemblyTask> tasks = {testing::assembly_from(testing::kGearboxAssembly),
+                                           testing::assembly_from(testing::kTwoChains)};
+  std::vector<AssemblyProduct> products;
+  for (const auto& t : tasks) products.push_back({std::make_shared<const AssemblyLayout>(t), nullptr});
+  constexpr int kGames = 4;
+  AssemblyVecGame batch(products, kGames, 3);
+  const int width = std::max(tasks[0].size(), tasks[1].size());
+  ASSERT_EQ(batch.observation_size(), width * kOpFeatures + kGlobalFeatures + 1);
+  ASSERT_EQ(batch.num_actions(), num_assembly_actions(width));
+  std::vector<std::unique_ptr<AssemblyGame>> singles;
+  for (int i = 0; i < kGames; ++i) singles.push_back(std::make_unique<AssemblyGame>(tasks[batch.product(i)]));
+  const int obs = batch.observation_size(), A = batch.num_actions();
+  std::vector<int32_t> actions(kGames * kNumAgents);
+  std::mt19937_64 rng(9);
+  int episodes[2] = {0, 0};
+  const auto to_product = [&](int32_t index) {  // a padded action as an action of the game's product
+    return index == 0 ? AssemblyAction{} : AssemblyAction{static_cast<Verb>(1 + (index - 1) / width), static_cast<OpIndex>((index - 1) % width)};
+  };
+  for (int step = 0; step < 1500; ++step) {
+    for (int i = 0; i < kGames; ++i) {
+      const AssemblyGame& g = *singles[i];
+      for (Agent a : kAgents) {
+        const size_t k = static_cast<size_t>(i) * kNumAgents + index_of(a);
+        ASSERT_EQ(batch.deciding()[k], g.decides(a));
+        const std::vector<float> expected = padded_observation(g, a, width, batch.product(i));
+        const auto o = batch.observations().subspan(k * obs, obs);
+        for (int x = 0; x < obs; ++x) ASSERT_EQ(o[x], expected[x]) << "game " << i << " step " << step << " entry " << x << " agent " << index_of(a);
+        const auto m = batch.action_masks().subspan(k * A, A);
+        for (int x = 0; x < A; ++x) {
+          const AssemblyAction act = to_product(x);
+          const bool inside = act.op < g.layout().n;
+          ASSERT_EQ(m[x], inside ? g.mask(a)[action_index(act, g.layout().n)] : uint8_t{0}) << "game " << i << " action " << x;
+        }
+      }
+    }
+    random_actions(batch, rng, actions);
+    if (::testing::Test::HasFatalFailure()) return;
+    batch.step(actions);
+    for (int i = 0; i < kGames; ++i) {
+      AssemblyGame& g = *singles[i];
+      const int n = g.layout().n;
+      g.step(to_product(actions[i * kNumAgents]), to_product(actions[i * kNumAgents + 1]));
+      ASSERT_EQ(batch.terminated()[i], g.state().terminated);
+      if (g.over()) {
+        ASSERT_EQ(batch.episode_times()[i], g.state().t);
+        const int ended = batch.episode_products()[i];
+        ASSERT_EQ(tasks[ended].size(), n);
+        ++episodes[ended];
+        singles[i] = std::make_unique<AssemblyGame>(tasks[batch.product(i)]);  // the game's next product
+      }
+    }
+  }
+  EXPECT_GT(episodes[0], 20);
+  EXPECT_GT(episodes[1], 20);
+  // A snapshot carries each game's product.
+  AssemblyVecGame copy(products, kGames, 77);
+  copy.restore(batch.snapshot());
+  for (int i = 0; i < kGames; ++i) EXPECT_EQ(copy.product(i), batch.product(i));
+  EXPECT_TRUE(std::equal(copy.observations().begin(), copy.observations().end(), batch.observations().begin()));
+}
+
+// The teacher's labels are the robust-then-fast robot's moves in the batch's own action space:
+// followed in a batch of two products with the cooperative human, every episode ends at that
+// robot's makespan with the cooperative human, product by product.
+TEST(AssemblyTeacher, ItsLabelsPlayTheRobustFastRobot) {
+  const std::vector<AssemblyTask> tasks = {testing::assembly_from(testing::kGearboxAssembly),
+                                           testing::assembly_from(testing::kTwoChains)};
+  std::vector<AssemblyProduct> products;
+  std::vector<int> expected;
+  for (const auto& t : tasks) {
+    products.push_back({std::make_shared<const AssemblyLayout>(t), make_scripted_human("cooperative", t)});
+    SolveRequest r;
+    r.budget = t.human;
+    expected.push_back(*ExactSolver(t, r).solve().fastest_cooperative);
+  }
+  AssemblyVecGame batch(products, 4, 5);
+  AssemblyTeacher teacher(tasks, 1'000'000);
+  ASSERT_EQ(teacher.products_taught(), 2);
+  std::vector<int32_t> expert(4), actions(4);
+  int episodes = 0;
+  for (int step = 0; step < 400; ++step) {
+    teacher.label(batch, expert);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(expert[i] >= 0, batch.deciding()[i] != 0) << "game " << i;
+      actions[i] = std::max(expert[i], 0);
+    }
+    batch.step(actions);
+    for (int i = 0; i < 4; ++i)
+      if (batch.terminated()[i]) {
+        EXPECT_EQ(batch.episode_times()[i], expected[batch.episode_products()[i]]) << "product " << batch.episode_products()[i];
+        ++episodes;
+      }
+  }
+  EXPECT_GT(episodes, 20);
 }
 
 TEST(AssemblyVecGame, EqualsSingleGames) {

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <numeric>
 #include <random>
 
@@ -137,7 +139,9 @@ TEST(GraphPolicy, NeverPicksAMaskedAction) {
     }
     const auto p = learner->probabilities(std::span(observations).first(obs), std::span(masks).first(A));
     for (int a = 0; a < A; ++a)
-      if (!masks[a]) EXPECT_EQ(p[a], 0.0f);
+      if (!masks[a]) {
+        EXPECT_EQ(p[a], 0.0f);
+      }
   }
 }
 
@@ -197,6 +201,68 @@ TEST(GraphPolicy, AnMlpRunOnAnotherProductIsALocatedError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("train.network: graph"), std::string::npos) << e.what();
   }
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Across products: one batch of the run's task and generated ones, an episode's product drawn
+// per episode (the metrics say which), and a resumed run equal to the uninterrupted one.
+TEST(GraphPolicy, TrainsAcrossProductsAndResumesExactly) {
+  TrainConfig c = graph_config(6 * 16 * 32);
+  c.generate = "ops=4..9,order-strength=0.2..0.5,count=5";
+  c.checkpoint_every = 2;
+  const TaskFile task = file_of(assembly_from(testing::kGearboxAssembly));
+  const fs::path whole = testing::temp_root() / "rarl_across_whole", parts = testing::temp_root() / "rarl_across_parts";
+  fs::remove_all(whole);
+  fs::remove_all(parts);
+  Trainer(c, task, whole).run();
+  int calls = 0;
+  ASSERT_TRUE(Trainer(c, task, parts).run([&](const TrainProgress&) { return ++calls < 3; }).stopped);
+  Trainer::resume(parts)->run();
+  EXPECT_EQ(file_text(whole / run_files::kPolicy), file_text(parts / run_files::kPolicy));
+  std::set<int> seen;
+  std::ifstream in(whole / run_files::kMetrics);
+  for (std::string line; std::getline(in, line);) {
+    const size_t at = line.find("\"product\":");
+    if (at != std::string::npos) seen.insert(std::stoi(line.substr(at + 10)));
+  }
+  EXPECT_EQ(seen.size(), 6u) << "the task and 5 generated products";
+  // Its robot plays each product it trained on, and any other.
+  const TaskFile other = file_of(generated(15, 4));
+  TrainedRun run = load_trained_run(whole, &other);
+  EXPECT_EQ(evaluate_assembly(run, "cooperative", 1, true, 1, 1000, "test").completed, 1);
+}
+
+TEST(GraphPolicy, BadSettingsAcrossProductsAreLocatedErrors) {
+  const TaskFile task = file_of(assembly_from(testing::kGearboxAssembly));
+  const auto error_of = [&](TrainConfig c) -> std::string {
+    try {
+      Trainer(c, task, testing::temp_root() / "rarl_across_bad");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  TrainConfig c = graph_config();
+  c.generate = "ops=4..9,order-strength=0.3";
+  TrainConfig mlp = c;
+  mlp.network = "mlp";
+  EXPECT_NE(error_of(mlp).find("train.network: graph"), std::string::npos) << error_of(mlp);
+  TrainConfig oracle = c;
+  oracle.human = "worst-case";
+  EXPECT_NE(error_of(oracle).find("scripted human"), std::string::npos) << error_of(oracle);
+  for (const char* spec : {"ops=9..4,order-strength=0.3", "ops=5", "ops=5,order-strength=2", "ops=five,order-strength=0.3",
+                           "size=5,order-strength=0.3"}) {
+    TrainConfig bad = c;
+    bad.generate = spec;
+    EXPECT_NE(error_of(bad).find("train.generate"), std::string::npos) << spec << ": " << error_of(bad);
+  }
+  TrainConfig missing = graph_config();
+  missing.products = "no/such/task.yaml";
+  EXPECT_NE(error_of(missing).find("no/such/task.yaml"), std::string::npos) << error_of(missing);
 }
 
 }  // namespace

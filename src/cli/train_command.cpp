@@ -25,11 +25,25 @@ std::string duration(double seconds) {
 
 struct Train {
   TaskOptions task;
-  std::string config_file, mode = "single", out, resume;
+  std::string config_file, mode = "single", out, resume, generate, init;
+  std::vector<std::string> products;
   std::optional<uint64_t> seed;
 
+  bool across_products() const { return !products.empty() || !generate.empty(); }
+
   std::vector<Override> train_overrides() const {
-    std::vector<Override> train = task.train_overrides();
+    // Across products the network is the graph one (the only one that reads any size), unless --set says otherwise.
+    std::vector<Override> train;
+    if (across_products()) train.push_back({"train.network", "graph"});
+    const std::vector<Override> given = task.train_overrides();
+    train.insert(train.end(), given.begin(), given.end());
+    if (!products.empty()) {
+      std::string list;
+      for (const auto& p : products) list += (list.empty() ? "" : ",") + p;
+      train.push_back({"train.products", list});
+    }
+    if (!generate.empty()) train.push_back({"train.generate", generate});
+    if (!init.empty()) train.push_back({"train.robot_init", init});
     if (seed) train.push_back({"train.seed", std::to_string(*seed)});
     train.push_back({"train.mode", mode});
     return train;
@@ -46,7 +60,8 @@ struct Train {
     std::unique_ptr<Trainer> trainer;
     fs::path dir;
     if (!resume.empty()) {
-      if (!task.file.empty() || !config_file.empty() || !task.sets.empty() || seed || !out.empty())
+      if (!task.file.empty() || !config_file.empty() || !task.sets.empty() || seed || !out.empty() || across_products() ||
+          !init.empty())
         throw InputError({"train", 0, 0}, "--resume continues a run with its own config and task",
                          "expected only --resume RUN");
       dir = resume;
@@ -59,8 +74,9 @@ struct Train {
       trainer = std::make_unique<Trainer>(config, t, dir);
       const std::string who = config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
                                                            : "the robot " + t.kind().partner(config);
-      std::cerr << fmt::format("training {} on '{}' for {} steps ({} games x {} steps per iteration) -> {}\n", who,
-                               t.name(), config.total_steps, config.num_games, config.rollout_steps, dir.string());
+      const std::string more = across_products() ? " and the products of --products/--generate" : "";
+      std::cerr << fmt::format("training {} on '{}'{} for {} steps ({} games x {} steps per iteration) -> {}\n", who,
+                               t.name(), more, config.total_steps, config.num_games, config.rollout_steps, dir.string());
     }
     const bool tty = isatty(STDERR_FILENO);
     const bool adversarial = trainer->config().mode == "adversarial";
@@ -103,6 +119,18 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("--seed", t->seed, "random seed (train.seed)");
   cmd->add_option("--out", t->out, "run folder; default runs/TASK-MODE-seedN")->type_name("DIR");
   cmd->add_option("--resume", t->resume, "continue the run in RUN from its last checkpoint")->type_name("RUN");
+  cmd->add_option("--products", t->products,
+                  "assembly: train across these products too (task files, or folders of them), in one batch, each "
+                  "episode on one drawn at random; sets train.network=graph (train.products)")
+      ->type_name("FILE|DIR");
+  cmd->add_option("--generate", t->generate,
+                  "assembly: train across generated products too, drawn once from the seed with the task's budget and "
+                  "rules: ops=A..B,order-strength=X..Y[,count=N][,min-time=T][,max-time=T] (default count 32; "
+                  "train.generate); sets train.network=graph")
+      ->type_name("SPEC");
+  cmd->add_option("--init", t->init,
+                  "start the robot from RUN's final policy (train.robot_init): fine-tune a graph policy on this task")
+      ->type_name("RUN");
   cmd->footer(
       "--set train.KEY=VALUE sets a hyperparameter (see the README for the list); other --set keys change the task.\n"
       "Exit code 0 when done, 2 on bad input, 3 when a NaN or infinite loss stopped training.\n\n"
@@ -111,6 +139,8 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
       "  rarl train --mode adversarial --set train.schedule=alternating\n"
       "  rarl train --seed 3 --set train.total_steps=500000 --out runs/long\n"
       "  rarl train --task tasks/gearbox_assembly.yaml --mode adversarial --out runs/gearbox\n"
+      "  rarl train --task tasks/gearbox_assembly.yaml --generate ops=6..30,order-strength=0.2..0.6 --out runs/generalist\n"
+      "  rarl train --task tasks/pump.yaml --init runs/generalist --set train.total_steps=50000\n"
       "  rarl train --resume runs/long");
   commands.push_back({cmd, [t] { return t->run(); }});
 }

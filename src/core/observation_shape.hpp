@@ -11,12 +11,19 @@ namespace rarl {
 // `node_features` floats, then `global_features`, as the observation lays them out, plus what
 // does not change within an episode: per node `static_features` floats and the arcs. A
 // network over it has weights shared across nodes, so it reads a task of any size.
+// A batch of several products (training across products) pads each to `nodes` rows (the largest
+// one's); its observations then end with one more float, the product's index here.
+struct GraphProduct {
+  int nodes = 0;                  // its own; rows past it are padding
+  std::vector<float> statics;     // [GraphInput::nodes][static_features], zero past `nodes`
+  std::vector<int64_t> from, to;  // arcs: from precedes to
+};
 struct GraphInput {
   int nodes = 0, node_features = 0, global_features = 0;
   int static_features = 0;
-  std::vector<float> statics;         // [nodes][static_features]
-  std::vector<int64_t> from, to;      // arcs: from precedes to
-  int actions_per_node = 0;           // action 0, then actions_per_node blocks of `nodes`
+  int actions_per_node = 0;  // action 0, then actions_per_node blocks of `nodes`
+  std::vector<GraphProduct> products;
+  bool indexed() const { return products.size() > 1; }  // observations end with the product's index
 };
 
 struct ObservationShape {

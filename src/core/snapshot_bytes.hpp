@@ -34,13 +34,13 @@ std::span<std::byte> value_bytes(T& v) {
   return std::as_writable_bytes(std::span<T, 1>(&v, 1));
 }
 
-inline std::string save_parts(std::initializer_list<std::span<const std::byte>> parts) {
+inline std::string save_parts(std::span<const std::span<const std::byte>> parts) {
   std::string out;
   for (const auto& p : parts) out.append(reinterpret_cast<const char*>(p.data()), p.size());
   return out;
 }
 
-inline void load_parts(std::string_view bytes, std::initializer_list<std::span<std::byte>> parts) {
+inline void load_parts(std::string_view bytes, std::span<const std::span<std::byte>> parts) {
   size_t expected = 0;
   for (const auto& p : parts) expected += p.size();
   if (bytes.size() != expected) throw std::runtime_error("the saved games do not match this task and batch size");
@@ -49,6 +49,13 @@ inline void load_parts(std::string_view bytes, std::initializer_list<std::span<s
     if (!p.empty()) std::memcpy(p.data(), bytes.data() + pos, p.size());  // an empty part may have no address
     pos += p.size();
   }
+}
+
+inline std::string save_parts(std::initializer_list<std::span<const std::byte>> parts) {
+  return save_parts(std::span(parts.begin(), parts.size()));
+}
+inline void load_parts(std::string_view bytes, std::initializer_list<std::span<std::byte>> parts) {
+  load_parts(bytes, std::span(parts.begin(), parts.size()));
 }
 
 }  // namespace rarl

@@ -26,6 +26,11 @@ const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
       {"mode", &TrainConfig::mode, 0, 0, {"single", "adversarial"}},
       {"human", &TrainConfig::human},
+      {"products", &TrainConfig::products},
+      {"generate", &TrainConfig::generate},
+      {"teach", &TrainConfig::teach, 0, 1000},
+      {"teach_until", &TrainConfig::teach_until, 0, 1},
+      {"teach_states", &TrainConfig::teach_states, 1, 1e10},
       {"oracle_every", &TrainConfig::oracle_every, 1, 1e9},
       {"oracle_states", &TrainConfig::oracle_states, 1, 1e12},
       {"oracle_noise", &TrainConfig::oracle_noise, 0, 1},

@@ -14,6 +14,15 @@ namespace rarl {
 struct TrainConfig {
   std::string mode = "single";   // single: the robot alone (grid) or with `human` (assembly); adversarial: robot and human learners
   std::string human = "cooperative";  // assembly, single mode: the human the robot learns with (scripted, or worst-case)
+  // Assembly, network graph: more products to train on beside the run's task, in one batch:
+  std::string products;          // task files and folders of them, comma-separated
+  std::string generate;          // products drawn at the start: ops=A..B,order-strength=X..Y[,count=N][,min-time=T][,max-time=T]
+  // Assembly: the exact programme as a teacher (DAgger): the weight of the cross-entropy to the
+  // robust-then-fast robot's move, decayed linearly to 0 at teach_until (a share of the run);
+  // products past teach_states states are not taught. 0: no teacher.
+  double teach = 0.0;
+  double teach_until = 0.5;
+  int64_t teach_states = 200000;
   int oracle_every = 10;         // human worst-case: iterations between refreshing the robot it answers
   int64_t oracle_states = 2000000;  // human worst-case: the exact programme's state limit
   double oracle_noise = 0.0;     // human worst-case: probability of a random legal action instead

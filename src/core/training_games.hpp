@@ -3,6 +3,7 @@
 // network, the kind's words for how an episode ended, and an opponent that answers the robot
 // as it is being trained (the assembly's worst-case human), if the run has one.
 #include <functional>
+#include <span>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -31,6 +32,9 @@ struct TrainingGames {
   // (the grid: the terminal reached; an assembly: the makespan).
   std::function<void(int game, int slot, Json& line)> describe;
   std::shared_ptr<TrainingOpponent> opponent;  // null: the run has none
+  // The kind's expert for the robot (train.teach): its move at each game's current state, as an
+  // action index, or -1 where it has none; empty: the kind has no teacher.
+  std::function<void(std::span<int32_t> expert)> teacher;
 };
 
 }  // namespace rarl

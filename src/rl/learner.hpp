@@ -19,6 +19,8 @@ namespace rarl {
 struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
   double explained_variance = 0;
+  double imitation = 0;         // the teacher's cross-entropy, where the buffer has its labels
+  double expert_agreement = -1;  // share of labelled steps whose sampled action was the teacher's; -1: none
   bool finite = true;  // false when a loss was NaN or infinite: the update was not applied
 };
 
@@ -33,8 +35,9 @@ class Learner : public Policy {
   virtual std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask = {}) = 0;
 
   // K epochs of shuffled minibatches over the buffer (advantages already computed): the value
-  // loss over its valid steps, the policy loss over the steps at which the agent decided.
-  virtual UpdateStats update(const RolloutBuffer& buffer, double learning_rate) = 0;
+  // loss over its valid steps, the policy loss over the steps at which the agent decided, and
+  // with `teach` > 0 that weight times the cross-entropy to buffer.expert where it is set.
+  virtual UpdateStats update(const RolloutBuffer& buffer, double learning_rate, double teach = 0) = 0;
 
   // Parameters, optimiser state and the sampling generator, as bytes; load() throws
   // std::runtime_error on data that does not fit this learner.

@@ -15,6 +15,7 @@ RolloutBuffer::RolloutBuffer(int steps_, int games_, int obs_size_, int num_acti
   truncated.resize(n);
   valid.assign(n, 1);
   decided.assign(n, 1);
+  expert.assign(n, -1);
   final_values.resize(n);
   last_values.resize(games);
   advantages.resize(n);

@@ -19,6 +19,7 @@ struct RolloutBuffer {
   std::vector<uint8_t> terminated, truncated;  // for this agent: its episode ended here
   std::vector<uint8_t> valid;    // the agent's episode was live at this step (a done agent waits: no sample)
   std::vector<uint8_t> decided;  // it chose its action here (else the action was ignored: no policy sample)
+  std::vector<int32_t> expert;   // the teacher's action here, -1: none (train.teach)
   std::vector<float> final_values;  // V(final observation) where truncated, else unused
   std::vector<float> last_values;   // [game]: V(observation after the last step)
   std::vector<float> advantages, returns;

@@ -2,6 +2,8 @@
 // the plugin librarl_torch.so (learner.hpp says why).
 #include "rl/learner.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -53,6 +55,14 @@ PpoLoss ppo_loss(const torch::Tensor& new_log_probs, const torch::Tensor& old_lo
 }
 
 namespace {
+
+// Orthogonal weights with the given gain (a layer without bias).
+template <class Module>
+Module init_weight(Module m, double gain) {
+  torch::NoGradGuard no_grad;
+  torch::nn::init::orthogonal_(m->weight, gain);
+  return m;
+}
 
 // Orthogonal weights with the given gain and zero biases, as CleanRL's layer_init.
 template <class Module>
@@ -193,19 +203,31 @@ struct GraphNetImpl : PolicyNet {
   GraphNetImpl(const TrainConfig& c, const GraphInput& g) : graph(g) {
     const double gain = std::sqrt(2.0);
     const int H = c.hidden, in = g.node_features + g.static_features + g.global_features;
-    statics = torch::from_blob(const_cast<float*>(graph.statics.data()), {g.nodes, g.static_features}, torch::kFloat).clone();
-    from = torch::tensor(graph.from, torch::kLong);
-    to = torch::tensor(graph.to, torch::kLong);
-    torch::Tensor out_degree = torch::zeros({g.nodes}), in_degree = torch::zeros({g.nodes});
-    if (!graph.from.empty()) {
-      out_degree.index_add_(0, from, torch::ones({from.size(0)}));
-      in_degree.index_add_(0, to, torch::ones({to.size(0)}));
+    const int64_t P = static_cast<int64_t>(g.products.size()), N = g.nodes;
+    statics = torch::zeros({P, N, g.static_features});
+    valid = torch::zeros({P, N, 1});
+    inv_out = torch::ones({P, N, 1});
+    inv_in = torch::ones({P, N, 1});
+    for (int64_t p = 0; p < P; ++p) {
+      const GraphProduct& q = g.products[p];
+      statics[p].copy_(torch::from_blob(const_cast<float*>(q.statics.data()), {N, g.static_features}, torch::kFloat));
+      valid[p].slice(0, 0, q.nodes).fill_(1);
+      std::vector<float> out(N, 0), in_(N, 0);
+      for (size_t e = 0; e < q.from.size(); ++e) ++out[q.from[e]], ++in_[q.to[e]];
+      for (int64_t x = 0; x < N; ++x) {
+        inv_out[p][x][0] = 1.0f / std::max(1.0f, out[x]);
+        inv_in[p][x][0] = 1.0f / std::max(1.0f, in_[x]);
+      }
     }
-    inv_out = (1.0 / out_degree.clamp_min(1)).view({1, g.nodes, 1});
-    inv_in = (1.0 / in_degree.clamp_min(1)).view({1, g.nodes, 1});
     encoder = register_module("encoder", init(torch::nn::Linear(in, H), gain));
-    for (int r = 0; r < kRounds; ++r)
-      rounds.push_back(register_module("round" + std::to_string(r), init(torch::nn::Linear(4 * H, H), gain)));
+    // Each round: one layer over (self, predecessors, successors) per operation, plus one over the
+    // mean of all operations computed once per product and added to each (a quarter of the
+    // arithmetic of concatenating it to every operation's input).
+    for (int r = 0; r < kRounds; ++r) {
+      rounds.push_back(register_module("round" + std::to_string(r), init(torch::nn::Linear(3 * H, H), gain)));
+      overall.push_back(register_module("overall" + std::to_string(r),
+                                        init_weight(torch::nn::Linear(torch::nn::LinearOptions(H, H).bias(false)), gain)));
+    }
     node_head = register_module("node_head", init(torch::nn::Linear(H, g.actions_per_node), 0.01));
     actor_pool = register_module("actor_pool", init(torch::nn::Linear(2 * H + g.global_features, H), gain));
     wait_head = register_module("wait_head", init(torch::nn::Linear(H, 1), 0.01));
@@ -213,35 +235,66 @@ struct GraphNetImpl : PolicyNet {
     critic_head = register_module("critic_head", init(torch::nn::Linear(H, 1), 1.0));
   }
 
-  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) override {
-    const int64_t B = flat.size(0), n = graph.nodes, F = graph.node_features, G = graph.global_features;
-    const torch::Tensor nodes = flat.slice(1, 0, n * F).view({B, n, F});
-    const torch::Tensor globals = flat.slice(1, n * F, n * F + G);
-    const torch::Tensor x = torch::cat({nodes, statics.unsqueeze(0).expand({B, n, statics.size(1)}),
-                                        globals.unsqueeze(1).expand({B, n, G})}, 2);
-    torch::Tensor h = torch::tanh(encoder->forward(x));
-    for (auto& round : rounds) {
-      torch::Tensor from_succ = torch::zeros_like(h), from_pred = torch::zeros_like(h);
-      if (from.size(0) > 0) {
-        from_succ = from_succ.index_add(1, from, h.index_select(1, to)) * inv_out;
-        from_pred = from_pred.index_add(1, to, h.index_select(1, from)) * inv_in;
+  // The arcs of B rows' products as indices into their [B * N] stacked operations.
+  std::pair<torch::Tensor, torch::Tensor> arcs_of(const std::vector<int64_t>& product) const {
+    std::vector<int64_t> from, to;
+    const int64_t N = graph.nodes;
+    for (size_t b = 0; b < product.size(); ++b) {
+      const GraphProduct& q = graph.products[product[b]];
+      for (size_t e = 0; e < q.from.size(); ++e) {
+        from.push_back(static_cast<int64_t>(b) * N + q.from[e]);
+        to.push_back(static_cast<int64_t>(b) * N + q.to[e]);
       }
-      const torch::Tensor everyone = h.mean(1, /*keepdim=*/true).expand({B, n, h.size(2)});
-      h = h + torch::tanh(round->forward(torch::cat({h, from_pred, from_succ, everyone}, 2)));
     }
-    // [B, n, verbs] -> [B, verbs * n]: the action space lays out every start, then every rework, then every hold.
-    const torch::Tensor per_node = node_head->forward(h).permute({0, 2, 1}).reshape({B, n * graph.actions_per_node});
-    const torch::Tensor pooled = torch::cat({h.mean(1), std::get<0>(h.max(1)), globals}, 1);
+    return {torch::tensor(from, torch::kLong), torch::tensor(to, torch::kLong)};
+  }
+
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) override {
+    const int64_t B = flat.size(0), N = graph.nodes, F = graph.node_features, G = graph.global_features;
+    // Each row's product: its index after the globals when the batch mixes several.
+    std::vector<int64_t> product(B, 0);
+    if (graph.indexed()) {
+      const torch::Tensor ids = flat.select(1, N * F + G).contiguous();
+      const float* id = ids.data_ptr<float>();
+      for (int64_t b = 0; b < B; ++b)
+        product[b] = std::clamp<int64_t>(std::lround(id[b]), 0, static_cast<int64_t>(graph.products.size()) - 1);
+    }
+    const torch::Tensor rows = torch::tensor(product, torch::kLong);
+    const auto per_row = [&](const torch::Tensor& t) { return t.index_select(0, rows); };
+    const torch::Tensor nodes = flat.slice(1, 0, N * F).view({B, N, F});
+    const torch::Tensor globals = flat.slice(1, N * F, N * F + G);
+    const torch::Tensor is_node = per_row(valid), count = is_node.sum(1).clamp_min(1);  // [B, N, 1], [B, 1]
+    const torch::Tensor x = torch::cat({nodes, per_row(statics), globals.unsqueeze(1).expand({B, N, G})}, 2);
+    torch::Tensor h = torch::tanh(encoder->forward(x)) * is_node;
+    const auto [from, to] = arcs_of(product);
+    const torch::Tensor in_succ = per_row(inv_out), in_pred = per_row(inv_in);
+    for (size_t r = 0; r < rounds.size(); ++r) {
+      const int64_t H = h.size(2);
+      const torch::Tensor stacked = h.reshape({B * N, H});
+      torch::Tensor from_succ = torch::zeros_like(stacked), from_pred = torch::zeros_like(stacked);
+      if (from.size(0) > 0) {
+        from_succ = from_succ.index_add(0, from, stacked.index_select(0, to));
+        from_pred = from_pred.index_add(0, to, stacked.index_select(0, from));
+      }
+      const torch::Tensor everyone = overall[r]->forward(h.sum(1) / count).unsqueeze(1);  // [B, 1, H]
+      const torch::Tensor m = torch::cat({h, from_pred.view({B, N, H}) * in_pred, from_succ.view({B, N, H}) * in_succ}, 2);
+      h = (h + torch::tanh(rounds[r]->forward(m) + everyone)) * is_node;
+    }
+    // [B, N, verbs] -> [B, verbs * N]: the action space lays out every start, then every rework, then every hold.
+    const torch::Tensor per_node = node_head->forward(h).permute({0, 2, 1}).reshape({B, N * graph.actions_per_node});
+    // Padding rows out of the max: every real row is above -(1 + kRounds) (sums of tanh).
+    const torch::Tensor largest = std::get<0>(h.masked_fill(is_node.logical_not(), -1e9).max(1));
+    const torch::Tensor pooled = torch::cat({h.sum(1) / count, largest, globals}, 1);
     const torch::Tensor wait = wait_head->forward(torch::tanh(actor_pool->forward(pooled)));
     const torch::Tensor value = critic_head->forward(torch::tanh(critic_pool->forward(pooled))).squeeze(-1);
     return {torch::cat({wait, per_node}, 1), value};
   }
 
   GraphInput graph;
-  torch::Tensor statics, from, to, inv_out, inv_in;
+  torch::Tensor statics, valid, inv_out, inv_in;  // [products, N, ...]
   torch::nn::Linear encoder{nullptr}, node_head{nullptr}, actor_pool{nullptr}, wait_head{nullptr}, critic_pool{nullptr},
       critic_head{nullptr};
-  std::vector<torch::nn::Linear> rounds;
+  std::vector<torch::nn::Linear> rounds, overall;
 };
 
 // A torch-owned copy: torch's kernels split reductions by the alignment of their data, so
@@ -268,7 +321,7 @@ static std::shared_ptr<PolicyNet> seeded_network(const TrainConfig& c, Observati
   torch::manual_seed(c.seed);
   if (c.network == "graph") {
     if (!s.graph) throw std::runtime_error("a graph network needs the task's graph (train.network: graph is for assemblies)");
-    if (1 + s.graph->nodes * s.graph->actions_per_node != num_actions)
+    if (1 + s.graph->nodes * s.graph->actions_per_node != num_actions || s.graph->products.empty())
       throw std::runtime_error("the graph's actions do not make the task's action space");
     return std::make_shared<GraphNetImpl>(c, *s.graph);
   }
@@ -289,7 +342,7 @@ class TorchLearner final : public Learner {
   std::vector<float> probabilities(std::span<const float> observation, std::span<const uint8_t> mask) override;
   int num_actions() const override;
   int observation_size() const override;
-  UpdateStats update(const RolloutBuffer& buffer, double learning_rate) override;
+  UpdateStats update(const RolloutBuffer& buffer, double learning_rate, double teach) override;
   std::string save() const override;
   void load(std::string_view bytes) override;
   std::string save_policy() const override;
@@ -324,7 +377,20 @@ extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 // what ran before it in the process. OpenBLAS stays on one thread: at these matrix sizes its
 // pool only costs (measured: 2 threads ran training 3.5x slower on the 2-core machine); torch's
 // own intra-op threads follow train.threads.
+// glibc serves blocks past 128 KiB with mmap and gives them back on free, so each of the graph
+// network's large temporaries (a minibatch's [rows, operations, hidden] tensors) came from fresh,
+// zeroed pages: measured on the gearbox, 32,768 steps took 13.6 s (4.0 s of it in the kernel);
+// kept in the heap, 6.1 s (0.3 s). The MLP's run is the same either way (1.25 s).
+static void keep_large_blocks() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  });
+}
+
 static int use_threads(int threads) {
+  keep_large_blocks();
   torch::set_num_threads(threads);
   if (openblas_set_num_threads) openblas_set_num_threads(1);
   return threads;
@@ -401,7 +467,7 @@ std::vector<float> TorchLearner::probabilities(std::span<const float> observatio
   return std::vector<float>(p.data_ptr<float>(), p.data_ptr<float>() + impl_->num_actions);
 }
 
-UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate) {
+UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, double teach) {
   const TrainConfig& c = impl_->config;
   auto& net = impl_->net;
   for (auto& group : impl_->optimizer.param_groups())
@@ -431,6 +497,14 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate) {
   UpdateStats stats;
   const int64_t n_valid = static_cast<int64_t>(valid.size());
   if (n_valid < 2) return stats;
+  // The teacher's labels (DAgger): where it named a move, how often the sampled one was it.
+  int64_t labelled = 0, agreed = 0;
+  for (int64_t k : valid)
+    if (b.expert[k] >= 0) ++labelled, agreed += b.actions[k] == b.expert[k];
+  if (labelled > 0) stats.expert_agreement = static_cast<double>(agreed) / static_cast<double>(labelled);
+  const bool teaching = teach > 0 && labelled > 0;
+  const torch::Tensor expert =
+      teaching ? torch::from_blob(const_cast<int32_t*>(b.expert.data()), {n}, torch::kInt).to(torch::kLong) : torch::Tensor();
   const torch::Tensor valid_index = torch::tensor(valid, torch::kLong);
   const int64_t mb = std::max<int64_t>(2, n_valid / c.minibatches);
 
@@ -455,8 +529,14 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate) {
           adv = (adv - mean) / (var.sqrt() + 1e-8);
         }
       }
-      const PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values, old_values.index_select(0, idx),
-                                    returns.index_select(0, idx), entropy, c, decided);
+      PpoLoss loss = ppo_loss(logp, old_logp.index_select(0, idx), adv, values, old_values.index_select(0, idx),
+                              returns.index_select(0, idx), entropy, c, decided);
+      if (teaching) {
+        const torch::Tensor e = expert.index_select(0, idx), has = e.ge(0).to(torch::kFloat);
+        const torch::Tensor ce = -(logp_all.gather(-1, e.clamp_min(0).unsqueeze(-1)).squeeze(-1) * has).sum() / has.sum().clamp_min(1);
+        loss.total = loss.total + teach * ce;
+        stats.imitation += ce.item<double>();
+      }
       if (!std::isfinite(loss.total.item<double>())) {
         stats.finite = false;
         return stats;
@@ -479,6 +559,7 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate) {
     stats.entropy /= count;
     stats.approx_kl /= count;
     stats.clip_fraction /= count;
+    stats.imitation /= count;
   }
   const torch::Tensor r = returns.index_select(0, valid_index), v = old_values.index_select(0, valid_index);
   const double var_returns = r.var().item<double>();

@@ -1,5 +1,6 @@
 #include "rl/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <deque>
@@ -59,7 +60,10 @@ struct Trainer::State {
         joint(static_cast<size_t>(c.num_games) * batch.num_agents()),
         live(joint.size(), 1),
         final_obs(static_cast<size_t>(c.num_games) * batch.observation_size()),
-        final_values(c.num_games) {
+        final_values(c.num_games),
+        expert_now(c.num_games, -1) {
+    if (c.teach > 0 && !games.teacher)
+      throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (the assembly's exact programme teaches)");
     for (Agent a : batch.agents())
       agents.push_back(std::make_unique<AgentLearner>(a, c, games.shape, batch.observation_size(), batch.num_actions()));
     for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
@@ -96,7 +100,15 @@ struct Trainer::State {
   std::vector<int32_t> joint;                         // [game][slot]
   std::vector<uint8_t> live;                          // [game][slot]: the agent's episode goes on
   std::vector<float> final_obs, final_values;
+  std::vector<int32_t> expert_now;  // the teacher's moves for the robot at this step
   std::vector<int> truncated_games;
+
+  // The teacher's weight in this iteration: train.teach, decayed linearly to 0 at teach_until.
+  double teach_weight() const {
+    if (config.teach <= 0 || config.teach_until <= 0) return 0;
+    const double progress = static_cast<double>(iteration) / static_cast<double>(config.iterations());
+    return config.teach * std::max(0.0, 1.0 - progress / config.teach_until);
+  }
 
   // Counters that a checkpoint carries.
   int64_t iteration = 0, global_step = 0, episodes = 0;
@@ -144,8 +156,10 @@ struct Trainer::State {
     const int n = config.num_games, slots = batch.num_agents();
     const size_t obs = batch.observation_size(), acts = batch.num_actions();
     const float scale = static_cast<float>(config.reward_scale);
+    const bool teaching = teach_weight() > 0;
     for (int t = 0; t < config.rollout_steps; ++t) {
       const size_t first = agents[0]->buffer.at(t, 0);
+      if (teaching) games.teacher(expert_now);  // the robot is slot 0
       for (int slot = 0; slot < slots; ++slot) {
         AgentLearner& a = *agents[slot];
         RolloutBuffer& b = a.buffer;
@@ -157,6 +171,7 @@ struct Trainer::State {
           std::memcpy(mask + i * acts, batch.action_masks().data() + k * acts, acts);
           b.decided[first + i] = batch.deciding()[k];
           b.valid[first + i] = live[k];
+          b.expert[first + i] = teaching && slot == 0 ? expert_now[i] : -1;
         }
         const std::span<const float> mine(dst, n * obs);
         // A frozen learner is frozen whole: its input normalisation does not move either.
@@ -301,7 +316,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     for (auto& a : s.agents) {
       if (!s.updates(*a, s.iteration)) continue;  // frozen in this phase: acts, does not learn
       compute_gae(a->buffer, c.gamma, c.gae_lambda);
-      updates.emplace_back(a.get(), a->learner->update(a->buffer, lr));
+      updates.emplace_back(a.get(), a->learner->update(a->buffer, lr, a->agent == Agent::robot ? s.teach_weight() : 0.0));
       if (!updates.back().second.finite) outcome.diverged = true;
     }
     const auto t2 = Clock::now();
@@ -325,6 +340,10 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
       j["losses/approx_kl"] = u.approx_kl;
       j["losses/clip_fraction"] = u.clip_fraction;
       j["losses/explained_variance"] = u.explained_variance;
+      if (u.expert_agreement >= 0) {
+        j["losses/imitation"] = u.imitation;
+        j["charts/expert_agreement"] = u.expert_agreement;
+      }
       j["charts/learning_rate"] = lr;
       j["charts/steps_per_second"] = sps;
       j["charts/rollout_seconds"] = std::chrono::duration<double>(t1 - t0).count();

@@ -7,11 +7,14 @@
 
 namespace rarl {
 
-GraphInput assembly_graph_input(const AssemblyTask& task) {
+namespace {
+
+GraphProduct product_of(const AssemblyTask& task, int rows) {
   const int n = task.size();
   const std::vector<OpIndex> order = task.topological_order();
   std::vector<std::vector<OpIndex>> succ(n);
-  GraphInput g;
+  GraphProduct g;
+  g.nodes = n;
   for (OpIndex x = 0; x < n; ++x)
     for (OpIndex p : task.op(x).after) {
       succ[p].push_back(x);
@@ -39,12 +42,7 @@ GraphInput assembly_graph_input(const AssemblyTask& task) {
       for (int y = 0; y < n; ++y)
         if (below[s][y]) below[*it][y] = true;
     }
-  g.nodes = n;
-  g.node_features = kOpFeatures;
-  g.global_features = kGlobalFeatures;
-  g.static_features = kStaticOpFeatures;
-  g.actions_per_node = (num_assembly_actions(n) - 1) / std::max(1, n);
-  g.statics.assign(static_cast<size_t>(n) * kStaticOpFeatures, 0.0f);
+  g.statics.assign(static_cast<size_t>(rows) * kStaticOpFeatures, 0.0f);
   for (OpIndex x = 0; x < n; ++x) {
     const Operation& op = task.op(x);
     float* f = &g.statics[static_cast<size_t>(x) * kStaticOpFeatures];
@@ -66,5 +64,20 @@ GraphInput assembly_graph_input(const AssemblyTask& task) {
   }
   return g;
 }
+
+}  // namespace
+
+GraphInput assembly_graph_input(const std::vector<const AssemblyTask*>& products) {
+  GraphInput g;
+  for (const AssemblyTask* t : products) g.nodes = std::max(g.nodes, t->size());
+  g.node_features = kOpFeatures;
+  g.global_features = kGlobalFeatures;
+  g.static_features = kStaticOpFeatures;
+  g.actions_per_node = (num_assembly_actions(g.nodes) - 1) / std::max(1, g.nodes);
+  for (const AssemblyTask* t : products) g.products.push_back(product_of(*t, g.nodes));
+  return g;
+}
+
+GraphInput assembly_graph_input(const AssemblyTask& task) { return assembly_graph_input(std::vector{&task}); }
 
 }  // namespace rarl

@@ -19,6 +19,8 @@ enum StaticOpFeature : int {
   kStaticOpFeatures
 };
 
+// One product, or several padded to the largest (the observation layout of a batch of them).
 GraphInput assembly_graph_input(const AssemblyTask& task);
+GraphInput assembly_graph_input(const std::vector<const AssemblyTask*>& products);
 
 }  // namespace rarl

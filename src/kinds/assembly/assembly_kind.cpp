@@ -13,7 +13,9 @@
 #include "kinds/assembly/assembly_study.hpp"
 #include "kinds/assembly/assembly_text.hpp"
 #include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/assembly_teacher.hpp"
 #include "kinds/assembly/oracle_human.hpp"
+#include "kinds/assembly/training_products.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
@@ -58,6 +60,8 @@ class AssemblyKind final : public Kind {
     if (c.network == "cnn")
       throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
                        "train.network: mlp for assembly tasks");
+    const std::vector<AssemblyTask> products = training_products(task, c);
+    if (products.size() > 1) return training_across(products, c);
     auto layout = std::make_shared<const AssemblyLayout>(task);
     TrainingGames g;
     g.shape = network_input(t, c);
@@ -77,9 +81,57 @@ class AssemblyKind final : public Kind {
     g.describe = [p = games.get()](int game, int, Json& j) {
       if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
     };
+    add_teacher(g, *games, products, c);
     g.batch = std::move(games);
     return g;
   }
+  // Several products in one batch (train.products, train.generate): the graph network, which
+  // reads a product of any size, and a scripted human with each.
+  static TrainingGames training_across(const std::vector<AssemblyTask>& products, const TrainConfig& c) {
+    const std::string where = c.generate.empty() ? "train.products" : "train.generate";
+    if (c.network != "graph")
+      throw InputError({where, 0, 0}, "training across products needs a network that reads any size",
+                       "train.network: graph");
+    if (c.mode != "single" || c.human == "worst-case")
+      throw InputError({where, 0, 0}, "across products the robot trains with a scripted human",
+                       std::string("train.mode: single and train.human: one of ") + kScriptedHumanNames);
+    std::vector<AssemblyProduct> mix;
+    std::vector<const AssemblyTask*> graphs;
+    for (const AssemblyTask& p : products) {
+      std::shared_ptr<const ScriptedHuman> human;
+      try {
+        human = make_scripted_human(c.human, p);
+      } catch (const std::invalid_argument& e) {
+        throw InputError({"train.human", 0, 0}, e.what(), std::string("one of ") + kScriptedHumanNames);
+      }
+      mix.push_back({std::make_shared<const AssemblyLayout>(p), std::move(human)});
+      graphs.push_back(&p);
+    }
+    auto games = std::make_unique<AssemblyVecGame>(std::move(mix), c.num_games, c.seed ^ 0x5eedull);
+    TrainingGames g;
+    g.shape = {games->observation_size(), 1, 1};
+    g.shape.graph = std::make_shared<const GraphInput>(assembly_graph_input(graphs));
+    g.describe = [p = games.get()](int game, int, Json& j) {
+      if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
+      j["product"] = p->episode_products()[game];
+    };
+    add_teacher(g, *games, products, c);
+    g.batch = std::move(games);
+    return g;
+  }
+
+  // train.teach: the exact programme labels the robot's decisions (assembly_teacher.hpp).
+  static void add_teacher(TrainingGames& g, const AssemblyVecGame& batch, const std::vector<AssemblyTask>& products,
+                          const TrainConfig& c) {
+    if (c.teach <= 0) return;
+    auto teacher = std::make_shared<AssemblyTeacher>(products, c.teach_states);
+    if (teacher->products_taught() == 0)
+      throw InputError({"train.teach", 0, 0},
+                       fmt::format("no product of the run is within {} states of the exact programme", c.teach_states),
+                       "smaller products, or a larger train.teach_states");
+    g.teacher = [teacher, &batch](std::span<int32_t> expert) { teacher->label(batch, expert); };
+  }
+
   // The graph network reads the observation beside the task's graph, so one network runs on
   // products of any size; the MLP reads the observation alone.
   ObservationShape network_input(const TaskFile& t, const TrainConfig& c) const override {

@@ -6,6 +6,11 @@
 // With a scripted human the batch plays the human itself and shows the robot alone (one slot):
 // each step then runs from one robot decision to the next, the human's decisions in between
 // played by the script, their rewards summed. step() never allocates.
+//
+// A batch of several products (training across products) draws each episode's product from
+// its own seeded generator, and lays every game out as the largest product: operation rows
+// and actions past a product's own are padding (observation 0, mask 0), and each observation
+// ends with one more float, the product's index (the graph policy's GraphInput::indexed).
 #include <memory>
 #include <span>
 #include <string>
@@ -18,6 +23,11 @@
 
 namespace rarl {
 
+struct AssemblyProduct {
+  std::shared_ptr<const AssemblyLayout> layout;
+  std::shared_ptr<const ScriptedHuman> human;  // null: the human is a slot of its own
+};
+
 class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
  public:
   AssemblyVecGame(const AssemblyTask& task, int num_games);
@@ -25,16 +35,29 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   // feeds its random choices.
   AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games,
                   std::shared_ptr<const ScriptedHuman> human = nullptr, uint64_t seed = 0);
+  // Several products; all with a scripted human or none.
+  AssemblyVecGame(std::vector<AssemblyProduct> products, int num_games, uint64_t seed);
 
-  const AssemblyLayout& layout() const { return *layout_; }
+  const AssemblyLayout& layout(int game = 0) const { return *products_[product_[game]].layout; }
+  int product(int game) const { return product_[game]; }  // index into the products given
+  int num_products() const { return static_cast<int>(products_.size()); }
   // The makespan of each game that terminated in the last step (t when truncated).
   std::span<const int32_t> episode_times() const { return episode_times_; }
+  // The product of each game whose episode ended in the last step (the game has drawn its next).
+  std::span<const int32_t> episode_products() const { return episode_products_; }
 
   std::string snapshot() const override;
   void restore(std::string_view bytes) override;
 
-  // The live episode of game i (for tests and reports).
+  // The live episode of game i and its operations (for tests, reports and the teacher).
   const AssemblyEpisode& episode(int i) const { return episodes_[i]; }
+  AssemblyView view(int i) const {
+    return {status_.data() + static_cast<size_t>(i) * width_, missing_.data() + static_cast<size_t>(i) * width_};
+  }
+  // An action of a game's product as an index into the batch's action space.
+  int32_t batch_action(AssemblyAction a) const {
+    return a.verb == Verb::wait ? 0 : 1 + (static_cast<int>(a.verb) - 1) * width_ + a.op;
+  }
 
  private:
   friend class VecGameOf<AssemblyVecGame>;
@@ -42,20 +65,33 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   StepEnd play_step(int game, const int32_t* actions);
   void end_episode(int game);
 
+  bool padded() const { return products_.size() > 1; }
   AssemblyBuffers buffers(int game);
+  void publish(int game);  // padded: the product's observation and mask rows into the game's
   void publish_deciding(int game);
+  int32_t product_action(int game, int32_t padded_index) const;
   AssemblyAction scripted_choice(int game, AssemblyAction robot_now);
   // Plays the scripted human's decisions until the robot decides or the episode ends.
   void settle(int game, const AssemblyBuffers& b, double reward[kNumAgents]);
 
-  std::shared_ptr<const AssemblyLayout> layout_;
-  std::shared_ptr<const ScriptedHuman> human_;
-  SplitMix64 rng_;
+  std::vector<AssemblyProduct> products_;
+  int width_;  // operations of the largest product: the stride of the per-game buffers
+  SplitMix64 rng_, draw_;  // the scripted human's choices; each episode's product
+  std::vector<int32_t> product_;  // [game]
   std::vector<AssemblyEpisode> episodes_;
-  std::vector<uint8_t> status_;       // [game][n]
-  std::vector<int16_t> missing_;      // [game][n]
+  std::vector<uint8_t> status_;       // [game][width]
+  std::vector<int16_t> missing_;      // [game][width]
   std::vector<uint8_t> human_masks_;  // [game][action], scripted human only
-  std::vector<int32_t> episode_times_;
+  // Padded: each game's rows as its product lays them out ([game][slot][the widest's size]).
+  std::vector<float> scratch_obs_;
+  std::vector<uint8_t> scratch_masks_;
+  float* own_observation(int game, int slot) {
+    return scratch_obs_.data() + (static_cast<size_t>(game) * kNumAgents + slot) * assembly_observation_size(width_);
+  }
+  uint8_t* own_mask(int game, int slot) {
+    return scratch_masks_.data() + (static_cast<size_t>(game) * kNumAgents + slot) * num_actions();
+  }
+  std::vector<int32_t> episode_times_, episode_products_;
   AssemblyStepOutcome outcome_;
 };
 

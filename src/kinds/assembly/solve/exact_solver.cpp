@@ -921,7 +921,11 @@ int ExactSolver::value_of(const AssemblyGame& game) {
 }
 
 AssemblyAction ExactSolver::best_robot(const AssemblyGame& game, RobustTies ties) {
-  return impl_->guarded([&] { return impl_->core->best_robot(game.state(), game.view(), ties == RobustTies::fastest); });
+  return best_robot(game.state(), game.view(), ties);
+}
+
+AssemblyAction ExactSolver::best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties) {
+  return impl_->guarded([&] { return impl_->core->best_robot(ep, view, ties == RobustTies::fastest); });
 }
 
 AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {

@@ -93,6 +93,7 @@ class ExactSolver {
   AssemblyAction best_robot(const AssemblyGame& game, RobustTies ties = RobustTies::first);
   AssemblyAction best_human(const AssemblyGame& game, AssemblyAction robot_now = {});
   // The same at a state held in other buffers (a batched game's).
+  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties = RobustTies::first);
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
 
   // T_rob alone (robust objective), by threshold search between a lower bound and a value
