@@ -236,6 +236,28 @@ TEST(GraphPolicy, TrainsAcrossProductsAndResumesExactly) {
   EXPECT_EQ(evaluate_assembly(run, "cooperative", 1, true, 1, 1000, "test").completed, 1);
 }
 
+// Against the worst-case human across products, taught by the exact programme: each product's
+// oracle answers the robot (the metrics log every refresh) and the teacher's labels are met.
+TEST(GraphPolicy, TrainsAcrossProductsAgainstTheWorstCaseHumanWithTheTeacher) {
+  TrainConfig c = graph_config(4 * 16 * 32);
+  c.generate = "ops=4..7,order-strength=0.3,count=3";
+  c.human = "worst-case";
+  c.oracle_every = 2;
+  c.teach = 1;
+  c.teach_until = 1;
+  const fs::path dir = testing::temp_root() / "rarl_across_oracle";
+  fs::remove_all(dir);
+  Trainer(c, file_of(assembly_from(testing::kGearboxAssembly)), dir).run();
+  std::ifstream in(dir / run_files::kMetrics);
+  int refreshes = 0, taught = 0;
+  for (std::string line; std::getline(in, line);) {
+    refreshes += line.find("\"type\":\"oracle\"") != std::string::npos;
+    taught += line.find("charts/expert_agreement") != std::string::npos;
+  }
+  EXPECT_EQ(refreshes, 1);  // at iteration 2 (the first answer is set up at the start)
+  EXPECT_EQ(taught, 4);
+}
+
 TEST(GraphPolicy, BadSettingsAcrossProductsAreLocatedErrors) {
   const TaskFile task = file_of(assembly_from(testing::kGearboxAssembly));
   const auto error_of = [&](TrainConfig c) -> std::string {
@@ -251,9 +273,9 @@ TEST(GraphPolicy, BadSettingsAcrossProductsAreLocatedErrors) {
   TrainConfig mlp = c;
   mlp.network = "mlp";
   EXPECT_NE(error_of(mlp).find("train.network: graph"), std::string::npos) << error_of(mlp);
-  TrainConfig oracle = c;
-  oracle.human = "worst-case";
-  EXPECT_NE(error_of(oracle).find("scripted human"), std::string::npos) << error_of(oracle);
+  TrainConfig adversarial = c;
+  adversarial.mode = "adversarial";
+  EXPECT_NE(error_of(adversarial).find("a human it does not learn from"), std::string::npos) << error_of(adversarial);
   for (const char* spec : {"ops=9..4,order-strength=0.3", "ops=5", "ops=5,order-strength=2", "ops=five,order-strength=0.3",
                            "size=5,order-strength=0.3"}) {
     TrainConfig bad = c;

@@ -24,7 +24,7 @@ struct TrainConfig {
   double teach_until = 0.5;
   int64_t teach_states = 200000;
   int oracle_every = 10;         // human worst-case: iterations between refreshing the robot it answers
-  int64_t oracle_states = 2000000;  // human worst-case: the exact programme's state limit
+  int64_t oracle_states = 2000000;  // human worst-case: the exact programme's state limit (across products: shared among them)
   double oracle_noise = 0.0;     // human worst-case: probability of a random legal action instead
   std::string schedule = "simultaneous";  // adversarial: simultaneous | alternating (Pinto et al. 2017)
   int robot_iterations = 1;      // alternating: robot-only iterations per phase (human frozen)

@@ -61,7 +61,7 @@ class AssemblyKind final : public Kind {
       throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
                        "train.network: mlp for assembly tasks");
     const std::vector<AssemblyTask> products = training_products(task, c);
-    if (products.size() > 1) return training_across(products, c);
+    if (products.size() > 1) return training_across(products, c, copies);
     auto layout = std::make_shared<const AssemblyLayout>(task);
     TrainingGames g;
     g.shape = network_input(t, c);
@@ -87,22 +87,33 @@ class AssemblyKind final : public Kind {
   }
   // Several products in one batch (train.products, train.generate): the graph network, which
   // reads a product of any size, and a scripted human with each.
-  static TrainingGames training_across(const std::vector<AssemblyTask>& products, const TrainConfig& c) {
+  TrainingGames training_across(const std::vector<AssemblyTask>& products, const TrainConfig& c, const PolicyFactory& copies) const {
     const std::string where = c.generate.empty() ? "train.products" : "train.generate";
     if (c.network != "graph")
       throw InputError({where, 0, 0}, "training across products needs a network that reads any size",
                        "train.network: graph");
-    if (c.mode != "single" || c.human == "worst-case")
-      throw InputError({where, 0, 0}, "across products the robot trains with a scripted human",
-                       std::string("train.mode: single and train.human: one of ") + kScriptedHumanNames);
+    if (c.mode != "single")
+      throw InputError({where, 0, 0}, "across products the robot trains with a human it does not learn from",
+                       std::string("train.mode: single and train.human: one of worst-case, ") + kScriptedHumanNames);
     std::vector<AssemblyProduct> mix;
     std::vector<const AssemblyTask*> graphs;
+    std::vector<std::shared_ptr<OracleHuman>> oracles;
+    // train.oracle_states is shared among the products' oracles, so that memory stays bounded.
+    TrainConfig each = c;
+    each.oracle_states = std::max<int64_t>(1, c.oracle_states / static_cast<int64_t>(products.size()));
     for (const AssemblyTask& p : products) {
       std::shared_ptr<const ScriptedHuman> human;
-      try {
-        human = make_scripted_human(c.human, p);
-      } catch (const std::invalid_argument& e) {
-        throw InputError({"train.human", 0, 0}, e.what(), std::string("one of ") + kScriptedHumanNames);
+      if (c.human == "worst-case") {
+        // Each product's oracle reads the robot through that product's own observation.
+        const TaskFile own = assembly_task_file(p);
+        oracles.push_back(std::make_shared<OracleHuman>(p, each, copies(network_input(own, c), num_actions(own))));
+        human = oracles.back();
+      } else {
+        try {
+          human = make_scripted_human(c.human, p);
+        } catch (const std::invalid_argument& e) {
+          throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
+        }
       }
       mix.push_back({std::make_shared<const AssemblyLayout>(p), std::move(human)});
       graphs.push_back(&p);
@@ -115,6 +126,7 @@ class AssemblyKind final : public Kind {
       if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
       j["product"] = p->episode_products()[game];
     };
+    if (!oracles.empty()) g.opponent = std::make_shared<OracleHumans>(std::move(oracles));
     add_teacher(g, *games, products, c);
     g.batch = std::move(games);
     return g;

@@ -41,4 +41,23 @@ class OracleHuman final : public ScriptedHuman, public TrainingOpponent {
   mutable bool stopped_ = false;
 };
 
+// Across products: one oracle per product, refreshed together (each answers the same robot
+// policy, read through its own product's observation).
+class OracleHumans final : public TrainingOpponent {
+ public:
+  explicit OracleHumans(std::vector<std::shared_ptr<OracleHuman>> oracles) : oracles_(std::move(oracles)) {}
+  void refresh(std::string_view robot_policy) override {
+    for (auto& o : oracles_) o->refresh(robot_policy);
+  }
+  const std::string& policy() const override { return oracles_.front()->policy(); }
+  bool stopped() const override {  // one of them fell back on the cooperative human
+    for (const auto& o : oracles_)
+      if (o->stopped()) return true;
+    return false;
+  }
+
+ private:
+  std::vector<std::shared_ptr<OracleHuman>> oracles_;
+};
+
 }  // namespace rarl
