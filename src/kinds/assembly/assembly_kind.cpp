@@ -86,7 +86,7 @@ class AssemblyKind final : public Kind {
     return g;
   }
   // Several products in one batch (train.products, train.generate): the graph network, which
-  // reads a product of any size, and a scripted human with each.
+  // reads a product of any size, and a human with each (scripted, or an exact oracle per product).
   TrainingGames training_across(const std::vector<AssemblyTask>& products, const TrainConfig& c, const PolicyFactory& copies) const {
     const std::string where = c.generate.empty() ? "train.products" : "train.generate";
     if (c.network != "graph")
