@@ -16,3 +16,6 @@ target_link_libraries(bench_serve PRIVATE PkgConfig::HTTPLIB nlohmann_json::nloh
 # Misbehaving clients against `rarl serve` (scripts/bench_serve.sh --abuse starts both).
 add_executable(bench_serve_abuse bench_serve_abuse.cpp)
 target_link_libraries(bench_serve_abuse PRIVATE PkgConfig::HTTPLIB)
+
+add_executable(bench_graph bench_graph.cpp)
+target_link_libraries(bench_graph PRIVATE rarl_kinds)

@@ -1,0 +1,41 @@
+// One decision of the graph policy (train.network: graph) on generated products of 50, 150 and
+// 300 operations, one thread: a fresh, untrained network asked for the robot's move at the
+// first robot decision of an episode, as the service and eval ask it (Policy::decide, one
+// observation). Prints the median time per decision over 9 batches of 100 decisions.
+// Run: make bench (or build/release/bench/bench_graph)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "kinds/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_kind.hpp"
+#include "kinds/assembly/product_import.hpp"
+#include "rl/learner.hpp"
+
+using namespace rarl;
+
+int main() {
+  std::printf("graph policy, one decision (Policy::decide), one thread, median of 9 x 100\n");
+  for (int ops : {50, 150, 300}) {
+    GeneratorSettings g;
+    g.ops = ops;
+    g.order_strength = 0.4;
+    g.seed = 1;
+    AgentAssignment who;
+    const TaskFile task = assembly_task_file(to_assembly(generate_product(g), who));
+    TrainConfig c;
+    c.network = "graph";
+    auto learner = make_learner(c, assembly_kind().network_input(task, c), assembly_kind().num_actions(task));
+    AssemblyGame game(task.as<AssemblyTask>());
+    while (!game.decides(Agent::robot)) game.step({}, {Verb::start, game.task().topological_order().front()});
+    std::vector<double> batches;
+    for (int b = 0; b < 9; ++b) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < 100; ++i) learner->decide(game.observation(Agent::robot), game.mask(Agent::robot));
+      batches.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 100);
+    }
+    std::nth_element(batches.begin(), batches.begin() + 4, batches.end());
+    std::printf("  %3d operations: %7.1f us per decision\n", ops, batches[4] * 1e6);
+  }
+}
