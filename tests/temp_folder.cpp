@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <system_error>
 
@@ -27,6 +29,11 @@ struct Folder {
 const std::filesystem::path& temp_root() {
   static const Folder folder;
   return folder.path;
+}
+
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 }  // namespace rarl::testing

@@ -149,11 +149,6 @@ std::string episode_lines(const fs::path& dir) {
   return out;
 }
 
-std::string bytes_of_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 // Against the exact best response to itself, the robot learns to guarantee what the robust
 // robot guarantees.
 TEST(AssemblyTraining, AgainstTheWorstCaseHumanTheRobotReachesTRob) {
@@ -220,7 +215,7 @@ TEST(AssemblyTraining, ResumeEqualsTheUninterruptedRun) {
     Trainer::resume(parts)->run();
     EXPECT_FALSE(episode_lines(whole).empty());
     EXPECT_EQ(episode_lines(whole), episode_lines(parts)) << mode;
-    EXPECT_EQ(bytes_of_file(whole / run_files::kPolicy), bytes_of_file(parts / run_files::kPolicy)) << mode;
+    EXPECT_EQ(testing::file_bytes(whole / run_files::kPolicy), testing::file_bytes(parts / run_files::kPolicy)) << mode;
   }
 }
 

@@ -93,11 +93,6 @@ TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {
   EXPECT_NE(bad.err.find("train.human"), std::string::npos) << bad.err;
 }
 
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 // The episodes of metrics.jsonl: every line but the updates' wall-clock figures.
 std::string episodes(const fs::path& run) {
   std::ifstream in(run / "metrics.jsonl");
@@ -120,7 +115,7 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& tr
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run_rarl(args).exit_code, 0);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string expected = file_bytes(fs::path(whole) / "policy.ckpt");
+  const std::string expected = testing::file_bytes(fs::path(whole) / "policy.ckpt");
   ASSERT_FALSE(expected.empty());
   std::mt19937 rng(17);
   for (int k = 0; k < kills; ++k) {
@@ -149,7 +144,7 @@ void kill_and_resume(const std::string& name, const std::vector<std::string>& tr
       const auto r = run_rarl({"train", "--resume", run.string()});
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }
-    EXPECT_EQ(file_bytes(run / "policy.ckpt"), expected);
+    EXPECT_EQ(testing::file_bytes(run / "policy.ckpt"), expected);
     EXPECT_EQ(episodes(run), episodes(whole));
   }
 }

@@ -203,11 +203,6 @@ TEST(GraphPolicy, AnMlpRunOnAnotherProductIsALocatedError) {
   }
 }
 
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 // Across products: one batch of the run's task and generated ones, an episode's product drawn
 // per episode (the metrics say which), and a resumed run equal to the uninterrupted one.
 TEST(GraphPolicy, TrainsAcrossProductsAndResumesExactly) {
@@ -222,7 +217,7 @@ TEST(GraphPolicy, TrainsAcrossProductsAndResumesExactly) {
   int calls = 0;
   ASSERT_TRUE(Trainer(c, task, parts).run([&](const TrainProgress&) { return ++calls < 3; }).stopped);
   Trainer::resume(parts)->run();
-  EXPECT_EQ(file_text(whole / run_files::kPolicy), file_text(parts / run_files::kPolicy));
+  EXPECT_EQ(testing::file_bytes(whole / run_files::kPolicy), testing::file_bytes(parts / run_files::kPolicy));
   std::set<int> seen;
   std::ifstream in(whole / run_files::kMetrics);
   for (std::string line; std::getline(in, line);) {

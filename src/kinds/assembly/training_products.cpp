@@ -19,6 +19,14 @@ namespace fs = std::filesystem;
 constexpr const char* kSpecHint =
     "expected ops=A..B,order-strength=X..Y[,count=N][,min-time=T][,max-time=T], e.g. ops=10..40,order-strength=0.2..0.6";
 
+// The next comma-separated item of `rest`, which loses it and its comma.
+std::string_view next_item(std::string_view& rest) {
+  const size_t comma = rest.find(',');
+  const std::string_view item = rest.substr(0, comma);
+  rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+  return item;
+}
+
 [[noreturn]] void bad_spec(const std::string& what) { throw InputError({"train.generate", 0, 0}, what, kSpecHint); }
 
 template <class T>
@@ -47,9 +55,7 @@ GenerateSpec parse_generate_spec(std::string_view text) {
   GenerateSpec g;
   bool ops = false, strength = false;
   while (!text.empty()) {
-    const size_t comma = text.find(',');
-    const std::string_view item = text.substr(0, comma);
-    text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
+    const std::string_view item = next_item(text);
     const size_t eq = item.find('=');
     if (eq == std::string_view::npos) bad_spec(fmt::format("'{}' has no '='", item));
     const std::string_view key = item.substr(0, eq), value = item.substr(eq + 1);
@@ -73,9 +79,7 @@ std::vector<AssemblyTask> training_products(const AssemblyTask& task, const Trai
   // Each listed entry: a task file, or a folder whose .yaml files are tasks (in name order).
   std::string_view list = c.products;
   while (!list.empty()) {
-    const size_t comma = list.find(',');
-    const std::string entry(list.substr(0, comma));
-    list = comma == std::string_view::npos ? std::string_view{} : list.substr(comma + 1);
+    const std::string entry(next_item(list));
     if (entry.empty()) continue;
     std::vector<std::string> files;
     if (fs::is_directory(entry)) {
