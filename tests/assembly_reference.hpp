@@ -89,7 +89,7 @@ struct Game {
     if (human.kind == wait) return !human_open();
     if (human.kind != free_) return false;
     if (!human_open()) return true;
-    return x >= 0 && d == 0 && status[x] == todo && preds_done(x) && op(x).duration.human > 0 && x != held;
+    return d == 0 && human_could_start(x) && x != held;
   }
   bool human_could_start(int x) const {
     return x >= 0 && op(x).duration.human > 0 && status[x] == todo && (k > 0 || preds_done(x));

@@ -313,6 +313,33 @@ TEST(AssemblyShield, UnderSimultaneousTurnsAHoldMayStopAMistakeOnce) {
   EXPECT_TRUE(in_mask(g, start(g, "a")));
 }
 
+// With d = 0 a mistake lost to a hold is a free wait too: a robot holding y, then z, then y...
+// each at the instant the human reaches for it out of order would keep the human idle for ever
+// while correct work (a) stays open to it. After the first such hold the next is a stall.
+TEST(AssemblyShield, HoldingPartAfterPartTheHumanReachesForOutOfOrderIsAStall) {
+  AssemblyGame g(with_budget(R"(
+kind: assembly
+name: out-of-order
+operations:
+  - {id: a, human: 5}
+  - {id: r, robot: 3}
+  - {id: y, after: [a], robot: 2, human: 2}
+  - {id: z, after: [a], robot: 2, human: 2}
+)", 1, 0, "simultaneous", true));
+  ASSERT_TRUE(g.decides(Agent::robot) && g.decides(Agent::human));
+  EXPECT_TRUE(in_mask(g, hold(g, "y"))) << "once: it may stop a mistake";
+  g.step(hold(g, "y"), start(g, "y"));  // the human's mistake is lost to the hold: a free wait
+  ASSERT_EQ(g.state().mistakes_left, 1);
+  ASSERT_EQ(g.state().delay_left, 0);
+  ASSERT_TRUE(g.decides(Agent::robot) && g.decides(Agent::human));
+  EXPECT_FALSE(in_mask(g, hold(g, "z")));
+  EXPECT_TRUE(robot_stalls(g.layout(), g.state(), g.view(), hold(g, "z")));
+  EXPECT_EQ(g.refusal(Agent::robot, hold(g, "z")), Refusal::none) << "the rules still allow it";
+  EXPECT_TRUE(in_mask(g, hold(g, "y"))) << "y is held: the human must take a, or err on z";
+  EXPECT_TRUE(in_mask(g, kWait));
+  EXPECT_TRUE(in_mask(g, start(g, "r")));
+}
+
 TEST(AssemblyShield, KeepsEveryMoveWhileSomethingIsUnderWayOrOpenToTheHuman) {
   // The human busy on a start: the robot may idle on purpose (optimal schedules do) or hold.
   {

@@ -543,6 +543,51 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
   EXPECT_GT(bounded, 200);
 }
 
+// A policy that stalls wherever its mask lets it: it holds a part (the first or the last
+// listed), else waits, else works.
+ObservedPolicy idler(int n, bool last_part_first) {
+  return [n, last_part_first](std::span<const float>, std::span<const uint8_t> mask) {
+    for (int i = 0; i < n; ++i)
+      if (const int x = last_part_first ? n - 1 - i : i; mask[1 + 2 * n + x]) return 1 + 2 * n + x;
+    if (mask[0]) return 0;
+    for (int i = 2 * n; i > 0; --i)
+      if (mask[i]) return i;
+    return 0;
+  };
+}
+
+// The same for a policy under the shield, which may hold and wait: bounded past the limit by
+// twice the work left plus one (work_bound), never below its exact T_worst.
+TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
+  int bounded = 0, tight = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 7919);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const ObservedPolicy policy = idler(t.size(), seed % 2 == 0);
+    SolveRequest r;
+    r.objective = Objective::worst_case;
+    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+    r.policy = &policy;
+    r.bound_past_limit = true;
+    const SolveResult exact = ExactSolver(t, r).solve();
+    ASSERT_TRUE(exact.exact) << exact.why_not;
+    ASSERT_LT(exact.value, kUnbounded) << "seed " << seed;
+    for (int64_t limit : {int64_t{1}, exact.states / 4, exact.states / 2}) {
+      if (limit < 1 || limit >= exact.states) continue;
+      SolveRequest small = r;
+      small.max_states = limit;
+      const SolveResult b = ExactSolver(t, small).solve();
+      ASSERT_FALSE(b.exact) << "seed " << seed;
+      EXPECT_GE(b.upper, exact.value) << "seed " << seed << ", limit " << limit;
+      EXPECT_LT(b.upper, kUnbounded) << "seed " << seed;
+      ++bounded;
+      tight += b.upper < 2 * exact.value;
+    }
+  }
+  EXPECT_GT(bounded, 200);
+  EXPECT_GT(tight, 0);
+}
+
 // What the shield costs: nothing under alternating turns (T_nom, T_rob and the robust-then-fast
 // robot's cooperative makespan the same with the robot's moves shielded, on hundreds of random
 // tasks of every rule setting and budget); under simultaneous turns T_rob may rise where the
@@ -585,19 +630,11 @@ TEST(AssemblySolver, NoShieldedPolicyIsUnbounded) {
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     std::mt19937_64 rng(seed * 3571);
     const AssemblyTask t = random_rules_task(rng, seed);
-    const int n = t.size();
-    const ObservedPolicy idler = [n](std::span<const float>, std::span<const uint8_t> mask) {
-      for (int x = 0; x < n; ++x)
-        if (mask[1 + 2 * n + x]) return 1 + 2 * n + x;
-      if (mask[0]) return 0;
-      for (int i = 3 * n; i > 0; --i)
-        if (mask[i]) return i;
-      return 0;
-    };
+    const ObservedPolicy policy = idler(t.size(), seed % 2 == 0);
     SolveRequest r;
     r.objective = Objective::worst_case;
     r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
-    r.policy = &idler;
+    r.policy = &policy;
     const SolveResult worst_case = ExactSolver(t, r).solve();
     ASSERT_TRUE(worst_case.exact) << worst_case.why_not;
     EXPECT_LT(worst_case.value, kUnbounded) << "seed " << seed;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <random>
 #include <thread>
 
@@ -40,6 +41,19 @@ TEST(AssemblyTrainCli, AGeneralistFromTheCommandLine) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["task"], "drive-unit");
   EXPECT_FALSE(j["learned"]["worst_unbounded"].get<bool>());
+  ASSERT_TRUE(j["learned"]["worst"].is_number()) << r.out;
+  EXPECT_EQ(j["learned"]["worst_at_most"], j["learned"]["worst"]);
+  // Past the state limit the learned robot's worst case is bounded from above, soundly.
+  const auto capped = run_rarl({"eval", run, "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/drive_unit.yaml").string(),
+                                "--certify", "--json", "--max-states", "20"});
+  ASSERT_EQ(capped.exit_code, 0) << capped.err;
+  const auto c = nlohmann::json::parse(capped.out)["learned"];
+  EXPECT_TRUE(c["worst"].is_null()) << c;
+  ASSERT_TRUE(c["worst_at_most"].is_number()) << c;
+  EXPECT_GE(c["worst_at_most"].get<int>(), j["learned"]["worst"].get<int>());
+  const auto text = run_rarl({"eval", run, "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/drive_unit.yaml").string(),
+                              "--certify", "--max-states", "20"});
+  EXPECT_NE(text.out.find("(bound)"), std::string::npos) << text.out;
   for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
            {"train", "--task", task, "--generate", "ops=3..6", "--out", (dir / "b1").string()},
            {"train", "--task", task, "--generate", "ops=3..6,order-strength=0.3", "--set", "train.network=mlp", "--out",
@@ -50,6 +64,60 @@ TEST(AssemblyTrainCli, AGeneralistFromTheCommandLine) {
     EXPECT_EQ(e.exit_code, 2) << bad[3] << ": " << e.err;
     EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
   }
+}
+
+// train.human as a list: the humans are mixed per game, every episode line names its own, and
+// both the MLP on one product and the graph network across products train with them.
+TEST(AssemblyTrainCli, HumansMixedPerGame) {
+  const fs::path dir = fresh_dir("mixed");
+  const std::string task = (dir / "pair.yaml").string();
+  std::ofstream(task) << testing::kRobotThenHuman;
+  const std::vector<std::string> small = {"--set", "train.total_steps=1024", "--set", "train.num_games=8", "--set",
+                                          "train.rollout_steps=32"};
+  for (const bool across : {false, true}) {
+    const std::string run = (dir / (across ? "across" : "one")).string();
+    std::vector<std::string> args = {"train", "--task", task, "--out", run, "--set", "train.human=worst-case,slow:1,cooperative"};
+    if (across) args.insert(args.end(), {"--generate", "ops=3..5,order-strength=0.3,count=2"});
+    args.insert(args.end(), small.begin(), small.end());
+    const auto t = run_rarl(args);
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    std::set<std::string> seen;
+    std::ifstream in(fs::path(run) / "metrics.jsonl");
+    for (std::string line; std::getline(in, line);) {
+      const auto j = nlohmann::json::parse(line);
+      if (j.value("type", "") == "episode") seen.insert(j.value("human", std::string("none")));
+    }
+    EXPECT_EQ(seen, (std::set<std::string>{"worst-case", "slow:1", "cooperative"})) << (across ? "across" : "one product");
+  }
+  for (const char* bad : {"cooperative,,slow", "slow,slow", "cooperative,lazy"}) {
+    const auto e = run_rarl({"train", "--task", task, "--out", (dir / "bad").string(), "--set", std::string("train.human=") + bad});
+    EXPECT_EQ(e.exit_code, 2) << bad << ": " << e.err;
+    EXPECT_NE(e.err.find("train.human"), std::string::npos) << e.err;
+  }
+}
+
+// train.curriculum: the run's first episodes play the smallest quarter of its products, its
+// last ones all of them; on one product it is a located error.
+TEST(AssemblyTrainCli, ACurriculumOverSize) {
+  const fs::path dir = fresh_dir("curriculum");
+  const std::string task = (dir / "pair.yaml").string(), run = (dir / "run").string();
+  std::ofstream(task) << testing::kRobotThenHuman;  // 2 operations: the smallest product
+  const auto t = run_rarl({"train", "--task", task, "--out", run, "--generate", "ops=4..12,order-strength=0.3,count=7", "--set",
+                           "train.curriculum=0.5", "--set", "train.total_steps=4096", "--set", "train.num_games=8", "--set",
+                           "train.rollout_steps=32"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  std::vector<int> products;
+  std::ifstream in(fs::path(run) / "metrics.jsonl");
+  for (std::string line; std::getline(in, line);)
+    if (const auto j = nlohmann::json::parse(line); j.value("type", "") == "episode") products.push_back(j["product"].get<int>());
+  ASSERT_GT(products.size(), 40u);
+  const std::set<int> early(products.begin(), products.begin() + 16), late(products.end() - products.size() / 4, products.end());
+  EXPECT_LE(early.size(), 2u) << "ceil(8 / 4) products at first";
+  EXPECT_TRUE(early.count(0)) << "the 2-operation task is among the smallest";
+  EXPECT_GT(late.size(), 4u);
+  const auto one = run_rarl({"train", "--task", task, "--out", (dir / "one").string(), "--set", "train.curriculum=0.5"});
+  EXPECT_EQ(one.exit_code, 2) << one.err;
+  EXPECT_NE(one.err.find("train.curriculum"), std::string::npos) << one.err;
 }
 
 TEST(AssemblyTrainCli, TheCertificationTableOfATinyTaskIsTheHandComputedOne) {

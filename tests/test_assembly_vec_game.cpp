@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <memory>
 #include <random>
+#include <set>
 
 #include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_game.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/assembly_teacher.hpp"
 #include "kinds/assembly/assembly_vec_game.hpp"
+#include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl {
@@ -139,7 +141,7 @@ TEST(AssemblyVecGame, SeveralProductsEachPlayLikeASingleGame) {
       ASSERT_EQ(batch.terminated()[i], g.state().terminated);
       if (g.over()) {
         ASSERT_EQ(batch.episode_times()[i], g.state().t);
-        const int ended = batch.episode_products()[i];
+        const int ended = batch.product_of_entry(batch.episode_entries()[i]);
         ASSERT_EQ(tasks[ended].size(), n);
         ++episodes[ended];
         singles[i] = std::make_unique<AssemblyGame>(tasks[batch.product(i)]);  // the game's next product
@@ -183,11 +185,101 @@ TEST(AssemblyTeacher, ItsLabelsPlayTheRobustFastRobot) {
     batch.step(actions);
     for (int i = 0; i < 4; ++i)
       if (batch.terminated()[i]) {
-        EXPECT_EQ(batch.episode_times()[i], expected[batch.episode_products()[i]]) << "product " << batch.episode_products()[i];
+        const int product = batch.product_of_entry(batch.episode_entries()[i]);
+        EXPECT_EQ(batch.episode_times()[i], expected[product]) << "product " << product;
         ++episodes;
       }
   }
   EXPECT_GT(episodes, 20);
+}
+
+// Humans mixed per game: entries that share a product's layout are one product (no padding, no
+// product index), and each episode plays with the human its entry names: a robot that always
+// takes its first legal move ends each entry's episodes at that human's own makespan.
+TEST(AssemblyVecGame, HumansMixedPerGameEachPlayTheirOwnEpisodes) {
+  const AssemblyTask task = testing::with_budget(testing::kGearboxAssembly, 0, 3);
+  auto layout = std::make_shared<const AssemblyLayout>(task);
+  const std::vector<std::string> specs = {"cooperative", "slow:1"};
+  std::vector<AssemblyProduct> entries;
+  for (const auto& s : specs) entries.push_back({layout, make_scripted_human(s, task)});
+  const auto first_legal = [](const BatchedGame& b, std::vector<int32_t>& actions) {
+    const int A = b.num_actions();
+    for (int i = 0; i < b.num_games(); ++i) {
+      const auto m = b.action_masks().subspan(static_cast<size_t>(i) * A, A);
+      actions[i] = static_cast<int32_t>(std::find(m.begin(), m.end(), 1) - m.begin());
+    }
+  };
+  // Each human alone: its makespan against that robot.
+  std::vector<int> alone;
+  for (const auto& e : entries) {
+    AssemblyVecGame one(layout, 1, e.human, 1);
+    std::vector<int32_t> a(1);
+    while (!one.terminated()[0]) first_legal(one, a), one.step(a);
+    alone.push_back(one.episode_times()[0]);
+  }
+  ASSERT_NE(alone[0], alone[1]) << "the test needs humans that make a difference";
+  AssemblyVecGame batch(entries, 6, 11);
+  EXPECT_EQ(batch.num_products(), 1);
+  EXPECT_EQ(batch.observation_size(), assembly_observation_size(task.size()));
+  std::vector<int32_t> actions(6);
+  int episodes[2] = {0, 0};
+  for (int step = 0; step < 600; ++step) {
+    first_legal(batch, actions);
+    batch.step(actions);
+    for (int i = 0; i < 6; ++i)
+      if (batch.terminated()[i]) {
+        const int e = batch.episode_entries()[i];
+        EXPECT_EQ(batch.product_of_entry(e), 0);
+        EXPECT_EQ(batch.episode_times()[i], alone[e]) << specs[e];
+        ++episodes[e];
+      }
+  }
+  EXPECT_GT(episodes[0], 10);
+  EXPECT_GT(episodes[1], 10);
+}
+
+// The curriculum: episodes started after draw_among_smallest(k) play only the k products of
+// fewest operations (with every human of theirs), whatever order the products were given in.
+TEST(AssemblyVecGame, ACurriculumDrawsTheSmallestProducts) {
+  std::vector<AssemblyTask> tasks;
+  for (int ops : {9, 4, 6}) {
+    GeneratorSettings s;
+    s.ops = ops;
+    s.order_strength = 0.4;
+    s.seed = static_cast<uint64_t>(ops);
+    AgentAssignment who;
+    tasks.push_back(to_assembly(generate_product(s), who));
+  }
+  std::vector<AssemblyProduct> entries;
+  for (const auto& t : tasks) {
+    auto layout = std::make_shared<const AssemblyLayout>(t);
+    for (const char* h : {"cooperative", "random"}) entries.push_back({layout, make_scripted_human(h, t)});
+  }
+  AssemblyVecGame batch(entries, 8, 5);
+  std::mt19937_64 rng(3);
+  std::vector<int32_t> actions(8);
+  const auto products_played = [&](int steps) {
+    std::set<int> products, humans;
+    for (int step = 0; step < steps; ++step) {
+      random_actions(batch, rng, actions);
+      batch.step(actions);
+      for (int i = 0; i < 8; ++i)
+        if (batch.terminated()[i] || batch.truncated()[i]) {
+          products.insert(batch.product_of_entry(batch.episode_entries()[i]));
+          humans.insert(batch.episode_entries()[i] % 2);
+        }
+    }
+    EXPECT_EQ(humans.size(), 2u);
+    return products;
+  };
+  batch.draw_among_smallest(1);
+  batch.reset();
+  EXPECT_EQ(products_played(400), (std::set<int>{1})) << "the 4-operation product alone";
+  batch.draw_among_smallest(2);
+  batch.reset();
+  EXPECT_EQ(products_played(800), (std::set<int>{1, 2}));
+  batch.draw_among_smallest(3);
+  EXPECT_EQ(products_played(1200), (std::set<int>{0, 1, 2}));
 }
 
 TEST(AssemblyVecGame, EqualsSingleGames) {

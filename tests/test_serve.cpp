@@ -406,6 +406,66 @@ TEST_F(Serve, AJournalBringsEverySessionBack) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), bytes);
 }
 
+// --task: a graph policy trained on a two-operation product serves the gearbox, an episode
+// through the service ending as in the game; the journal records the product of each session,
+// so a restart on another product (its own task here) refuses to start, naming it, with every
+// byte kept; the same product again brings the session back. An MLP cannot serve another size.
+TEST_F(Serve, AGraphPolicyServesAnotherProductAndTheJournalKeepsWhichOne) {
+  TrainConfig c;
+  c.num_games = 8;
+  c.rollout_steps = 32;
+  c.total_steps = 1024;
+  c.network = "graph";
+  const fs::path run = root / "pair-graph";
+  Trainer(c, testing::file_of(testing::assembly_from(testing::kRobotThenHuman)), run).run();
+  const AssemblyTask gearbox = testing::assembly_from(testing::kGearboxAssembly);
+  ServiceOptions on_gearbox;
+  on_gearbox.journal_dir = root / ("journal_product_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(on_gearbox.journal_dir);
+  on_gearbox.product = std::make_shared<const TaskFile>(testing::file_of(gearbox));
+  std::string id;
+  {
+    DecisionService s({run}, on_gearbox);
+    const json policies = json::parse(s.policies_json());
+    ASSERT_EQ(policies.size(), 1u);
+    EXPECT_EQ(policies[0]["task"], gearbox.name);
+    EXPECT_EQ(policies[0]["product"].get<std::string>().rfind(gearbox.name + "#", 0), 0u) << policies[0];
+    const Call call = [&](const std::string& method, const std::string& path, const std::string& body, int expect) {
+      const ServiceReply r = s.handle(method, path, body);
+      EXPECT_EQ(r.status, expect) << method << " " << path << " " << body << " -> " << r.body;
+      return json::parse(r.body);
+    };
+    const Played p = play_assembly(call, "pair-graph", gearbox, scripted("cooperative", gearbox, 1));
+    EXPECT_TRUE(p.terminated);
+    id = call("POST", "/v1/sessions", R"({"policy": "pair-graph"})", 201)["session"];
+    call("POST", "/v1/sessions/" + id + "/actions", R"({"agent": "human", "action": "start:housing"})", 200);
+  }
+  const auto journal_bytes = [&] {
+    std::string all;
+    for (const auto& f : fs::directory_iterator(on_gearbox.journal_dir)) {
+      std::ifstream in(f.path());
+      all += f.path().filename().string() + ":" + std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    return all;
+  };
+  const std::string before = journal_bytes();
+  ServiceOptions own = on_gearbox;
+  own.product = nullptr;
+  try {
+    DecisionService s({run}, own);
+    ADD_FAILURE() << "replayed gearbox moves on the run's own task";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("opened on the product " + gearbox.name + "#"), std::string::npos) << e.problem();
+  }
+  EXPECT_EQ(journal_bytes(), before);
+  DecisionService again({run}, on_gearbox);
+  EXPECT_EQ(again.restored(), 2u);
+  EXPECT_EQ(again.handle("GET", "/v1/sessions/" + id, "").status, 200);
+  ServiceOptions mlp_on_line;
+  mlp_on_line.product = std::make_shared<const TaskFile>(testing::file_of(testing::assembly_from(kLine)));
+  EXPECT_THROW(DecisionService({root / "gearbox"}, mlp_on_line), InputError);
+}
+
 // A change the disk refuses (here: the file size limit, which fails a write as a full disk does)
 // is 503 and changes nothing in memory: the same request succeeds once the disk takes writes,
 // where a change applied before its record would answer 409 "already acted". A restart has

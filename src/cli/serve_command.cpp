@@ -65,7 +65,7 @@ bool is_loopback(const std::string& host) {
 struct Serve {
   std::vector<std::string> runs;
   HttpOptions http;
-  std::string token_file, tokens_file;
+  std::string token_file, tokens_file, task_file;
   ServiceOptions service_options;
 
   int run() {
@@ -81,6 +81,7 @@ struct Serve {
     sigaction(SIGTERM, &on_stop, nullptr);
     sigaction(SIGINT, &on_stop, nullptr);
     std::vector<std::filesystem::path> dirs(runs.begin(), runs.end());
+    if (!task_file.empty()) service_options.product = std::make_shared<const TaskFile>(load_task_file(task_file));
     DecisionService service(dirs, service_options);
     for (const auto& p : nlohmann::json::parse(service.policies_json())) {
       std::string line = fmt::format("policy {}: {} task '{}'", p["name"].get<std::string>(), p["kind"].get<std::string>(),
@@ -136,6 +137,10 @@ void add_serve_command(CLI::App& app, std::vector<Command>& commands) {
   auto s = std::make_shared<Serve>();
   CLI::App* cmd = app.add_subcommand("serve", "serve trained robots over HTTP: sessions, reported actions, the robot's next action");
   cmd->add_option("runs", s->runs, "the run folders to serve (each by its folder's name)")->required();
+  cmd->add_option("--task", s->task_file,
+                  "serve every run on this product instead of its own (a graph policy's: train.network graph); the journal "
+                  "replays each session on the product it was opened on only")
+      ->type_name("FILE");
   cmd->add_option("--host", s->http.host, "address to listen on; default 127.0.0.1");
   cmd->add_option("--port", s->http.port, "port; default 8080, 0 for any free one (printed)")->check(CLI::Range(0, 65535));
   cmd->add_option("--journal", s->service_options.journal_dir,

@@ -31,6 +31,7 @@ const std::vector<Field>& fields() {
       {"teach", &TrainConfig::teach, 0, 1000},
       {"teach_until", &TrainConfig::teach_until, 0, 1},
       {"teach_states", &TrainConfig::teach_states, 1, 1e10},
+      {"curriculum", &TrainConfig::curriculum, 0, 1},
       {"oracle_every", &TrainConfig::oracle_every, 1, 1e9},
       {"oracle_states", &TrainConfig::oracle_states, 1, 1e12},
       {"oracle_noise", &TrainConfig::oracle_noise, 0, 1},

@@ -23,6 +23,10 @@ struct TrainConfig {
   double teach = 0.0;
   double teach_until = 0.5;
   int64_t teach_states = 200000;
+  // Assembly across products: a curriculum over size. The products drawn grow from the smallest
+  // quarter (by operations) to all of them, linearly over this share of the run. 0: all from
+  // the start.
+  double curriculum = 0.0;
   int oracle_every = 10;         // human worst-case: iterations between refreshing the robot it answers
   int64_t oracle_states = 2000000;  // human worst-case: the exact programme's state limit (across products: shared among them)
   double oracle_noise = 0.0;     // human worst-case: probability of a random legal action instead

@@ -35,6 +35,9 @@ struct TrainingGames {
   // The kind's expert for the robot (train.teach): its move at each game's current state, as an
   // action index, or -1 where it has none; empty: the kind has no teacher.
   std::function<void(std::span<int32_t> expert)> teacher;
+  // Told at the start of every iteration (a resumed run's first included) the share of the run
+  // done, so that what the games draw may follow it (train.curriculum); empty: nothing follows.
+  std::function<void(double progress)> curriculum;
 };
 
 }  // namespace rarl

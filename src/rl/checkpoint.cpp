@@ -6,17 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "util/atomic_file.hpp"
+#include "util/fnv1a.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
 namespace {
 
 constexpr std::string_view kMagic = "RARL-CHECKPOINT 1\n";
-
-uint64_t fnv1a(std::string_view bytes, uint64_t h = 1469598103934665603ull) {
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 [[noreturn]] void corrupt(const std::filesystem::path& path, const std::string& what) {
   throw InputError({path.string(), 0, 0}, what, "expected a checkpoint written by rarl train");

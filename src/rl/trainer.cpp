@@ -64,6 +64,9 @@ struct Trainer::State {
         expert_now(c.num_games, -1) {
     if (c.teach > 0 && !games.teacher)
       throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (the assembly's exact programme teaches)");
+    if (c.curriculum > 0 && !games.curriculum)
+      throw InputError({"train.curriculum", 0, 0}, "a curriculum over size needs products of several sizes",
+                       "train.products or train.generate (assembly tasks), or train.curriculum: 0");
     for (Agent a : batch.agents())
       agents.push_back(std::make_unique<AgentLearner>(a, c, games.shape, batch.observation_size(), batch.num_actions()));
     for (auto& a : agents) warm_start(*a, a->agent == Agent::robot ? c.robot_init : c.human_init);
@@ -310,6 +313,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     const auto t0 = Clock::now();
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
     if (s.games.opponent && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_opponent();
+    if (s.games.curriculum) s.games.curriculum(static_cast<double>(s.iteration) / static_cast<double>(iterations));
     s.collect();
     const auto t1 = Clock::now();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;

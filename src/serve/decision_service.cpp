@@ -228,7 +228,7 @@ struct DecisionService::Impl {
     std::shared_ptr<Entry> e;
     try {
       e = make_entry(p, new_session_id(), std::string(caller));
-      Json r = {{"op", "create"}, {"session", e->id}, {"policy", name}};
+      Json r = {{"op", "create"}, {"session", e->id}, {"policy", name}, {"product", p.product()}};
       if (!caller.empty()) r["owner"] = caller;
       record(r);
     } catch (...) {
@@ -272,7 +272,13 @@ struct DecisionService::Impl {
       const std::string name = r.at("policy").get<std::string>();
       if (!policies.count(name))
         throw Refused{404, fmt::format("session '{}' is of the run '{}', which is not served", id, name)};
-      insert(make_entry(*policies.at(name), id, r.value("owner", std::string())));
+      ServedPolicy& p = *policies.at(name);
+      // Its moves are of the product it was opened on (older journals: the run's own task).
+      if (r.contains("product") ? r["product"] != p.product() : !p.on_own_task())
+        throw Refused{409, fmt::format("session '{}' was opened on the product {} of the run '{}', which is served on {} now: "
+                                       "serve the run on that product again (--task)",
+                                       id, r.value("product", std::string("of its own task")), name, p.product())};
+      insert(make_entry(p, id, r.value("owner", std::string())));
       ++session_count;
       return;
     }
@@ -434,7 +440,7 @@ struct DecisionService::Impl {
 DecisionService::DecisionService(const std::vector<fs::path>& runs, const ServiceOptions& options)
     : impl_(std::make_unique<Impl>(options)) {
   for (const auto& dir : runs) {
-    auto p = std::make_unique<ServedPolicy>(dir, options.runs);
+    auto p = std::make_unique<ServedPolicy>(dir, options.runs, options.product.get());
     if (impl_->policies.count(p->name()))
       throw InputError({dir.string(), 0, 0}, "two runs are named '" + p->name() + "'", "expected runs in folders of different names");
     impl_->policies.emplace(p->name(), std::move(p));

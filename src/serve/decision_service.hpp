@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/served_run.hpp"
+#include "core/task_file.hpp"
 #include "serve/journal.hpp"
 #include "serve/service_metrics.hpp"
 
@@ -46,6 +47,9 @@ struct ServiceOptions {
   std::filesystem::path journal_dir;  // empty: no journal
   JournalOptions journal{};
   ServeOptions runs{};                // for each run's kind (an assembly's certified bounds)
+  // --task: every run is served on this product instead of its own (a graph policy's); each
+  // session's journal records the product it was opened on, and is replayed on no other.
+  std::shared_ptr<const TaskFile> product{};
   size_t max_sessions = 10'000;       // POST /v1/sessions is 429 beyond
   double session_idle_seconds = 24 * 3600.0;  // a session untouched this long is closed; 0: never
   size_t max_decide_states = 10'000;  // a larger /v1/decide is 413

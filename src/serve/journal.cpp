@@ -104,7 +104,7 @@ void Journal::keep(const Json& r) {
   const std::string& op = r.at("op").get_ref<const std::string&>();
   const std::string& id = r.at("session").get_ref<const std::string&>();
   if (op == "create") {
-    kept_[id] = Kept{r.at("policy").get<std::string>(), r.value("owner", std::string()), {}};
+    kept_[id] = Kept{r.at("policy").get<std::string>(), r.value("owner", std::string()), r.value("product", std::string()), {}};
   } else if (op == "action") {
     kept_.at(id).actions.emplace_back(r.at("agent").get<std::string>(), r.at("action").get<std::string>());
   } else {
@@ -155,6 +155,7 @@ void Journal::replay(const Apply& apply) {
       } else {
         Json create = {{"op", "create"}, {"session", j.value("session", Json())}, {"policy", j.value("policy", Json())}};
         if (j.contains("owner")) create["owner"] = j["owner"];
+        if (j.contains("product")) create["product"] = j["product"];
         take(create, where);
         for (const Json& a : j.value("actions", Json::array())) {
           if (!a.is_array() || a.size() != 2) throw InputError(where, "an action of the snapshot is not [AGENT, ACTION]");
@@ -275,6 +276,7 @@ bool Journal::write_snapshot() {
         for (const auto& [agent, action] : s.actions) actions.push_back({agent, action});
         Json line = {{"session", id}, {"policy", s.policy}, {"actions", std::move(actions)}};
         if (!s.owner.empty()) line["owner"] = s.owner;
+        if (!s.product.empty()) line["product"] = s.product;
         put(line);
       }
       put({{"end", kept_.size()}});

@@ -81,7 +81,7 @@ class Journal {
   struct Batch;
   // A session as the snapshot keeps it.
   struct Kept {
-    std::string policy, owner;
+    std::string policy, owner, product;
     std::vector<std::pair<std::string, std::string>> actions;  // (agent, action)
   };
 

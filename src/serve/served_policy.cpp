@@ -1,11 +1,18 @@
 #include "serve/served_policy.hpp"
 
+#include <fmt/format.h>
+
 #include "rl/trained_run.hpp"
+#include "util/fnv1a.hpp"
 
 namespace rarl {
 
-ServedPolicy::ServedPolicy(const std::filesystem::path& dir, const ServeOptions& options)
-    : run_(load_trained_run(dir)), name_(run_.folder.name()), served_(run_.kind().serve(run_, options)) {}
+ServedPolicy::ServedPolicy(const std::filesystem::path& dir, const ServeOptions& options, const TaskFile* on)
+    : run_(load_trained_run(dir, on)),
+      name_(run_.folder.name()),
+      product_(fmt::format("{}#{:016x}", run_.task().name(), fnv1a(run_.kind().to_yaml(run_.task())))),
+      on_own_task_(on == nullptr),
+      served_(run_.kind().serve(run_, options)) {}
 
 ServedPolicy::~ServedPolicy() = default;
 
@@ -13,6 +20,7 @@ Json ServedPolicy::describe() const {
   Json j = {{"name", name_},
             {"kind", run_.kind().name()},
             {"task", run_.task().name()},
+            {"product", product_},
             {"agents", run_.human ? Json::array({"robot", "human"}) : Json::array({"robot"})}};
   served_->describe(j);
   return j;

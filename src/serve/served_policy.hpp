@@ -15,12 +15,17 @@ namespace rarl {
 
 class ServedPolicy {
  public:
-  // Loads the run in `dir` (InputError when it is not a finished run); its kind prepares what
-  // it serves (an assembly searches the robot's worst case within options.max_states).
-  ServedPolicy(const std::filesystem::path& dir, const ServeOptions& options);
+  // Loads the run in `dir` (InputError when it is not a finished run, or cannot play `on`); its
+  // kind prepares what it serves (an assembly searches the robot's worst case within
+  // options.max_states). `on`: another product to serve it on (a graph policy's); null: its own.
+  ServedPolicy(const std::filesystem::path& dir, const ServeOptions& options, const TaskFile* on = nullptr);
   ~ServedPolicy();
 
   const std::string& name() const { return name_; }
+  // The product served, as the journal records it with each session: its name and a
+  // fingerprint of its contents ("pump#5e1f...").
+  const std::string& product() const { return product_; }
+  bool on_own_task() const { return on_own_task_; }
 
   // {"name", "kind", "task", "agents"} and what the kind adds (an assembly: the certified
   // worst-case makespan).
@@ -34,7 +39,8 @@ class ServedPolicy {
  private:
   std::mutex mutex_;  // over served_ and the learner it calls
   TrainedRun run_;
-  std::string name_;
+  std::string name_, product_;
+  bool on_own_task_;
   std::unique_ptr<ServedRun> served_;
 };
 

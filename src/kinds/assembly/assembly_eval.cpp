@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <fmt/format.h>
+
 #include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 #include "util/input_error.hpp"
@@ -42,6 +44,7 @@ WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t
   request.budget = budget;
   request.policy = &policy;
   request.max_states = max_states;
+  request.bound_past_limit = true;
   const AssemblyTask task = with_budget(assembly_task(run), budget);
   ExactSolver solver(task, request);
   const SolveResult r = solver.solve();
@@ -49,6 +52,7 @@ WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t
   w.seconds = r.seconds;
   if (!r.exact) {
     w.why_not = r.why_not;
+    if (r.upper > 0 && r.upper < kUnbounded) w.at_most = r.upper;
     return w;
   }
   if (r.value == kUnbounded) {
@@ -72,6 +76,19 @@ Chooser scripted_chooser(const std::string& spec, const AssemblyTask& task, uint
   return [h, rng](const AssemblyGame& g, AssemblyAction robot_now) {
     return h->act({g.layout(), g.state(), g.view(), g.mask(Agent::human), robot_now}, *rng);
   };
+}
+
+std::string learned_worst_text(const Certificate& c) {
+  const WorstCase& w = c.learned_worst;
+  if (w.value) return std::to_string(*w.value);
+  if (w.unbounded) return "unbounded";
+  std::vector<std::string> known;
+  if (c.learned_cut_off_at) known.push_back(fmt::format("did not finish ({}: cut off at {})", c.learned_cut_off_by, *c.learned_cut_off_at));
+  else if (c.learned_worst_found) known.push_back(fmt::format(">= {} ({})", *c.learned_worst_found, c.learned_worst_found_by));
+  if (w.at_most) known.push_back(fmt::format("<= {} (bound)", *w.at_most));
+  std::string text;
+  for (const std::string& k : known) text += (text.empty() ? "" : ", ") + k;
+  return text.empty() ? "?" : text;
 }
 
 WorstFound worst_found(const AssemblyTask& task, const Chooser& robot, const std::vector<NamedChooser>& humans) {

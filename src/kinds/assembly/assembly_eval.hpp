@@ -28,6 +28,9 @@ ObservedPolicy learned_policy(Policy& learner);
 struct WorstCase {
   std::optional<int> value;  // empty past the state limit, or when unbounded
   bool unbounded = false;    // a human within the budgets keeps the robot from ever finishing
+  // Past the state limit: a makespan the shielded robot is proven never to exceed (the work
+  // left bounds the states not searched; see work_bound in the solver)
+  std::optional<int> at_most;
   int64_t states = 0;
   double seconds = 0;
   std::string why_not;
@@ -65,6 +68,10 @@ struct Certificate {
   std::optional<int> learned_cut_off_at;  // one of them kept it from finishing by max_time
   std::string learned_cut_off_by;
 };
+
+// The learned robot's worst case in a few words: "57", "unbounded", or past the exact
+// programme what is known of it: ">= 150 (sloppy), <= 612 (bound)", "did not finish (...)".
+std::string learned_worst_text(const Certificate& c);
 Certificate certify(TrainedRun& run, const ValueOptions& options);
 // The same with the task's values already computed (a study certifies several seeds at once).
 Certificate certify(TrainedRun& run, const AssemblyValues& values, const ValueOptions& options);

@@ -34,6 +34,7 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
                     {"worst", value_json(w.value)},
                     {"worst_exact", w.value.has_value() || w.unbounded},
                     {"worst_unbounded", w.unbounded},
+                    {"worst_at_most", value_json(w.value ? w.value : w.at_most)},
                     {"worst_states", w.states},
                     {"worst_seconds", w.seconds}};
     if (!w.value && !w.unbounded) {
@@ -53,11 +54,7 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
     out << ordered.dump(2) << "\n";
     return;
   }
-  const std::string worst = w.value ? std::to_string(*w.value)
-                            : w.unbounded            ? "unbounded"
-                            : c.learned_cut_off_at  ? fmt::format("did not finish ({}: cut off at {})", c.learned_cut_off_by, *c.learned_cut_off_at)
-                            : c.learned_worst_found ? fmt::format(">= {} ({})", *c.learned_worst_found, c.learned_worst_found_by)
-                                                    : "?";
+  const std::string worst = learned_worst_text(c);
   out << "certification of " << run.folder.dir.string() << " (the learned robot plays greedily)\n\n";
   out << values_text(task, v,
                            {{"learned", c.learned_nominal_complete ? std::to_string(c.learned_nominal) : "cut off", worst}});
@@ -71,8 +68,9 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
   else if (w.unbounded)
     out << "  T_worst unbounded: " << w.why_not << " (exact: " << w.states << " states)\n";
   else if (!w.value)
-    out << "  T_worst beyond the exact programme (" << w.why_not << "); " << worst
-        << " is the worst the other human models reached\n";
+    out << "  T_worst beyond the exact programme (" << w.why_not << "): " << worst
+        << (w.at_most ? "; the bound holds against every human within the budgets" : "")
+        << "\n";
 }
 
 }  // namespace
@@ -100,8 +98,9 @@ void evaluate_assembly_runs(std::span<TrainedRun> runs, const EvalRequest& o, st
               {"best", ev.completed ? Json(ev.best) : Json(nullptr)}, {"worst", ev.completed ? Json(ev.worst) : Json(nullptr)},
               {"mean_mistakes", ev.mean_mistakes}, {"mean_delay", ev.mean_delay}};
     if (ev.worst_case) {
-      j["worst_case"] = {{"value", value_json(ev.worst_case->value)}, {"unbounded", ev.worst_case->unbounded},
-                         {"states", ev.worst_case->states}, {"seconds", ev.worst_case->seconds}};
+      const WorstCase& w = *ev.worst_case;
+      j["worst_case"] = {{"value", value_json(w.value)}, {"unbounded", w.unbounded}, {"at_most", value_json(w.value ? w.value : w.at_most)},
+                         {"states", w.states}, {"seconds", w.seconds}};
       if (!ev.worst_case->value) j["worst_case"]["why_not"] = ev.worst_case->why_not;
     }
     j["first_episode"] = schedule_json(task, ev.first.schedule);
@@ -111,8 +110,9 @@ void evaluate_assembly_runs(std::span<TrainedRun> runs, const EvalRequest& o, st
   if (ev.worst_case) {
     const WorstCase& w = *ev.worst_case;
     if (!w.value) {
-      out << "T_worst of the learned robot: " << (w.unbounded ? "unbounded: " : "beyond the exact programme: ") << w.why_not
-                << "\n";
+      out << "T_worst of the learned robot: " << (w.unbounded ? "unbounded: " : "beyond the exact programme: ") << w.why_not;
+      if (w.at_most) out << "; it never exceeds " << *w.at_most << " (bound)";
+      out << "\n";
       return;
     }
     out << fmt::format("T_worst of the learned robot (greedy) on '{}', K = {}, D = {}: {}  (exact: {} states, {:.2f} s)\n",

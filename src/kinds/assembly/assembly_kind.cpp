@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/kind_registry.hpp"
 #include "kinds/assembly/assembly_environment.hpp"
 #include "kinds/assembly/assembly_eval_text.hpp"
@@ -61,7 +64,8 @@ class AssemblyKind final : public Kind {
       throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
                        "train.network: mlp for assembly tasks");
     const std::vector<AssemblyTask> products = training_products(task, c);
-    if (products.size() > 1) return training_across(products, c, copies);
+    const std::vector<std::string> humans = c.mode == "single" ? training_humans(c) : std::vector<std::string>{};
+    if (products.size() > 1 || humans.size() > 1) return training_across(t, products, humans, c, copies);
     auto layout = std::make_shared<const AssemblyLayout>(task);
     TrainingGames g;
     g.shape = network_input(t, c);
@@ -85,11 +89,15 @@ class AssemblyKind final : public Kind {
     g.batch = std::move(games);
     return g;
   }
-  // Several products in one batch (train.products, train.generate): the graph network, which
-  // reads a product of any size, and a human with each (scripted, or an exact oracle per product).
-  TrainingGames training_across(const std::vector<AssemblyTask>& products, const TrainConfig& c, const PolicyFactory& copies) const {
-    const std::string where = c.generate.empty() ? "train.products" : "train.generate";
-    if (c.network != "graph")
+  // Several products in one batch (train.products, train.generate), several humans mixed per
+  // game (train.human: a list), or both: one entry per product and human, each episode drawing
+  // its own. Several products need the graph network, which reads a product of any size; the
+  // humans are scripted, or an exact oracle per product.
+  TrainingGames training_across(const TaskFile& t, const std::vector<AssemblyTask>& products, const std::vector<std::string>& humans,
+                                const TrainConfig& c, const PolicyFactory& copies) const {
+    const bool across = products.size() > 1;
+    const std::string where = !across ? "train.human" : c.generate.empty() ? "train.products" : "train.generate";
+    if (across && c.network != "graph")
       throw InputError({where, 0, 0}, "training across products needs a network that reads any size",
                        "train.network: graph");
     if (c.mode != "single")
@@ -102,31 +110,48 @@ class AssemblyKind final : public Kind {
     TrainConfig each = c;
     each.oracle_states = std::max<int64_t>(1, c.oracle_states / static_cast<int64_t>(products.size()));
     for (const AssemblyTask& p : products) {
-      std::shared_ptr<const ScriptedHuman> human;
-      if (c.human == "worst-case") {
-        // Each product's oracle reads the robot through that product's own observation.
-        const TaskFile own = assembly_task_file(p);
-        oracles.push_back(std::make_shared<OracleHuman>(p, each, copies(network_input(own, c), num_actions(own))));
-        human = oracles.back();
-      } else {
-        try {
-          human = make_scripted_human(c.human, p);
-        } catch (const std::invalid_argument& e) {
-          throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
+      auto layout = std::make_shared<const AssemblyLayout>(p);
+      for (const std::string& spec : humans) {
+        std::shared_ptr<const ScriptedHuman> human;
+        if (spec == "worst-case") {
+          // Each product's oracle reads the robot through that product's own observation.
+          const TaskFile own = assembly_task_file(p);
+          oracles.push_back(std::make_shared<OracleHuman>(p, each, copies(network_input(own, c), num_actions(own))));
+          human = oracles.back();
+        } else {
+          try {
+            human = make_scripted_human(spec, p);
+          } catch (const std::invalid_argument& e) {
+            throw InputError({"train.human", 0, 0}, e.what(), std::string("one of worst-case, ") + kScriptedHumanNames);
+          }
         }
+        mix.push_back({layout, std::move(human)});
       }
-      mix.push_back({std::make_shared<const AssemblyLayout>(p), std::move(human)});
       graphs.push_back(&p);
     }
     auto games = std::make_unique<AssemblyVecGame>(std::move(mix), c.num_games, c.seed ^ 0x5eedull);
     TrainingGames g;
-    g.shape = {games->observation_size(), 1, 1};
-    g.shape.graph = std::make_shared<const GraphInput>(assembly_graph_input(graphs));
-    g.describe = [p = games.get()](int game, int, Json& j) {
+    if (across) {
+      g.shape = {games->observation_size(), 1, 1};
+      g.shape.graph = std::make_shared<const GraphInput>(assembly_graph_input(graphs));
+    } else {
+      g.shape = network_input(t, c);
+    }
+    g.describe = [p = games.get(), across, mixed = humans.size() > 1, humans](int game, int, Json& j) {
       if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
-      j["product"] = p->episode_products()[game];
+      const int entry = p->episode_entries()[game];
+      if (across) j["product"] = p->product_of_entry(entry);
+      if (mixed) j["human"] = humans[static_cast<size_t>(entry) % humans.size()];
     };
     if (!oracles.empty()) g.opponent = std::make_shared<OracleHumans>(std::move(oracles));
+    if (across && c.curriculum > 0) {
+      // From the smallest quarter of the products to all of them over train.curriculum of the run.
+      g.curriculum = [p = games.get(), count = static_cast<double>(products.size()), share = c.curriculum](double progress) {
+        p->draw_among_smallest(static_cast<int>(std::ceil(count * std::min(1.0, 0.25 + 0.75 * progress / share))));
+      };
+      g.curriculum(0.0);
+      games->reset();  // the first episodes too
+    }
     add_teacher(g, *games, products, c);
     g.batch = std::move(games);
     return g;
@@ -151,7 +176,9 @@ class AssemblyKind final : public Kind {
     if (c.network == "graph") s.graph = std::make_shared<const GraphInput>(assembly_graph_input(assembly(t)));
     return s;
   }
-  std::string partner(const TrainConfig& c) const override { return "with the " + c.human + " human"; }
+  std::string partner(const TrainConfig& c) const override {
+    return c.human.find(',') == std::string::npos ? "with the " + c.human + " human" : "with the humans " + c.human;
+  }
 
   void rollout(const TaskFile& t, const RolloutRequest& r, std::ostream& out) const override { assembly_rollout(assembly(t), r, out); }
   void evaluate(std::span<TrainedRun> runs, const EvalRequest& r, std::ostream& out) const override {

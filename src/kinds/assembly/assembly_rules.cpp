@@ -51,18 +51,20 @@ struct ShieldView {
         return true;
     return false;
   }
+  bool human_could_start(OpIndex x) const {
+    return x >= 0 && L.can(Agent::human, x) && todo(x) && (ep.mistakes_left > 0 || missing[x] == 0);
+  }
   // May the human's answer to a robot wait (x < 0) or hold of x be a wait that uses nothing?
   // Under alternating turns it has answered already; under simultaneous it decides now: its
-  // waits are free when nothing correct is open, and with d = 0 a start lost to the hold is one.
+  // waits are free when nothing correct is open, and with d = 0 a start lost to the hold is one
+  // (a correct start or, while k > 0, a mistake's: holding part after part the human reaches
+  // for out of order would otherwise stall it for ever).
   bool human_may_idle(OpIndex x) const {
     const Work h = ep.agent[index_of(Agent::human)].work;
     if (h == Work::wait) return !ep.human_open;
     if (h != Work::free) return false;
     if (!ep.human_open) return true;
-    return x >= 0 && ep.delay_left == 0 && todo(x) && missing[x] == 0 && L.can(Agent::human, x) && x != ep.held;
-  }
-  bool human_could_start(OpIndex x) const {
-    return x >= 0 && L.can(Agent::human, x) && todo(x) && (ep.mistakes_left > 0 || missing[x] == 0);
+    return ep.delay_left == 0 && human_could_start(x) && x != ep.held;
   }
   // A hold that lets the human idle is still the robot's to take once, under simultaneous turns,
   // when it has work for the next instant: it takes a part the human could start from it at this

@@ -78,13 +78,7 @@ std::string nominal_text(const Certificate& c) {
   return c.learned_nominal_complete ? std::to_string(c.learned_nominal) : fmt::format("cut off at {}", c.learned_nominal);
 }
 
-std::string worst_text(const RunResult& r) {
-  const WorstCase& w = r.cert.learned_worst;
-  if (w.value) return std::to_string(*w.value);
-  if (w.unbounded) return "unbounded";
-  if (r.cert.learned_cut_off_at) return fmt::format("did not finish ({})", r.cert.learned_cut_off_by);
-  return r.cert.learned_worst_found ? fmt::format("≥ {}", *r.cert.learned_worst_found) : "?";
-}
+std::string worst_text(const RunResult& r) { return learned_worst_text(r.cert); }
 
 // The best (lowest) worst case among the baselines, exact or found.
 std::optional<int> best_baseline_worst(const ProductResult& p, bool& exact) {
@@ -261,6 +255,7 @@ Json run_json(const ProductResult& p, const RunResult& r) {
                   {"worst", w.value ? Json(*w.value) : Json(nullptr)},
                   {"worst_exact", w.value.has_value() || w.unbounded},
                   {"worst_unbounded", w.unbounded},
+                  {"worst_at_most", w.value ? Json(*w.value) : w.at_most ? Json(*w.at_most) : Json(nullptr)},
                   {"worst_found", r.cert.learned_worst_found ? Json(*r.cert.learned_worst_found) : Json(nullptr)},
                   {"worst_found_by", r.cert.learned_worst_found_by},
                   {"worst_cut_off_at", r.cert.learned_cut_off_at ? Json(*r.cert.learned_cut_off_at) : Json(nullptr)},

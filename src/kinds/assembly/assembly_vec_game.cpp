@@ -1,6 +1,7 @@
 #include "kinds/assembly/assembly_vec_game.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <stdexcept>
 
 #include "core/snapshot_bytes.hpp"
@@ -31,39 +32,60 @@ int widest(const std::vector<AssemblyProduct>& products) {
   return n;
 }
 
-// Padded, the observation ends with the product's index.
-int observation_size_of(const std::vector<AssemblyProduct>& products) {
-  return assembly_observation_size(widest(products)) + (products.size() > 1 ? 1 : 0);
+// Each entry's product: the index of its layout among the distinct ones, in first-seen order.
+std::vector<int32_t> products_of(const std::vector<AssemblyProduct>& entries) {
+  std::vector<const AssemblyLayout*> seen;
+  std::vector<int32_t> of;
+  for (const auto& e : entries) {
+    const auto it = std::find(seen.begin(), seen.end(), e.layout.get());
+    of.push_back(static_cast<int32_t>(it - seen.begin()));
+    if (it == seen.end()) seen.push_back(e.layout.get());
+  }
+  return of;
+}
+
+int count_products(const std::vector<AssemblyProduct>& entries) {
+  const std::vector<int32_t> of = products_of(entries);
+  return of.empty() ? 0 : 1 + *std::max_element(of.begin(), of.end());
+}
+
+// Of several products, the observation ends with the product's index.
+int observation_size_of(const std::vector<AssemblyProduct>& entries) {
+  return assembly_observation_size(widest(entries)) + (count_products(entries) > 1 ? 1 : 0);
 }
 
 }  // namespace
 
-AssemblyVecGame::AssemblyVecGame(std::vector<AssemblyProduct> products, int num_games, uint64_t seed)
-    : VecGameOf(num_games, slots_for(products), observation_size_of(products), num_assembly_actions(widest(products)),
+AssemblyVecGame::AssemblyVecGame(std::vector<AssemblyProduct> entries, int num_games, uint64_t seed)
+    : VecGameOf(num_games, slots_for(entries), observation_size_of(entries), num_assembly_actions(widest(entries)),
                 /*shaping=*/false),
-      products_(std::move(products)),
-      width_(widest(products_)),
+      entries_(std::move(entries)),
+      product_of_(products_of(entries_)),
+      num_products_(count_products(entries_)),
+      width_(widest(entries_)),
       rng_(seed),
       draw_(seed ^ 0xd1ceull) {
   const size_t games = static_cast<size_t>(num_games), n = width_;
-  product_.assign(games, 0);
+  entry_.assign(games, 0);
+  drawable_.resize(entries_.size());
+  std::iota(drawable_.begin(), drawable_.end(), 0);
   episodes_.resize(games);
   status_.resize(games * n);
   missing_.resize(games * n);
-  if (products_.front().human) human_masks_.resize(games * num_actions());
+  if (entries_.front().human) human_masks_.resize(games * num_actions());
   if (padded()) {  // per game: the rules rewrite only what changed in a step
     scratch_obs_.resize(games * kNumAgents * assembly_observation_size(width_));
     scratch_masks_.resize(games * kNumAgents * num_actions());
   }
   deciding_.assign(deciding_.size(), 0);
   episode_times_.assign(games, 0);
-  episode_products_.assign(games, 0);
+  episode_entries_.assign(games, 0);
   reset();
 }
 
 AssemblyBuffers AssemblyVecGame::buffers(int game) {
   const size_t g = static_cast<size_t>(game), n = width_;
-  const AssemblyProduct& p = products_[product_[game]];
+  const AssemblyProduct& p = entry(game);
   AssemblyBuffers b{status_.data() + g * n, missing_.data() + g * n, {}, {}};
   const bool scripted = p.human != nullptr;
   for (int a = 0; a < slots(); ++a) {
@@ -81,14 +103,14 @@ AssemblyBuffers AssemblyVecGame::buffers(int game) {
 
 void AssemblyVecGame::publish(int game) {
   if (!padded()) return;
-  const int n = products_[product_[game]].layout->n, F = kOpFeatures, G = kGlobalFeatures;
+  const int n = layout(game).n, F = kOpFeatures, G = kGlobalFeatures;
   for (int a = 0; a < slots(); ++a) {
     const float* src = own_observation(game, a);
     float* obs = observation_row(game, a);
     std::copy_n(src, n * F, obs);
     std::fill(obs + n * F, obs + width_ * F, 0.0f);
     std::copy_n(src + n * F, G, obs + width_ * F);
-    obs[width_ * F + G] = static_cast<float>(product_[game]);
+    obs[width_ * F + G] = static_cast<float>(product(game));
     const uint8_t* m = own_mask(game, a);
     uint8_t* mask = mask_row(game, a);
     std::fill_n(mask, num_actions(), uint8_t{0});
@@ -99,9 +121,20 @@ void AssemblyVecGame::publish(int game) {
 
 int32_t AssemblyVecGame::product_action(int game, int32_t index) const {
   if (!padded() || index <= 0) return index;
-  const int n = products_[product_[game]].layout->n, verb = (index - 1) / width_, x = (index - 1) % width_;
+  const int n = layout(game).n, verb = (index - 1) / width_, x = (index - 1) % width_;
   if (x >= n) throw std::invalid_argument("an action on an operation past the game's product");
   return 1 + verb * n + x;
+}
+
+void AssemblyVecGame::draw_among_smallest(int count) {
+  std::vector<int> size(num_products_), by_size(num_products_), rank(num_products_);
+  for (size_t e = 0; e < entries_.size(); ++e) size[product_of_[e]] = entries_[e].layout->n;
+  std::iota(by_size.begin(), by_size.end(), 0);
+  std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return size[a] < size[b]; });
+  for (int i = 0; i < num_products_; ++i) rank[by_size[i]] = i;
+  drawable_.clear();
+  for (size_t e = 0; e < entries_.size(); ++e)
+    if (rank[product_of_[e]] < std::max(count, 1)) drawable_.push_back(static_cast<int32_t>(e));
 }
 
 void AssemblyVecGame::publish_deciding(int game) {
@@ -110,7 +143,7 @@ void AssemblyVecGame::publish_deciding(int game) {
 
 AssemblyAction AssemblyVecGame::scripted_choice(int game, AssemblyAction robot_now) {
   const size_t n = width_, acts = num_actions();
-  const AssemblyProduct& p = products_[product_[game]];
+  const AssemblyProduct& p = entry(game);
   const AssemblyDecision d{*p.layout, episodes_[game], {status_.data() + game * n, missing_.data() + game * n},
                            std::span(human_masks_).subspan(game * acts, p.layout->num_actions), robot_now};
   return p.human->act(d, rng_);
@@ -127,11 +160,11 @@ void AssemblyVecGame::settle(int game, const AssemblyBuffers& b, double reward[k
 }
 
 void AssemblyVecGame::start_episode(int game) {
-  if (padded()) product_[game] = static_cast<int32_t>(draw_.below(products_.size()));
+  if (drawn()) entry_[game] = drawable_[draw_.below(drawable_.size())];
   const AssemblyBuffers b = buffers(game);
   reset_assembly(layout(game), episodes_[game], b);
   double ignored[kNumAgents] = {0, 0};  // the human moves first at time 0: no time passes
-  if (products_[product_[game]].human) settle(game, b, ignored);
+  if (entry(game).human) settle(game, b, ignored);
   publish(game);
   publish_deciding(game);
 }
@@ -144,7 +177,7 @@ void AssemblyVecGame::start_episode(int game) {
   int32_t actions[kNumAgents] = {product_action(game, padded_actions[0]), 0};
   double reward[kNumAgents];
   bool acted[kNumAgents];
-  if (products_[product_[game]].human) {
+  if (entry(game).human) {
     if (ep.decides(Agent::human)) actions[1] = action_index(scripted_choice(game, action_at(actions[0], L.n)), L.n);
     step_assembly(L, ep, b, actions, outcome_);
     for (int a = 0; a < kNumAgents; ++a) reward[a] = outcome_.reward[a], acted[a] = outcome_.acted[a];
@@ -173,23 +206,25 @@ void AssemblyVecGame::end_episode(int game) {
     episode_returns_[row(game) + a] = static_cast<float>(ep.returns[a]);
   episode_lengths_[game] = ep.steps;
   episode_times_[game] = ep.t;
-  episode_products_[game] = product_[game];
+  episode_entries_[game] = entry_[game];
 }
 
 // Episodes are plain structs, so the snapshot is their bytes, then the per-game buffers and the
-// scripted human's random state (and, for several products, each game's product, the draw and
-// the rows as the products lay them out).
+// scripted human's random state (and, for several entries, each game's entry and the draw; for
+// several products, the rows as the products lay them out).
 std::string AssemblyVecGame::snapshot() const {
   std::vector<std::span<const std::byte>> parts = {bytes_of(episodes_), bytes_of(status_),     bytes_of(missing_), bytes_of(observations_),
                                          bytes_of(masks_),    bytes_of(human_masks_), value_bytes(rng_)};
-  if (padded()) parts.insert(parts.end(), {bytes_of(product_), value_bytes(draw_), bytes_of(scratch_obs_), bytes_of(scratch_masks_)});
+  if (drawn()) parts.insert(parts.end(), {bytes_of(entry_), value_bytes(draw_)});
+  if (padded()) parts.insert(parts.end(), {bytes_of(scratch_obs_), bytes_of(scratch_masks_)});
   return save_parts(parts);
 }
 
 void AssemblyVecGame::restore(std::string_view bytes) {
   std::vector<std::span<std::byte>> parts = {bytes_of(episodes_), bytes_of(status_),      bytes_of(missing_), bytes_of(observations_),
                                         bytes_of(masks_),    bytes_of(human_masks_), value_bytes(rng_)};
-  if (padded()) parts.insert(parts.end(), {bytes_of(product_), value_bytes(draw_), bytes_of(scratch_obs_), bytes_of(scratch_masks_)});
+  if (drawn()) parts.insert(parts.end(), {bytes_of(entry_), value_bytes(draw_)});
+  if (padded()) parts.insert(parts.end(), {bytes_of(scratch_obs_), bytes_of(scratch_masks_)});
   load_parts(bytes, parts);
   for (int i = 0; i < num_games(); ++i) publish_deciding(i);
 }

@@ -7,10 +7,12 @@
 // each step then runs from one robot decision to the next, the human's decisions in between
 // played by the script, their rewards summed. step() never allocates.
 //
-// A batch of several products (training across products) draws each episode's product from
-// its own seeded generator, and lays every game out as the largest product: operation rows
-// and actions past a product's own are padding (observation 0, mask 0), and each observation
-// ends with one more float, the product's index (the graph policy's GraphInput::indexed).
+// A batch of several entries (training across products, or with humans mixed) draws each
+// episode's entry, a product and the human it plays with, from its own seeded generator. Of
+// several products it lays every game out as the largest: operation rows and actions past a
+// product's own are padding (observation 0, mask 0), and each observation ends with one more
+// float, the product's index (the graph policy's GraphInput::indexed). Entries that share a
+// layout (the same pointer) are the same product.
 #include <memory>
 #include <span>
 #include <string>
@@ -35,16 +37,24 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   // feeds its random choices.
   AssemblyVecGame(std::shared_ptr<const AssemblyLayout> layout, int num_games,
                   std::shared_ptr<const ScriptedHuman> human = nullptr, uint64_t seed = 0);
-  // Several products; all with a scripted human or none.
-  AssemblyVecGame(std::vector<AssemblyProduct> products, int num_games, uint64_t seed);
+  // Several entries; all with a scripted human or none.
+  AssemblyVecGame(std::vector<AssemblyProduct> entries, int num_games, uint64_t seed);
 
-  const AssemblyLayout& layout(int game = 0) const { return *products_[product_[game]].layout; }
-  int product(int game) const { return product_[game]; }  // index into the products given
-  int num_products() const { return static_cast<int>(products_.size()); }
+  const AssemblyLayout& layout(int game = 0) const { return *entries_[entry_[game]].layout; }
+  // The product of game i: an index into the distinct layouts, in the order the entries first
+  // name them (so, without repeats, into the entries given).
+  int product(int game) const { return product_of_[entry_[game]]; }
+  int num_products() const { return num_products_; }
+  const AssemblyProduct& entry(int game) const { return entries_[entry_[game]]; }
   // The makespan of each game that terminated in the last step (t when truncated).
   std::span<const int32_t> episode_times() const { return episode_times_; }
-  // The product of each game whose episode ended in the last step (the game has drawn its next).
-  std::span<const int32_t> episode_products() const { return episode_products_; }
+  // The entry of each game whose episode ended in the last step (the game has drawn its next).
+  std::span<const int32_t> episode_entries() const { return episode_entries_; }
+  int product_of_entry(int entry) const { return product_of_[entry]; }
+  const AssemblyProduct& entry_at(int entry) const { return entries_[entry]; }
+  // A curriculum: episodes started from now on draw among the entries of the `count` products
+  // of fewest operations (ties in the order given); by default among all entries.
+  void draw_among_smallest(int count);
 
   std::string snapshot() const override;
   void restore(std::string_view bytes) override;
@@ -65,7 +75,8 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   StepEnd play_step(int game, const int32_t* actions);
   void end_episode(int game);
 
-  bool padded() const { return products_.size() > 1; }
+  bool padded() const { return num_products_ > 1; }
+  bool drawn() const { return entries_.size() > 1; }
   AssemblyBuffers buffers(int game);
   void publish(int game);  // padded: the product's observation and mask rows into the game's
   void publish_deciding(int game);
@@ -74,10 +85,13 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   // Plays the scripted human's decisions until the robot decides or the episode ends.
   void settle(int game, const AssemblyBuffers& b, double reward[kNumAgents]);
 
-  std::vector<AssemblyProduct> products_;
+  std::vector<AssemblyProduct> entries_;
+  std::vector<int32_t> product_of_;  // [entry]
+  int num_products_;
   int width_;  // operations of the largest product: the stride of the per-game buffers
-  SplitMix64 rng_, draw_;  // the scripted human's choices; each episode's product
-  std::vector<int32_t> product_;  // [game]
+  SplitMix64 rng_, draw_;  // the scripted human's choices; each episode's entry
+  std::vector<int32_t> entry_;  // [game]
+  std::vector<int32_t> drawable_;  // the entries an episode may draw
   std::vector<AssemblyEpisode> episodes_;
   std::vector<uint8_t> status_;       // [game][width]
   std::vector<int16_t> missing_;      // [game][width]
@@ -91,7 +105,7 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   uint8_t* own_mask(int game, int slot) {
     return scratch_masks_.data() + (static_cast<size_t>(game) * kNumAgents + slot) * num_actions();
   }
-  std::vector<int32_t> episode_times_, episode_products_;
+  std::vector<int32_t> episode_times_, episode_entries_;
   AssemblyStepOutcome outcome_;
 };
 

@@ -74,6 +74,22 @@ GenerateSpec parse_generate_spec(std::string_view text) {
   return g;
 }
 
+std::vector<std::string> training_humans(const TrainConfig& c) {
+  std::vector<std::string> out;
+  std::string_view list = c.human;
+  do {
+    const std::string item(next_item(list));
+    if (item.empty())
+      throw InputError({"train.human", 0, 0}, fmt::format("'{}' has an empty item", c.human),
+                       "one human, or several separated by commas, e.g. worst-case,sloppy:0.3");
+    if (std::find(out.begin(), out.end(), item) != out.end())
+      throw InputError({"train.human", 0, 0}, fmt::format("'{}' names {} twice", c.human, item),
+                       "each human once; the humans are drawn with equal chances");
+    out.push_back(item);
+  } while (!list.empty());
+  return out;
+}
+
 std::vector<AssemblyTask> training_products(const AssemblyTask& task, const TrainConfig& c) {
   std::vector<AssemblyTask> out = {task};
   // Each listed entry: a task file, or a folder whose .yaml files are tasks (in name order).

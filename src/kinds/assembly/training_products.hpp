@@ -23,4 +23,9 @@ GenerateSpec parse_generate_spec(std::string_view text);
 
 std::vector<AssemblyTask> training_products(const AssemblyTask& task, const TrainConfig& config);
 
+// train.human as a list: one human, or several (comma-separated) mixed per game, each episode
+// drawing its own (e.g. worst-case,sloppy:0.3,cooperative). InputError at train.human on an
+// empty item or a repeat.
+std::vector<std::string> training_humans(const TrainConfig& config);
+
 }  // namespace rarl

@@ -225,6 +225,7 @@ class Core {
       if (req.policy) {
         policy_ = *req.policy;
         observer_.emplace(t);
+        bound_past_limit_ = req.bound_past_limit;
       } else if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_) {
         throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
       } else {
@@ -535,7 +536,7 @@ class Core {
       if (s.h.kind == kWait) return !now.human_open;
       if (s.h.kind != kFree) return false;
       if (!now.human_open) return true;
-      return x >= 0 && s.d == 0 && now.ready.test(x) && x != s.held;
+      return x >= 0 && s.d == 0 && (now.ready.test(x) || s.k > 0) && x != s.held;  // a start or a mistake lost
     };
     const bool hold_once = to_pending && has_work && s.held < 0;
     // Among equal values the first move tried is kept: work, then waiting, then holding.
@@ -618,14 +619,26 @@ class Core {
     return delta * unit_ + rest;
   }
 
-  // An upper bound on the time to go of a robot rule (worst_case) against any human: the rule
-  // never holds and never waits while an operation is open to it, so at every time unit until
-  // the end an agent works or the human spends delay (were both idle with nothing under way,
-  // the first operation not done in precedence order would be open to an agent that can do it).
-  // So the time left is at most the work left, every job at its slower agent's time: the jobs
-  // under way (and the human's wait), a start of every operation not done, a rework of every
-  // defective one, a mistake and its rework for each mistake left; plus the delay left.
+  // An upper bound on the time to go of a robot rule or shielded policy (worst_case) against
+  // any human. Call a time unit idle when no agent works on a start, mistake or rework and the
+  // human spends no delay. A rule never holds and never waits while an operation is open to it,
+  // so no unit is idle (were both idle with nothing under way, the first operation not done in
+  // precedence order would be open to an agent that can do it): the time left is at most the
+  // work left, every job at its slower agent's time: the jobs under way (and the human's wait),
+  // a start of every operation not done, a rework of every defective one, a mistake and its
+  // rework for each mistake left; plus the delay left. Each other unit takes one from that sum.
+  // A shielded policy (robot_stalls) may idle, but never two units in a row: an idle unit is
+  // (i) a once-in-a-row hold answered by a free human wait, after which the robot still has
+  // work, the part is protected and every move left to it makes the next unit work or delay; or
+  // (ii) a wait with no work for the robot nor the human, which the precedence graph allows
+  // only while a hold ending now protects the human's one open part: the hold before it was not
+  // (i) (the robot had no work), and the next unit the part is open and the human must take it,
+  // err or spend delay. So at most one idle unit per working one, plus one: 2 x work + 1.
   int64_t work_bound(const State<W>& s) const {
+    const int64_t work = work_left(s);
+    return policy_ ? 2 * work + 1 : work;
+  }
+  int64_t work_left(const State<W>& s) const {
     int64_t work = s.d + s.k * (longest_mistake_ + longest_rework_);
     for (const Job* j : {&s.r, &s.h})
       if (j->kind == kStart || j->kind == kMistake || j->kind == kRework) work += j->rem;
@@ -903,7 +916,7 @@ SolveResult ExactSolver::solve() {
       r.upper = r.value;
       r.lower = 0;
       r.why_not = impl_->stopped = fmt::format(
-          "more than {} states: past them, {} states were bounded by the work left (an upper bound)", impl_->request.max_states, bounded);
+          "more than {} states: past them, {} states were bounded from the work left (an upper bound)", impl_->request.max_states, bounded);
     }
     if (impl_->request.objective == Objective::robust && v < kInf) r.fastest_cooperative = static_cast<int>(cooperative);
   } catch (const std::runtime_error& e) {

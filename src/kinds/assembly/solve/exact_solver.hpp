@@ -44,8 +44,9 @@ struct SolveRequest {
   const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
-  // worst_case with a rule: past max_states, states not yet met are bounded instead of
-  // searched (the work left, see work_bound), so the result is an upper bound (`upper`).
+  // worst_case: past max_states, states not yet met are bounded instead of searched (from the
+  // work left, see work_bound; sound for a rule and for a policy under the shield), so the
+  // result is an upper bound (`upper`).
   bool bound_past_limit = false;
   // robust and nominal: the robot's moves under the shield (robot_stalls in assembly_rules.hpp),
   // which must change no value: the tests solve with and without it.
@@ -62,7 +63,7 @@ struct SolveResult {
   // case is `value`); empty when unbounded or for other objectives
   std::optional<int> fastest_cooperative;
   // When not exact, what is proven: robust_value_between's interval for T_rob; worst_case with
-  // bound_past_limit: `upper` (a makespan the rule never exceeds; kUnbounded: none found)
+  // bound_past_limit: `upper` (a makespan the robot never exceeds; kUnbounded: none found)
   int lower = 0, upper = 0;
   double seconds = 0;
   std::string why_not;   // when not exact
