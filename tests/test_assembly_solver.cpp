@@ -514,11 +514,33 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
 }
 
-// Past the state limit a rule's worst case is bounded, not searched: the bound is never below
-// the exact T_worst (hundreds of random tasks, limits from one state to half of those needed),
-// and with room enough the search is exact as before.
+// Solved past a state limit of one state, a quarter and half of those needed, a worst case that
+// bounds what it does not search is never below the exact one, nor unbounded; counts the
+// bounded searches, and those within twice the exact value.
+struct BoundsPastLimits {
+  int bounded = 0, tight = 0;
+};
+void check_bounds_past_limits(const AssemblyTask& t, SolveRequest r, uint64_t seed, BoundsPastLimits& count) {
+  r.bound_past_limit = true;
+  const SolveResult exact = ExactSolver(t, r).solve();
+  ASSERT_TRUE(exact.exact) << exact.why_not;
+  ASSERT_LT(exact.value, kUnbounded) << "seed " << seed;
+  for (int64_t limit : {int64_t{1}, exact.states / 4, exact.states / 2}) {
+    if (limit < 1 || limit >= exact.states) continue;
+    r.max_states = limit;
+    const SolveResult b = ExactSolver(t, r).solve();
+    ASSERT_FALSE(b.exact) << "seed " << seed;
+    EXPECT_GE(b.upper, exact.value) << "seed " << seed << ", limit " << limit;
+    EXPECT_LT(b.upper, kUnbounded) << "seed " << seed;
+    ++count.bounded;
+    count.tight += b.upper < 2 * exact.value;
+  }
+}
+
+// Past the state limit a rule's worst case is bounded, not searched (by the work left), on
+// hundreds of random tasks; with room enough the search is exact as before.
 TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
-  int bounded = 0;
+  BoundsPastLimits count;
   for (uint64_t seed = 1; seed <= 400; ++seed) {
     std::mt19937_64 rng(seed * 104729);
     const AssemblyTask t = random_rules_task(rng, seed);
@@ -527,20 +549,9 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
     r.objective = Objective::worst_case;
     r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
     r.robot = &rule;
-    r.bound_past_limit = true;
-    const SolveResult exact = ExactSolver(t, r).solve();
-    ASSERT_TRUE(exact.exact) << exact.why_not;
-    for (int64_t limit : {int64_t{1}, exact.states / 4, exact.states / 2}) {
-      if (limit < 1 || limit >= exact.states) continue;
-      SolveRequest small = r;
-      small.max_states = limit;
-      const SolveResult b = ExactSolver(t, small).solve();
-      ASSERT_FALSE(b.exact) << "seed " << seed;
-      EXPECT_GE(b.upper, exact.value) << "seed " << seed << ", limit " << limit;
-      ++bounded;
-    }
+    check_bounds_past_limits(t, r, seed, count);
   }
-  EXPECT_GT(bounded, 200);
+  EXPECT_GT(count.bounded, 200);
 }
 
 // A policy that stalls wherever its mask lets it: it holds a part (the first or the last
@@ -557,9 +568,9 @@ ObservedPolicy idler(int n, bool last_part_first) {
 }
 
 // The same for a policy under the shield, which may hold and wait: bounded past the limit by
-// twice the work left plus one (work_bound), never below its exact T_worst.
+// twice the work left plus one (work_bound).
 TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
-  int bounded = 0, tight = 0;
+  BoundsPastLimits count;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     std::mt19937_64 rng(seed * 7919);
     const AssemblyTask t = random_rules_task(rng, seed);
@@ -568,24 +579,10 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
     r.objective = Objective::worst_case;
     r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
     r.policy = &policy;
-    r.bound_past_limit = true;
-    const SolveResult exact = ExactSolver(t, r).solve();
-    ASSERT_TRUE(exact.exact) << exact.why_not;
-    ASSERT_LT(exact.value, kUnbounded) << "seed " << seed;
-    for (int64_t limit : {int64_t{1}, exact.states / 4, exact.states / 2}) {
-      if (limit < 1 || limit >= exact.states) continue;
-      SolveRequest small = r;
-      small.max_states = limit;
-      const SolveResult b = ExactSolver(t, small).solve();
-      ASSERT_FALSE(b.exact) << "seed " << seed;
-      EXPECT_GE(b.upper, exact.value) << "seed " << seed << ", limit " << limit;
-      EXPECT_LT(b.upper, kUnbounded) << "seed " << seed;
-      ++bounded;
-      tight += b.upper < 2 * exact.value;
-    }
+    check_bounds_past_limits(t, r, seed, count);
   }
-  EXPECT_GT(bounded, 200);
-  EXPECT_GT(tight, 0);
+  EXPECT_GT(count.bounded, 200);
+  EXPECT_GT(count.tight, 0);
 }
 
 // What the shield costs: nothing under alternating turns (T_nom, T_rob and the robust-then-fast
