@@ -69,14 +69,20 @@ def main():
                 best_worst = min(b.get("worst_at_most") or b.get("worst") or 10**9 for b in base.values())
                 learned = j["learned"]
                 worst = learned.get("worst") if learned.get("worst_exact") else None
+                at_most = learned.get("worst_at_most")
                 rows.append({"ops": n, "seed": seed, "t_nom": j["nominal"], "nom_exact": j["bounds"]["nominal"]["exact"],
                              "t_rob": j["robust"] if j["exact"] else None, "coop": learned["nominal"],
-                             "rule_coop": best_coop, "worst": worst, "unbounded": learned.get("worst_unbounded", False),
+                             "rule_coop": best_coop, "worst": worst, "at_most": at_most, "unbounded": learned.get("worst_unbounded", False),
                              "rule_worst": best_worst})
                 r = rows[-1]
+                if r["worst"]:
+                    worst_text = str(r["worst"])
+                elif r["unbounded"]:
+                    worst_text = "unbounded"
+                else:
+                    worst_text = f"<= {at_most} (bound)" if at_most else "past the limit"
                 print(f"{n:4d} ops seed {seed}: T_nom {r['t_nom']}{'' if r['nom_exact'] else ' (bound)'}"
-                      f"  T_rob {r['t_rob'] if r['t_rob'] else '-'}  learned {r['coop']} / "
-                      f"{r['worst'] if r['worst'] else ('unbounded' if r['unbounded'] else 'past the limit')}"
+                      f"  T_rob {r['t_rob'] if r['t_rob'] else '-'}  learned {r['coop']} / {worst_text}"
                       f"  best rule {r['rule_coop']} / {r['rule_worst']}", flush=True)
     total = len(rows)
     coop_ok = sum(r["coop"] <= r["rule_coop"] for r in rows)

@@ -65,6 +65,7 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
   o.config.rollout_steps = 32;
   o.config.total_steps = 8 * 32 * 4;
   o.config.oracle_every = 2;
+  o.generalist_products = "ops=3..5,order-strength=0.3,count=3";
   o.out = testing::temp_root() / "rarl_study";
   fs::remove_all(o.out);
   StudyProduct gearbox;
@@ -78,7 +79,10 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
   const auto j = nlohmann::json::parse(js);
   ASSERT_EQ(j["products"].size(), 2u);
   for (const auto& p : j["products"]) {
-    EXPECT_EQ(p["runs"].size(), 2u * 2) << p["name"];  // recipes x seeds
+    EXPECT_EQ(p["runs"].size(), 3u * 2) << p["name"];  // recipes x seeds
+    int generalists = 0;
+    for (const auto& r : p["runs"]) generalists += r["recipe"] == "generalist" && r["run"].get<std::string>().find("generalist-seed") != std::string::npos;
+    EXPECT_EQ(generalists, 2) << "one generalist per seed, the same run for every product";
     EXPECT_TRUE(p["robust"]["value"].is_number()) << p["name"];
     for (const auto& r : p["runs"]) {
       EXPECT_TRUE(r["learned"]["nominal"].is_number() || r["learned"]["nominal_cut_off_at"].is_number());
@@ -90,7 +94,8 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
     }
   }
   EXPECT_FALSE(j["finding"].get<std::string>().empty());
-  for (const char* f : {"gap.png", "gap.svg", "gearbox-rarl-curve.png", "gearbox-oracle-cooperative.svg", "results.md"})
+  for (const char* f : {"gap.png", "gap.svg", "gearbox-rarl-curve.png", "gearbox-oracle-cooperative.svg", "gen6-generalist-cooperative.png",
+                        "runs/generalist-seed2/policy.ckpt", "results.md"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
 }
 

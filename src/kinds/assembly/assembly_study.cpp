@@ -29,15 +29,26 @@ using Json = nlohmann::ordered_json;
 constexpr double kGoal = 0.05;  // the goal: within 5%
 
 // How a robust robot is trained: against a learning human (RARL, the paper's approach), or
-// against the exact worst-case human, the best response to its own latest policy.
+// against the exact worst-case human, the best response to its own latest policy, on each
+// product; or across generated products (the generalist: its humans and products are the
+// study's options), then played on each product it never saw.
 struct Recipe {
   std::string name, mode, human, what;
+  bool across = false;
 };
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> r = {
       {"rarl", "adversarial", "cooperative", "against a learning human (RARL)"},
-      {"oracle", "single", "worst-case", "against the exact worst-case human (best response to its latest self)"}};
+      {"oracle", "single", "worst-case", "against the exact worst-case human (best response to its latest self)"},
+      {"generalist", "single", "", "on generated products only, one graph policy played zero-shot on each product", true}};
   return r;
+}
+
+// The generalist's base task: a generated product the study itself does not use.
+StudyProduct generalist_base(int seed) {
+  StudyProduct p = generated_product(10, 7000 + static_cast<uint64_t>(seed));
+  p.task.name = p.name = "generalist-base";
+  return p;
 }
 
 struct RunResult {
@@ -317,21 +328,35 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     fs::path dir;
   };
   auto run_dir = [&](const std::string& product, const Recipe& r, int seed) {
-    return o.out / "runs" / fmt::format("{}-{}-seed{}", product, r.name, seed);
+    return o.out / "runs" / (r.across ? fmt::format("{}-seed{}", r.name, seed) : fmt::format("{}-{}-seed{}", product, r.name, seed));
   };
   std::vector<Job> jobs;
-  for (size_t i = 0; i < products.size(); ++i)
-    for (const auto& r : recipes()) {
+  for (const auto& r : recipes()) {
+    if (r.across) {  // one run per seed for every product
+      for (int seed = 1; seed <= o.seeds; ++seed) {
+        if (o.generalist_products.empty()) fs::remove_all(run_dir("", r, seed));  // none of an earlier study either
+        else jobs.push_back({products.size(), &r, seed, run_dir("", r, seed)});
+      }
+      continue;
+    }
+    for (size_t i = 0; i < products.size(); ++i) {
       if (r.human == "worst-case" && !results[i].t_rob()) continue;
       for (int seed = 1; seed <= o.seeds; ++seed) jobs.push_back({i, &r, seed, run_dir(products[i].name, r, seed)});
     }
+  }
   train_in_parallel(jobs.size(), o.workers, [&](size_t k) {
     const Job& j = jobs[k];
     fs::remove_all(j.dir);
     TrainConfig c = o.config;
     c.mode = j.recipe->mode;
-    c.human = j.recipe->human;
+    c.human = j.recipe->across ? o.generalist_humans : j.recipe->human;
     c.seed = static_cast<uint64_t>(j.seed);
+    if (j.recipe->across) {
+      c.network = "graph";
+      c.generate = o.generalist_products;
+      Trainer(c, assembly_task_file(generalist_base(j.seed).task), j.dir).run();
+      return fmt::format("trained the generalist seed {} -> {}", j.seed, j.dir.string());
+    }
     Trainer(c, assembly_task_file(products[j.product].task), j.dir).run();
     return fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string());
   }, o.progress);
@@ -346,6 +371,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     // every state asks the network: a smaller limit, then the humans' lower bound.
     if (!p.t_rob()) v.max_states = std::min<int64_t>(v.max_states, o.worst_case_states);
     std::vector<TrainedRun> adversaries;  // the RARL runs: their trained humans
+    const TaskFile product_file = assembly_task_file(task);
     for (const auto& recipe : recipes()) {
       std::vector<TrainedRun> loaded;
       std::vector<RunResult> mine;
@@ -356,7 +382,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
         r.recipe = recipe.name;
         r.seed = seed;
         r.dir = dir;
-        loaded.push_back(load_trained_run(dir));
+        loaded.push_back(recipe.across ? load_trained_run(dir, &product_file) : load_trained_run(dir));
         r.cert = certify(loaded.back(), p.values, v);
         r.makespans = read_makespans(dir / run_files::kMetrics);
         mine.push_back(std::move(r));
@@ -378,6 +404,10 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
         marks.title = fmt::format("{}: the robot trained {} (seed 1) against its worst-case human, T_worst {}", name,
                                   recipe.name, *w.value);
         for (const char* ext : {".png", ".svg"}) draw_gantt(task, w.episode.schedule, marks, o.out / (stem + "-worst" + ext));
+      }
+      if (recipe.across) {  // its curve is of the training products, the same for every product
+        for (auto& r : mine) p.runs.push_back(std::move(r));
+        continue;
       }
       Chart curve;
       curve.title = fmt::format("{}, trained {}: makespan per training episode (dots), mean of the last 100 (lines)",
@@ -421,12 +451,13 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   g.y_label = "(T_worst - T_rob) / T_rob, %";
   ChartSeries rarl{"trained with RARL (each seed)", kRobotColour, {}, {}, true, false, 0.7};
   ChartSeries oracle{"trained against the worst case", {30, 80, 200}, {}, {}, true, false, 0.7};
+  ChartSeries generalist{"generalist, zero-shot", {230, 140, 20}, {}, {}, true, false, 0.7};
   ChartSeries baseline{"best baseline", {110, 110, 110}, {}, {}, true, false, 0.7};
   for (const auto& p : results) {
     if (!p.t_rob()) continue;
     for (const auto& r : p.runs) {
       if (!learned_worst(r)) continue;
-      ChartSeries& s = r.recipe == "rarl" ? rarl : oracle;
+      ChartSeries& s = r.recipe == "rarl" ? rarl : r.recipe == "oracle" ? oracle : generalist;
       s.x.push_back(p.ops());
       s.y.push_back(100 * *gap(*learned_worst(r), p.t_rob()));
     }
@@ -434,7 +465,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     const auto best = best_baseline_worst(p, exact);
     if (best && exact) baseline.x.push_back(p.ops()), baseline.y.push_back(100 * *gap(*best, p.t_rob()));
   }
-  g.series = {baseline, rarl, oracle};
+  g.series = {baseline, rarl, oracle, generalist};
   g.lines.push_back({"goal: 5%", 5, kRobustLineColour});
   g.y_min = 0;
   for (const char* ext : {".png", ".svg"}) draw_chart(g, o.out / (std::string("gap") + ext));
@@ -475,11 +506,13 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   std::string md = "# Robust robots for assemblies: the study\n\n" + found + "\n\n";
   md += fmt::format("{} seeds per product and recipe, {} environment steps per run; rarl: adversarial training with a "
                     "learning human ({} schedule); oracle: training against the exact worst-case human, refreshed every "
-                    "{} iterations (products the exact programme can solve). "
+                    "{} iterations (products the exact programme can solve); generalist: one graph policy per seed "
+                    "trained on generated products only ({}, humans {}), played on each product zero-shot. "
                     "T_worst of a learned robot is exact (dynamic programming against its greedy policy) where the "
                     "programme can run; \"≥\" marks the worst the trained adversaries and the scripted humans reached. "
                     "\"coop\": with the cooperative human.\n\n",
-                    o.seeds, o.config.total_steps, o.config.schedule, o.config.oracle_every);
+                    o.seeds, o.config.total_steps, o.config.schedule, o.config.oracle_every, o.generalist_products,
+                    o.generalist_humans);
   md += table.markdown() + "\n";
   for (const auto& p : results) md += fmt::format("- {}: {}\n", p.product->name, p.product->origin);
   md += "\n![gap](gap.png)\n";

@@ -1,14 +1,16 @@
 #pragma once
 // `rarl reproduce --suite assembly`: robust robots trained on assembly products for several
 // seeds by two recipes, RARL (against a learning human, the paper's approach) and oracle
-// (against the exact worst-case human, where the exact programme can run), each certified
-// against the exact values and compared with the conventional baselines, in one folder:
+// (against the exact worst-case human, where the exact programme can run), and a generalist
+// (one graph policy per seed trained on generated products only, played zero-shot on every
+// product), each certified against the exact values and compared with the conventional
+// baselines, in one folder:
 //   index.html  results.md  results.json
 //   gap.png/.svg                        (T_worst - T_rob) / T_rob against the number of operations
 //   PRODUCT-RECIPE-curve.png/.svg       learning curves: makespan per training episode, per seed
 //   PRODUCT-RECIPE-cooperative.png/.svg Gantt: the learned robot (seed 1) with the cooperative human
 //   PRODUCT-RECIPE-worst.png/.svg       Gantt: the learned robot (seed 1) against its worst-case human
-//   runs/PRODUCT-RECIPE-seedN/          the run folders it trained
+//   runs/PRODUCT-RECIPE-seedN/          the run folders it trained (runs/generalist-seedN/)
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -34,6 +36,10 @@ struct AssemblyStudyOptions {
   TrainConfig config;  // every run's config; mode, human and seed are set per run
   ValueOptions values;  // the exact programme's state limit and the MILP's time (budgets: each task's)
   int64_t worst_case_states = 500'000;  // a learned robot's T_worst on products past the exact T_rob
+  // The generalist's training products (train.generate) and humans (train.human); empty: no
+  // generalist. Its base task is a generated product of 10 operations none of the study has.
+  std::string generalist_products = "ops=5..15,order-strength=0.3..0.6,count=32";
+  std::string generalist_humans = "worst-case,cooperative";
   std::filesystem::path out = "reports/assembly";
   int workers = 2;  // runs trained at once
   std::function<void(const std::string&)> progress;  // one line per finished step
