@@ -110,7 +110,7 @@ target_compile_definitions(rarl_assembly PRIVATE RARL_CBC_LIBRARY="${RARL_CBC_LI
 add_library(rarl_kinds OBJECT kinds/grid/grid_kind.cpp kinds/assembly/assembly_kind.cpp)
 target_link_libraries(rarl_kinds PUBLIC rarl_grid rarl_assembly PRIVATE fmt::fmt)
 
-add_executable(rarl cli/main.cpp cli/task_options.cpp cli/task_commands.cpp cli/rollout_command.cpp cli/train_command.cpp
+add_executable(rarl cli/main.cpp cli/usage_error.cpp cli/task_options.cpp cli/task_commands.cpp cli/rollout_command.cpp cli/train_command.cpp
                     cli/eval_command.cpp cli/picture_commands.cpp cli/reproduce_command.cpp cli/serve_command.cpp
                     cli/assembly/assembly_commands.cpp cli/assembly/assembly_picture_commands.cpp)
 target_link_libraries(rarl PRIVATE rarl_kinds rarl_serve CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -1,6 +1,7 @@
 // `rarl task validate` and `rarl task show` as a user runs them, and the bad-task corpus.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -70,6 +71,26 @@ TEST(TaskCli, UsageErrorsExitWithTwo) {
   const auto dir = run_rarl({"task", "validate", kSource + "/tasks"});
   EXPECT_EQ(dir.exit_code, 2);
   EXPECT_NE(dir.err.find("is a directory"), std::string::npos);
+}
+
+// Every command-line mistake is one line `error: rarl COMMAND: ...`, with the nearest right
+// spelling where there is one (CLI11's own messages ran to two lines, without suggestions).
+TEST(TaskCli, CommandLineMistakesAreOneLocatedLineWithASuggestion) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"train", "--seeds", "2"}, "error: rarl train: unknown option --seeds; did you mean --seed?"},
+      {{"trian"}, "error: rarl: unknown command 'trian'; did you mean train?"},
+      {{"assembly", "solv", "x.yaml"}, "error: rarl assembly: unknown command 'solv'; did you mean solve?"},
+      {{"train", "--mode", "singel"}, "error: rarl train --mode: 'singel' is not one of single or adversarial; did you mean single?"},
+      {{"task", "show", "--colour", "never"}, "error: rarl task show: unknown option --colour; did you mean --color?"},
+      {{"train", "surplus"}, "error: rarl train: unexpected argument surplus"},
+      {{}, "error: rarl: a command is required"},
+  };
+  for (const auto& [args, start] : cases) {
+    const auto r = run_rarl(args);
+    EXPECT_EQ(r.exit_code, 2) << start;
+    EXPECT_EQ(r.err.rfind(start, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
 }
 
 struct Expectation {

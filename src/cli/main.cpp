@@ -6,6 +6,7 @@
 
 #include "cli/assembly/assembly_commands.hpp"
 #include "cli/commands.hpp"
+#include "cli/usage_error.hpp"
 #include "util/input_error.hpp"
 
 int main(int argc, char** argv) {
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << e.what() << "\nRun `rarl --help` for usage.\n";
+    std::cerr << cli::usage_error(app, e, argc, argv) << "\n";
     return 2;
   }
 
