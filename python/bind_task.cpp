@@ -43,6 +43,9 @@ void bind_task(py::module_& m) {
       .def_property_readonly("operations", [](const TaskHandle& t) { return fact(t, "operations"); },
                              "an assembly's operation ids (None otherwise)")
       .def("to_yaml", [](const TaskHandle& t) { return to_yaml(t.task); }, "The task as a complete task file")
+      // Pickled as its task file, so that environments holding it can be pickled and copied.
+      .def(py::pickle([](const TaskHandle& t) { return to_yaml(t.task); },
+                      [](const std::string& text) { return TaskHandle{load_task_text(text, "<pickled task>")}; }))
       .def("__repr__", [](const TaskHandle& t) {
         return "<rarl.Task " + std::string(t.task.kind().name()) + " '" + t.task.name() + "'>";
       });

@@ -49,14 +49,18 @@ def _task(task):
     raise TypeError(f"task: expected a rarl.Task, a path or None, not {type(task).__name__}")
 
 
-def parallel_env(task=None, render_mode=None, mode="multi"):
-    """Both agents in the PettingZoo ParallelEnv API (grid mode "single": the robot alone)."""
-    return ParallelEnv(_task(task), render_mode=render_mode, mode=mode)
+def parallel_env(task=None, render_mode=None, mode="multi", max_cycles=None, strict=False):
+    """Both agents in the PettingZoo ParallelEnv API (grid mode "single": the robot alone).
+    An action a mask rules out is played as the first one it allows (info: `masked_action`), or
+    with strict=True a ValueError; max_cycles truncates every agent after that many steps."""
+    return ParallelEnv(_task(task), render_mode=render_mode, mode=mode, max_cycles=max_cycles, strict=strict)
 
 
-def env(task=None, agent="robot", human="cooperative", render_mode=None):
-    """One agent in the Gymnasium API: on the grid alone, on an assembly against a scripted human."""
-    return Env(_task(task), agent=agent, human=human, render_mode=render_mode)
+def env(task=None, agent="robot", human="cooperative", render_mode=None, strict=False):
+    """One agent in the Gymnasium API: on the grid alone, on an assembly against a scripted human.
+    An action its mask rules out is played as the first one it allows, or with strict=True a
+    ValueError."""
+    return Env(_task(task), agent=agent, human=human, render_mode=render_mode, strict=strict)
 
 
 class VecGame(_core.VecGameCore):

@@ -120,8 +120,8 @@ class ParallelEnvApi(unittest.TestCase):
                     steps += 1
             self.assertGreater(steps, 2000)
 
-    def test_a_masked_out_action_is_refused(self):
-        env = rarl.parallel_env(GEARBOX)
+    def test_a_masked_out_action_is_refused_when_strict(self):
+        env = rarl.parallel_env(GEARBOX, strict=True)
         observations, _ = env.reset()
         mask = observations["human"]["action_mask"]
         illegal = int(np.flatnonzero(mask == 0)[0])
@@ -129,6 +129,88 @@ class ParallelEnvApi(unittest.TestCase):
             env.step({"robot": 0, "human": illegal})
         with self.assertRaisesRegex(ValueError, "no action for the human"):
             env.step({"robot": 0})
+
+    def test_a_masked_out_action_is_played_as_the_first_legal_one(self):
+        lenient, strict = rarl.parallel_env(GEARBOX), rarl.parallel_env(GEARBOX, strict=True)
+        observations, _ = lenient.reset()
+        strict.reset()
+        mask = observations["human"]["action_mask"]
+        illegal, first = int(np.flatnonzero(mask == 0)[0]), int(np.flatnonzero(mask == 1)[0])
+        got = lenient.step({"robot": 0, "human": illegal})
+        want = strict.step({"robot": 0, "human": first})
+        self.assertEqual(got[4]["human"]["masked_action"], illegal)
+        self.assertNotIn("masked_action", got[4]["robot"], "the robot does not decide at t = 0: its action is ignored")
+        for a in ("robot", "human"):
+            self.assertTrue(np.array_equal(got[0][a]["observation"], want[0][a]["observation"]), a)
+        self.assertTrue(np.array_equal(lenient.state(), strict.state()))
+
+    def test_unmasked_samples_play_every_episode_to_its_end(self):
+        """What the ecosystems' test suites and vectorising wrappers do: step with action-space
+        samples that ignore the masks (PettingZoo's parallel_seed_test, Gymnasium's check_env)."""
+        for task in (GEARBOX, None):
+            env = rarl.parallel_env(task)
+            for seed in range(20):
+                env.reset(seed=seed)
+                steps = 0
+                while env.agents:
+                    _, _, terms, truncs, _ = env.step({a: env.action_space(a).sample() for a in env.agents})
+                    steps += 1
+                self.assertTrue(all(terms.values()) or all(truncs.values()))
+
+    def test_max_cycles_truncates_every_agent(self):
+        env = rarl.parallel_env(GEARBOX, max_cycles=5)
+        observations, _ = env.reset(seed=1)
+        for step in range(5):
+            self.assertEqual(env.agents, env.possible_agents)
+            actions = {a: env.action_space(a).sample(observations[a]["action_mask"]) for a in env.agents}
+            observations, _, terms, truncs, _ = env.step(actions)
+        self.assertEqual(env.agents, [])
+        self.assertTrue(all(truncs.values()))
+        self.assertFalse(any(terms.values()))
+        with self.assertRaisesRegex(ValueError, "after the episode ended"):
+            env.step({"robot": 0, "human": 0})
+        env.reset()
+        self.assertEqual(env.agents, env.possible_agents, "reset starts the count again")
+        for bad in (0, 2.5, True):
+            with self.assertRaisesRegex(ValueError, "max_cycles"):
+                rarl.parallel_env(GEARBOX, max_cycles=bad)
+
+    def test_pickles_and_deep_copies_mid_episode(self):
+        import copy
+        import pickle
+
+        for task in (GEARBOX, None):
+            env = rarl.parallel_env(task, max_cycles=40)
+            observations, _ = env.reset(seed=3)
+            for _ in range(6):
+                actions = {a: env.action_space(a).sample(mask=observations[a]["action_mask"]) if isinstance(observations[a], dict)
+                           else env.action_space(a).sample() for a in env.agents}
+                observations, *_ = env.step(actions)
+            for twin in (pickle.loads(pickle.dumps(env)), copy.deepcopy(env)):
+                self.assertEqual(twin.agents, env.agents)
+                self.assertTrue(np.array_equal(twin.state(), env.state()))
+                mine, theirs = env, twin
+                if task is GEARBOX:  # the copy goes on as the original: the same samples, the same steps
+                    mine, theirs = copy.deepcopy(env), twin
+                    for _ in range(4):
+                        if not mine.agents:
+                            break
+                        acts = {a: mine.action_space(a).sample() for a in mine.agents}
+                        self.assertEqual(acts, {a: theirs.action_space(a).sample() for a in theirs.agents})
+                        got, want = mine.step(acts), theirs.step(acts)
+                        self.assertEqual(got[1], want[1])
+                        self.assertEqual(got[4], want[4])
+                    self.assertTrue(np.array_equal(mine.state(), theirs.state()))
+        fresh = pickle.loads(pickle.dumps(rarl.parallel_env(GEARBOX)))
+        self.assertEqual(fresh.agents, [])
+        fresh.reset()
+
+    def test_metadata_says_what_the_env_renders(self):
+        self.assertNotIn("rgb_array", rarl.parallel_env(GEARBOX).metadata["render_modes"])
+        self.assertIn("rgb_array", rarl.parallel_env().metadata["render_modes"])
+        self.assertGreater(rarl.parallel_env().metadata["render_fps"], 0)
+        for mode in rarl.parallel_env(GEARBOX).metadata["render_modes"]:
+            rarl.parallel_env(GEARBOX, render_mode=mode)  # every mode it lists, it takes
 
     def test_reset_with_a_seed_is_reproducible(self):
         for task in (None, GEARBOX):
