@@ -117,6 +117,17 @@ class ParallelEnv(_Base):
         self._steps = None     # the actions played since reset (None before the first)
 
     @property
+    def max_cycles(self):
+        """Steps after which every live agent is truncated (None: max_time or max_steps alone);
+        settable, as PettingZoo's parallel_api_test sets it."""
+        return self._max_cycles
+
+    @max_cycles.setter
+    def max_cycles(self, value):
+        check_max_cycles(value)
+        self._max_cycles = value
+
+    @property
     def num_agents(self):
         return len(self.agents)
 
