@@ -5,8 +5,8 @@ The robot does what the service recommends; the human, here, reworks what is def
 starts the first operation still to do that the service accepts (out of order, that is a
 mistake), else waits: a stand-in for the cell's real human, whose actions a controller reports.
 
-  rarl serve runs/gearbox --port 8080 &
-  python3 examples/play_episode.py http://127.0.0.1:8080 gearbox
+  rarl serve runs/gearbox-robust --port 8080 &
+  python3 examples/play_episode.py http://127.0.0.1:8080 gearbox-robust
 """
 import json
 import sys

@@ -1,12 +1,12 @@
 """A trained robot of a run folder playing a gearbox episode against the cooperative human, in
 the Gymnasium API, and deciding a batch of 256 games at once.
-    rarl train --task tasks/gearbox_assembly.yaml --set train.human=worst-case --set train.total_steps=100000 --out runs/gearbox
-    PYTHONPATH=build/release/python python3 examples/trained_policy.py runs/gearbox"""
+    rarl train --task tasks/gearbox_assembly.yaml --set train.human=worst-case --set train.total_steps=100000 --out runs/gearbox-robust
+    PYTHONPATH=build/release/python python3 examples/trained_policy.py runs/gearbox-robust"""
 import sys
 
 import rarl
 
-policy = rarl.load_policy(sys.argv[1] if len(sys.argv) > 1 else "runs/gearbox")
+policy = rarl.load_policy(sys.argv[1] if len(sys.argv) > 1 else "runs/gearbox-robust")
 env = rarl.env(policy.task, human="cooperative")
 obs, info = env.reset(seed=1)
 while True:
