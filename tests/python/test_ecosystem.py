@@ -5,7 +5,8 @@ import os
 import unittest
 
 import rarl
-from ecosystem import check_env, max_cycles_check, parallel_api_check, parallel_seed_check
+from ecosystem import (ParallelToAec, aec_api_check, aec_seed_check, check_env, max_cycles_check, parallel_api_check,
+                       parallel_seed_check, render_check)
 from helpers import SOURCE_DIR
 
 ASSEMBLIES = [os.path.join(SOURCE_DIR, "tasks", f) for f in ("gearbox_assembly.yaml", "pump.yaml", "drive_unit.yaml")]
@@ -28,6 +29,17 @@ class PettingZooChecks(unittest.TestCase):
         for name, make in self.parallel_envs():
             with self.subTest(name):
                 parallel_seed_check(make)
+
+    def test_aec_api_seed_and_state_tests_through_parallel_to_aec(self):
+        for name, make in self.parallel_envs():
+            with self.subTest(name):
+                self.assertGreater(aec_api_check(ParallelToAec(make())), 2)
+                aec_seed_check(lambda: ParallelToAec(make()))
+
+    def test_render_test(self):
+        for name, make in self.parallel_envs():
+            with self.subTest(name):
+                render_check(make())
 
     def test_max_cycles_test(self):
         for name, make in self.parallel_envs():
