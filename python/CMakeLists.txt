@@ -14,7 +14,7 @@ target_link_libraries(rarl_python PRIVATE rarl_kinds rarl_rl fmt::fmt)
 # Installed, the module finds the learner plugin beside itself.
 set_target_properties(rarl_python PROPERTIES INSTALL_RPATH "$ORIGIN")
 
-set(RARL_PYTHON_FILES __init__.py spaces.py parallel.py single.py policy.py)
+set(RARL_PYTHON_FILES __init__.py spaces.py parallel.py single.py policy.py vector.py)
 foreach(f IN LISTS RARL_PYTHON_FILES)
   configure_file(rarl/${f} ${RARL_PYTHON_DIR}/${f} COPYONLY)
 endforeach()

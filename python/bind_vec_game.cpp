@@ -38,9 +38,15 @@ class VecGameCore {
 
   void reset() { game_->reset(); }
 
-  // actions: [num_games][num_agents] action indices; read in place when already int32 and
-  // contiguous. Each must be legal where its agent decides (the mask says).
-  void step(const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& actions) {
+  // actions: [num_games][num_agents] action indices, integers (a float such as 2.7 is refused,
+  // not cut to 2); read in place when already int32 and contiguous. Each must be legal where its
+  // agent decides (the mask says).
+  void step(const py::array& given) {
+    const char kind = given.dtype().kind();
+    if (kind != 'i' && kind != 'u')
+      throw py::value_error(fmt::format("actions: expected integer action indices, got an array of {}",
+                                        py::str(given.dtype()).cast<std::string>()));
+    const auto actions = py::array_t<int32_t, py::array::c_style | py::array::forcecast>::ensure(given);
     const size_t want = static_cast<size_t>(num_games()) * game_->num_agents();
     if (static_cast<size_t>(actions.size()) != want)
       throw py::value_error(fmt::format("actions: expected {} x {} action indices, got {}", num_games(), game_->num_agents(),

@@ -42,7 +42,7 @@ endif()
 
 # The Python module's tests (tests/python, unittest), run with the Python it was built for.
 if(RARL_BUILD_PYTHON)
-  foreach(t parallel_env single_env vec_game policy task spaces ecosystem)
+  foreach(t parallel_env single_env vec_game vector_env policy task spaces ecosystem)
     add_test(NAME python.${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.${t} PROPERTIES ENVIRONMENT

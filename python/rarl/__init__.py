@@ -18,10 +18,12 @@ from . import _core
 from .parallel import ParallelEnv
 from .policy import AgentPolicy, Policy
 from .single import Env
+from .vector import VectorEnv
 
 Task = _core.Task
 
-__all__ = ["load_task", "parallel_env", "env", "VecGame", "load_policy", "Task", "ParallelEnv", "Env", "Policy", "AgentPolicy"]
+__all__ = ["load_task", "parallel_env", "env", "vector_env", "VecGame", "load_policy", "Task", "ParallelEnv", "Env", "VectorEnv",
+           "Policy", "AgentPolicy"]
 
 
 def _yaml_value(v):
@@ -61,6 +63,12 @@ def env(task=None, agent="robot", human="cooperative", render_mode=None, strict=
     An action its mask rules out is played as the first one it allows, or with strict=True a
     ValueError."""
     return Env(_task(task), agent=agent, human=human, render_mode=render_mode, strict=strict)
+
+
+def vector_env(task=None, num_envs=1, human="cooperative", seed=0, strict=False):
+    """num_envs games of the robot alone in the Gymnasium vector API: on the grid alone, on an
+    assembly against a scripted human; same-step autoreset (infos["final_obs"])."""
+    return VectorEnv(_task(task), num_envs=num_envs, human=human, seed=seed, strict=strict)
 
 
 class VecGame(_core.VecGameCore):
