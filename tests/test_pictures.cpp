@@ -129,6 +129,9 @@ TEST(Charts, TicksAreWholeMultiplesOfTheirStep) {
   EXPECT_EQ(labels(ticks(-3.0, 0.0)), (std::vector<std::string>{"-3", "-2", "-1", "0"}));
   EXPECT_EQ(labels(ticks(0.0, 3.0, 30)), (std::vector<std::string>{"0", "0.2", "0.4", "0.6", "0.8", "1", "1.2", "1.4", "1.6",
                                                                     "1.8", "2", "2.2", "2.4", "2.6", "2.8", "3"}));
+  // An axis of whole numbers (operations, episodes) never reads 10.5.
+  EXPECT_EQ(labels(ticks(4.9, 6.1)), (std::vector<std::string>{"5", "5.2", "5.4", "5.6", "5.8", "6"}));
+  EXPECT_EQ(labels(ticks(4.9, 6.1, 6, 1.0)), (std::vector<std::string>{"5", "6"}));
 }
 
 TEST(GridPictures, Figure3DrawsBothAgentsColours) {

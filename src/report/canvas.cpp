@@ -52,10 +52,10 @@ double text_width(cairo_t* cr, const std::string& s, double size) {
   return e.x_advance;
 }
 
-std::vector<double> ticks(double lo, double hi, int target) {
+std::vector<double> ticks(double lo, double hi, int target, double min_step) {
   const double raw = (hi - lo) / target;
   const double mag = std::pow(10, std::floor(std::log10(raw)));
-  const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+  const double step = std::max(min_step, raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag);
   // Whole multiples of the step, so that no tick drifts (0.30000000000000004) and none is -0.
   std::vector<double> out;
   for (auto k = static_cast<long long>(std::ceil(lo / step - 1e-9)); k * step <= hi + 1e-9; ++k) out.push_back(k == 0 ? 0.0 : k * step);

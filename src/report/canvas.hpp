@@ -34,7 +34,8 @@ class Canvas {
 void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool centre = false);
 double text_width(cairo_t* cr, const std::string& s, double size);
 
-// Axis ticks at round numbers.
-std::vector<double> ticks(double lo, double hi, int target = 6);
+// Axis ticks at round numbers, at least `min_step` apart (1 for an axis of whole numbers, such as
+// operations or episodes, which then never reads 10.5).
+std::vector<double> ticks(double lo, double hi, int target = 6, double min_step = 0);
 
 }  // namespace rarl

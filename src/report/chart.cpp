@@ -44,6 +44,30 @@ void draw_chart(const Chart& c, const fs::path& path, int width, int height) {
   if (!c.y_max) y1 += pad;
   x0 -= xpad, x1 += xpad;
   auto X = [&](double x) { return left + w * (x - x0) / (x1 - x0); };
+  // Legend, top right inside the frame, on a white box as wide as its longest name: the series
+  // with names (a dot for dots, a bar for lines), then the reference lines (dashed).
+  enum class Swatch { dot, bar, dashed };
+  struct Entry {
+    std::string name;
+    Rgb colour;
+    Swatch swatch;
+  };
+  std::vector<Entry> entries;
+  for (const auto& s : c.series)
+    if (!s.name.empty()) entries.push_back({s.name, s.colour, s.line ? Swatch::bar : Swatch::dot});
+  for (const auto& l : c.lines)
+    if (!l.name.empty()) entries.push_back({l.name, l.colour, Swatch::dashed});
+  double longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, text_width(cr, e.name, 12));
+  const double box_w = 8 + 18 + 6 + longest + 8, box_h = 8 + 18.0 * static_cast<double>(entries.size());
+  const double bx = left + w - box_w - 6, by = top + 6;
+  // No point under the legend: the axis goes higher until those beneath it show below it.
+  if (!entries.empty() && !c.y_max) {
+    const double f = (by + box_h + 6 - top) / h;
+    for (const auto& s : c.series)
+      for (size_t i = 0; i < s.x.size(); ++i)
+        if (X(s.x[i]) >= bx - 4 && f < 1) y1 = std::max(y1, (s.y[i] - f * y0) / (1 - f));
+  }
   auto Y = [&](double y) { return top + h * (y1 - std::clamp(y, y0, y1)) / (y1 - y0); };
 
   cairo_set_line_width(cr, 1);
@@ -56,7 +80,10 @@ void draw_chart(const Chart& c, const fs::path& path, int width, int height) {
     text(cr, 28, Y(t) + 4, fmt::format("{:g}", t), 11);
   }
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-  for (double t : ticks(x0, x1)) text(cr, X(t), top + h + 18, fmt::format("{:g}", t), 11, true);
+  bool whole_x = true;  // operations, episodes: no tick between two whole numbers
+  for (const auto& s : c.series)
+    for (double x : s.x) whole_x = whole_x && x == std::floor(x);
+  for (double t : ticks(x0, x1, 6, whole_x ? 1.0 : 0.0)) text(cr, X(t), top + h + 18, fmt::format("{:g}", t), 11, true);
   cairo_rectangle(cr, left, top, w, h);
   cairo_stroke(cr);
   text(cr, left + w / 2, height - 12, c.x_label, 12, true);
@@ -100,30 +127,42 @@ void draw_chart(const Chart& c, const fs::path& path, int width, int height) {
   }
   cairo_restore(cr);
 
-  // Legend, top right: the series with names, then the lines.
-  double ly = top + 14;
-  const double lx = left + w - 190;
-  auto entry = [&](const std::string& name, Rgb colour, bool dashed) {
-    set(cr, colour);
-    if (dashed) {
-      const double dash[] = {6, 4};
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_move_to(cr, lx, ly - 6);
-      cairo_line_to(cr, lx + 18, ly - 6);
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-    } else {
-      cairo_rectangle(cr, lx, ly - 8, 18, 4);
-      cairo_fill(cr);
+  if (!entries.empty()) {
+    cairo_rectangle(cr, bx, by, box_w, box_h);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    double ly = by + 18;
+    const double lx = bx + 8;
+    for (const auto& e : entries) {
+      set(cr, e.colour);
+      switch (e.swatch) {
+        case Swatch::dashed: {
+          const double dash[] = {6, 4};
+          cairo_set_dash(cr, dash, 2, 0);
+          cairo_set_line_width(cr, 1.5);
+          cairo_move_to(cr, lx, ly - 4);
+          cairo_line_to(cr, lx + 18, ly - 4);
+          cairo_stroke(cr);
+          cairo_set_dash(cr, nullptr, 0, 0);
+          break;
+        }
+        case Swatch::bar:
+          cairo_rectangle(cr, lx, ly - 6, 18, 4);
+          cairo_fill(cr);
+          break;
+        case Swatch::dot:
+          cairo_arc(cr, lx + 9, ly - 4, 3.5, 0, 2 * M_PI);
+          cairo_fill(cr);
+          break;
+      }
+      cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+      text(cr, lx + 24, ly, e.name, 12);
+      ly += 18;
     }
-    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, lx + 24, ly, name, 12);
-    ly += 18;
-  };
-  for (const auto& s : c.series)
-    if (!s.name.empty()) entry(s.name, s.colour, false);
-  for (const auto& l : c.lines)
-    if (!l.name.empty()) entry(l.name, l.colour, true);
+  }
   canvas.finish();
 }
 

@@ -90,7 +90,6 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
   struct Label {
     double x, y, room;
     std::string full, short_form;
-    bool small_box;
   };
   std::vector<Label> labels;  // drawn after every box, so that none hides one
   // A run of one-unit holds of one part (or of delays) is one box: what the robot is doing is
@@ -107,7 +106,18 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
     l = static_cast<int>(shown.size());
     shown.push_back(w);
   }
-  for (const auto& w : shown) {
+  // A hold's or delay's label sits above its thin box and may run past it, up to the agent's next
+  // box (whose own label it would otherwise run into: "hold cover" into "cover").
+  std::vector<double> next_start(shown.size(), horizon);
+  {
+    double after[kNumAgents] = {static_cast<double>(horizon), static_cast<double>(horizon)};
+    for (size_t i = shown.size(); i-- > 0;) {
+      next_start[i] = after[index_of(shown[i].agent)];
+      after[index_of(shown[i].agent)] = shown[i].start;
+    }
+  }
+  for (size_t i = 0; i < shown.size(); ++i) {
+    const ScheduledWork& w = shown[i];
     const double end = w.end >= 0 ? w.end : s.end_time;
     const double x = x_of(w.start), len = std::max(1.0, (end - w.start) * scale), y = lane_y(w.agent);
     const Rgb own = w.agent == Agent::robot ? kRobotColour : kHumanColour;
@@ -153,11 +163,12 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
         continue;
     }
     const bool small_box = w.work == Work::hold || w.work == Work::wait;
-    labels.push_back({x, small_box ? y + kLane * 0.45 : y + kLane / 2 + 4, len, label, id, small_box});
+    const double room = small_box ? std::max(len, x_of(next_start[i]) - x) : len;
+    labels.push_back({x, small_box ? y + kLane * 0.45 : y + kLane / 2 + 4, room, label, id});
   }
   cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
   for (const auto& l : labels) {
-    if (text_width(cr, l.full, 11) + 4 < l.room || (l.small_box && scale >= 8)) text(cr, l.x + 3, l.y, l.full, 11);
+    if (text_width(cr, l.full, 11) + 4 < l.room) text(cr, l.x + 3, l.y, l.full, 11);
     else if (text_width(cr, l.short_form, 9) + 2 < l.room) text(cr, l.x + 1, l.y, l.short_form, 9);
   }
 
@@ -168,7 +179,7 @@ void draw_gantt(const AssemblyTask& task, const Schedule& s, const GanttMarks& m
   cairo_move_to(cr, kLeft, axis_y);
   cairo_line_to(cr, kLeft + horizon * scale, axis_y);
   cairo_stroke(cr);
-  for (double t : ticks(0, horizon, 10)) {
+  for (double t : ticks(0, horizon, 10, 1.0)) {
     cairo_move_to(cr, x_of(t), axis_y);
     cairo_line_to(cr, x_of(t), axis_y + 4);
     cairo_stroke(cr);
