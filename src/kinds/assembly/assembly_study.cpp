@@ -524,14 +524,42 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
                      "</style></head><body>\n<h1>Robust robots for assemblies</h1>\n";
   html += "<p><b>Finding.</b> " + html_escape(found) + "</p>\n";
   html += table.html();
-  html += "<h2>Worst case against the number of operations</h2>\n<img src=\"gap.png\">\n";
+  const auto figure = [](const std::string& png, const std::string& caption) {
+    return "<figure><a href=\"" + png.substr(0, png.size() - 4) + ".svg\"><img src=\"" + png + "\"></a><figcaption>" +
+           html_escape(caption) + "</figcaption></figure>\n";
+  };
+  html += "<h2>Worst case against the number of operations</h2>\n" +
+          figure("gap.png", "(T_worst - T_rob) / T_rob of every learned robot and of the best baseline, where T_rob is exact, "
+                            "against the product's number of operations; the dashed line is the 5% goal.");
   for (const auto& p : results) {
     const std::string& name = p.product->name;
     html += "<h2>" + html_escape(name) + "</h2>\n<p>" + html_escape(p.product->origin) + "</p>\n";
-    for (const auto& r : recipes())
-      for (const char* what : {"-curve", "-cooperative", "-worst"})
-        if (fs::exists(o.out / (name + "-" + r.name + what + ".png")))
-          html += "<img src=\"" + name + "-" + r.name + what + ".png\">\n";
+    for (const auto& r : recipes()) {
+      const RunResult* first = nullptr;
+      for (const auto& run : p.runs)
+        if (run.recipe == r.name && !first) first = &run;
+      if (!first) continue;
+      const std::string stem = name + "-" + r.name;
+      if (fs::exists(o.out / (stem + "-curve.png")))
+        html += figure(stem + "-curve.png", fmt::format("{}, trained {}: the makespan of every training episode, each seed "
+                                                        "(dots), and the mean of the last 100 (lines), against T_nom and T_rob.",
+                                                        name, r.name));
+      if (fs::exists(o.out / (stem + "-cooperative.png")))
+        html += figure(stem + "-cooperative.png", fmt::format("{}, trained {} (seed {}): the learned robot with the cooperative "
+                                                              "human, makespan {}.",
+                                                              name, r.name, first->seed, nominal_text(first->cert)));
+      if (fs::exists(o.out / (stem + "-worst.png")))
+        html += figure(stem + "-worst.png", fmt::format("{}, trained {} (seed {}): the learned robot against its exact worst-case "
+                                                        "human, T_worst {}.",
+                                                        name, r.name, first->seed, worst_text(*first)));
+      else  // say why there is no picture rather than leave a hole
+        html += "<p class=\"missing\">" +
+                html_escape(fmt::format("{}, trained {} (seed {}): no worst-case chart: its T_worst is {} ({}).", name, r.name,
+                                        first->seed, worst_text(*first),
+                                        first->cert.learned_worst.unbounded ? "a human within the budgets keeps it from finishing"
+                                                                            : "past the exact programme: no worst human's episode to draw")) +
+                "</p>\n";
+    }
   }
   html += "</body></html>\n";
   write_file_atomic(o.out / "index.html", html);
