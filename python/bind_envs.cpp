@@ -46,7 +46,7 @@ py::list names(std::span<const Agent> agents) {
 class EnvCore {
  public:
   EnvCore(const TaskHandle& t, const std::string& mode, const std::string& human, const std::optional<std::string>& alone) {
-    PlaySettings s{mode, human, std::nullopt};
+    PlaySettings s{mode, human, std::nullopt, 0.0};
     if (alone) s.alone = agent_given(*alone, "agent");
     env_ = t.task.kind().make_environment(t.task, s);
   }

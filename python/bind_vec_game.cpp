@@ -18,10 +18,12 @@ namespace {
 
 class VecGameCore {
  public:
-  VecGameCore(const TaskHandle& t, int num_games, uint64_t seed, const std::string& mode, const std::string& human) {
+  VecGameCore(const TaskHandle& t, int num_games, uint64_t seed, const std::string& mode, const std::string& human,
+              double exploring_starts) {
     if (num_games < 1) throw py::value_error("num_games: expected at least 1");
+    if (!(exploring_starts >= 0 && exploring_starts <= 1)) throw py::value_error("exploring_starts: expected a share from 0 to 1");
     const Kind& kind = t.task.kind();
-    game_ = kind.make_batch(t.task, num_games, seed, {mode, human, std::nullopt});
+    game_ = kind.make_batch(t.task, num_games, seed, {mode, human, std::nullopt, exploring_starts});
     const std::vector<int> shape = kind.observation_spec(t.task).shape;
     obs_shape_.assign(shape.begin(), shape.end());
     game_->reset();
@@ -108,8 +110,9 @@ void add_view(py::class_<VecGameCore>& c, const char* name, std::span<const T> (
 void bind_vec_game(py::module_& m) {
   using V = VecGameCore;
   py::class_<V> c(m, "VecGameCore");
-  c.def(py::init<const TaskHandle&, int, uint64_t, const std::string&, const std::string&>(), py::arg("task"),
-           py::arg("num_games"), py::arg("seed") = 0, py::arg("mode") = "multi", py::arg("human") = "")
+  c.def(py::init<const TaskHandle&, int, uint64_t, const std::string&, const std::string&, double>(), py::arg("task"),
+           py::arg("num_games"), py::arg("seed") = 0, py::arg("mode") = "multi", py::arg("human") = "",
+           py::arg("exploring_starts") = 0.0)
       .def_property_readonly("num_games", &V::num_games)
       .def_property_readonly("num_actions", &V::num_actions)
       .def_property_readonly("agents", &V::agents)

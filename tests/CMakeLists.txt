@@ -48,6 +48,10 @@ if(RARL_BUILD_PYTHON)
     set_tests_properties(python.${t} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;RARL_BIN=$<TARGET_FILE:rarl>;RARL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # A CleanRL-style PPO in NumPy over rarl.vector_env learns the red path (about 15 s).
+  add_test(NAME python.example_ppo_numpy COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/ppo_numpy.py --seed 1)
+  set_tests_properties(python.example_ppo_numpy PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OPENBLAS_NUM_THREADS=1"
+                       PASS_REGULAR_EXPRESSION "greedy return -2: the red path")
   # The README's random episode runs as shown.
   add_test(NAME python.example_random_episode COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/random_episode.py)
   set_tests_properties(python.example_random_episode PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"

@@ -65,10 +65,11 @@ def env(task=None, agent="robot", human="cooperative", render_mode=None, strict=
     return Env(_task(task), agent=agent, human=human, render_mode=render_mode, strict=strict)
 
 
-def vector_env(task=None, num_envs=1, human="cooperative", seed=0, strict=False):
-    """num_envs games of the robot alone in the Gymnasium vector API: on the grid alone, on an
-    assembly against a scripted human; same-step autoreset (infos["final_obs"])."""
-    return VectorEnv(_task(task), num_envs=num_envs, human=human, seed=seed, strict=strict)
+def vector_env(task=None, num_envs=1, human="cooperative", seed=0, strict=False, exploring_starts=0.0):
+    """num_envs games of the robot alone in the Gymnasium vector API: on the grid alone (with
+    exploring starts if asked), on an assembly against a scripted human; same-step autoreset
+    (infos["final_obs"])."""
+    return VectorEnv(_task(task), num_envs=num_envs, human=human, seed=seed, strict=strict, exploring_starts=exploring_starts)
 
 
 class VecGame(_core.VecGameCore):
@@ -78,10 +79,11 @@ class VecGame(_core.VecGameCore):
     step(actions) takes int32 [num_games, len(agents)]. A game that ends resets itself in the same
     step; its last observation is in final_observations. Grid modes: "multi" (both agents),
     "single" (the robot alone), "single-human"; on an assembly `human` names a scripted human that
-    plays inside the batch (then only the robot has a slot)."""
+    plays inside the batch (then only the robot has a slot). exploring_starts (the grid): the
+    share of episodes begun on a random open cell, drawn from `seed`, as rarl's trainer does."""
 
-    def __init__(self, task=None, num_games=1, seed=0, mode="multi", human=None):
-        super().__init__(_task(task), int(num_games), int(seed), mode, human or "")
+    def __init__(self, task=None, num_games=1, seed=0, mode="multi", human=None, exploring_starts=0.0):
+        super().__init__(_task(task), int(num_games), int(seed), mode, human or "", float(exploring_starts))
 
 
 def load_policy(run_dir):

@@ -35,10 +35,13 @@ class VectorEnv(_Base):
     infos["_final_obs"][i] is True. On an assembly each observation is {"observation",
     "action_mask"}; an action the mask rules out is played as the first one it allows
     (infos["masked_action"][i], where infos["_masked_action"][i]), or with strict=True a
-    ValueError. reset(seed) starts every game again with the scripted human seeded from it."""
+    ValueError. reset(seed) starts every game again with the scripted human (or the grid's
+    exploring starts: exploring_starts, the share of episodes begun on a random open cell, as
+    rarl's trainer uses them) seeded from it."""
 
-    def __init__(self, task, num_envs=1, human="cooperative", seed=0, strict=False):
+    def __init__(self, task, num_envs=1, human="cooperative", seed=0, strict=False, exploring_starts=0.0):
         self.task, self.num_envs, self._human, self._strict = task, int(num_envs), human, bool(strict)
+        self._exploring_starts = float(exploring_starts)
         self._core = self._make(seed)
         probe = _core.EnvCore(task, human=human, alone="robot")
         from .parallel import observation_space  # the single game's spaces, as rarl.env has them
@@ -55,8 +58,8 @@ class VectorEnv(_Base):
 
     def _make(self, seed):
         if self.task.kind == "assembly":
-            return _core.VecGameCore(self.task, self.num_envs, int(seed), "multi", self._human)
-        return _core.VecGameCore(self.task, self.num_envs, int(seed), "single", "")
+            return _core.VecGameCore(self.task, self.num_envs, int(seed), "multi", self._human, self._exploring_starts)
+        return _core.VecGameCore(self.task, self.num_envs, int(seed), "single", "", self._exploring_starts)
 
     def _observations(self, rows):
         if not self._masked:

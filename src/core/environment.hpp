@@ -25,10 +25,13 @@ struct ObservationSpec {
 //   mode   the grid: "multi" (both agents), "single" (the robot alone) or "single-human"
 //   human  an assembly: a scripted human that plays inside the game, leaving the robot alone
 //   alone  a Gymnasium environment of this one agent (the others absent or scripted)
+//   exploring_starts  a batch of the grid: the share of episodes begun on a random open cell,
+//          as the trainer's aid (train.exploring_starts); 0: every episode from the start
 struct PlaySettings {
   std::string mode = "multi";
   std::string human;
   std::optional<Agent> alone;
+  double exploring_starts = 0;
 };
 
 // A value of an agent's `info` dictionary.

@@ -63,6 +63,20 @@ class VectorEnvApi(unittest.TestCase):
         self.assertTrue(np.array_equal(infos["final_obs"][3], trace[-1]), "the ended episode's last observation")
         self.assertTrue(np.array_equal(obs["observation"][3], trace[0]), "the next episode started in the same step")
 
+    def test_exploring_starts_begin_episodes_on_random_cells(self):
+        plain = rarl.vector_env(None, num_envs=16)
+        obs, _ = plain.reset()
+        self.assertTrue(all(np.array_equal(obs[0], o) for o in obs), "without them every game starts on the start cell")
+        exploring = rarl.vector_env(None, num_envs=16, exploring_starts=1.0, seed=5)
+        obs, _ = exploring.reset(seed=5)
+        self.assertGreater(len({o.tobytes() for o in obs}), 4, "with them the games start on cells of their own")
+        again, _ = rarl.vector_env(None, num_envs=16, exploring_starts=1.0, seed=5).reset(seed=5)
+        self.assertTrue(np.array_equal(obs, again), "drawn from the seed")
+        with self.assertRaisesRegex(ValueError, "exploring_starts"):
+            rarl.vector_env(None, exploring_starts=1.5)
+        with self.assertRaisesRegex(ValueError, "exploring"):
+            rarl.vector_env(GEARBOX, exploring_starts=0.5)
+
     def test_masked_actions_and_bad_actions(self):
         env = rarl.vector_env(GEARBOX, num_envs=3)
         obs, _ = env.reset(seed=2)

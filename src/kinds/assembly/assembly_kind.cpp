@@ -50,6 +50,9 @@ class AssemblyKind final : public Kind {
 
   // settings.human: a scripted human plays inside the batch, which then shows the robot alone.
   std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t seed, const PlaySettings& s) const override {
+    if (s.exploring_starts > 0)
+      throw InputError({"exploring_starts", 0, 0}, "an assembly starts from its empty product",
+                       "exploring_starts: 0 (exploring starts are the grid's)");
     std::shared_ptr<const ScriptedHuman> human;
     if (!s.human.empty()) human = make_scripted_human(s.human, assembly(t));
     return std::make_unique<AssemblyVecGame>(std::make_shared<const AssemblyLayout>(assembly(t)), num_games, human, seed);

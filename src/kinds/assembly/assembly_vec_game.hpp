@@ -25,6 +25,8 @@
 
 namespace rarl {
 
+// An entry of a batch: a product, and the human it plays with (entries sharing a layout
+// pointer are one product with several humans).
 struct AssemblyProduct {
   std::shared_ptr<const AssemblyLayout> layout;
   std::shared_ptr<const ScriptedHuman> human;  // null: the human is a slot of its own

@@ -49,8 +49,13 @@ class GridKind final : public Kind {
   ObservationSpec observation_spec(const TaskFile& t) const override { return grid_observation_spec(grid(t)); }
   int num_actions(const TaskFile&) const override { return kGridActions; }
 
-  std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t, const PlaySettings& s) const override {
-    return std::make_unique<GridVecGame>(grid(t), grid_mode_of(s.mode), num_games);
+  std::unique_ptr<BatchedGame> make_batch(const TaskFile& t, int num_games, uint64_t seed, const PlaySettings& s) const override {
+    auto batch = std::make_unique<GridVecGame>(grid(t), grid_mode_of(s.mode), num_games);
+    if (s.exploring_starts > 0) {
+      batch->set_exploring_starts(s.exploring_starts, seed);
+      batch->reset();
+    }
+    return batch;
   }
   std::unique_ptr<Environment> make_environment(const TaskFile& t, const PlaySettings& s) const override {
     return make_grid_environment(grid(t), s);
