@@ -32,7 +32,7 @@ rm -rf reports/demo/gearbox-run
 "$rarl" train --task tasks/gearbox_assembly.yaml --set train.human=worst-case --set train.total_steps=60000 --out reports/demo/gearbox-run
 "$rarl" eval reports/demo/gearbox-run --certify
 
-say "The reproduction: 3 seeds x (robot alone, robot with a learning human), every human model (about a minute)"
+say "The reproduction: 3 seeds x (robot alone, robot with a learning human), every human model (about half a minute)"
 "$rarl" reproduce --seeds 3 --out reports/demo
 sed -n '3p' reports/demo/results.md
 
