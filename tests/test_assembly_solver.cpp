@@ -7,6 +7,7 @@
 #include <ostream>
 #include <random>
 #include <sstream>
+#include <type_traits>
 
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
@@ -537,6 +538,17 @@ void check_bounds_past_limits(const AssemblyTask& t, SolveRequest r, uint64_t se
   }
 }
 
+// The worst case of a fixed robot (a rule, or a policy) against a random budget of K <= 2, D <= 3.
+template <class Robot>
+SolveRequest worst_case_of(const Robot& robot, std::mt19937_64& rng) {
+  SolveRequest r;
+  r.objective = Objective::worst_case;
+  r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+  if constexpr (std::is_same_v<Robot, PriorityRule>) r.robot = &robot;
+  else r.policy = &robot;
+  return r;
+}
+
 // Past the state limit a rule's worst case is bounded, not searched (by the work left), on
 // hundreds of random tasks; with room enough the search is exact as before.
 TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
@@ -545,11 +557,7 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
     std::mt19937_64 rng(seed * 104729);
     const AssemblyTask t = random_rules_task(rng, seed);
     const PriorityRule rule = critical_path_rule(t);
-    SolveRequest r;
-    r.objective = Objective::worst_case;
-    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
-    r.robot = &rule;
-    check_bounds_past_limits(t, r, seed, count);
+    check_bounds_past_limits(t, worst_case_of(rule, rng), seed, count);
   }
   EXPECT_GT(count.bounded, 200);
 }
@@ -575,11 +583,7 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
     std::mt19937_64 rng(seed * 7919);
     const AssemblyTask t = random_rules_task(rng, seed);
     const ObservedPolicy policy = idler(t.size(), seed % 2 == 0);
-    SolveRequest r;
-    r.objective = Objective::worst_case;
-    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
-    r.policy = &policy;
-    check_bounds_past_limits(t, r, seed, count);
+    check_bounds_past_limits(t, worst_case_of(policy, rng), seed, count);
   }
   EXPECT_GT(count.bounded, 200);
   EXPECT_GT(count.tight, 0);
@@ -628,11 +632,7 @@ TEST(AssemblySolver, NoShieldedPolicyIsUnbounded) {
     std::mt19937_64 rng(seed * 3571);
     const AssemblyTask t = random_rules_task(rng, seed);
     const ObservedPolicy policy = idler(t.size(), seed % 2 == 0);
-    SolveRequest r;
-    r.objective = Objective::worst_case;
-    r.budget = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
-    r.policy = &policy;
-    const SolveResult worst_case = ExactSolver(t, r).solve();
+    const SolveResult worst_case = ExactSolver(t, worst_case_of(policy, rng)).solve();
     ASSERT_TRUE(worst_case.exact) << worst_case.why_not;
     EXPECT_LT(worst_case.value, kUnbounded) << "seed " << seed;
     ++checked;

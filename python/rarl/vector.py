@@ -4,6 +4,7 @@ gymnasium.vector.VectorEnv when gymnasium can be imported), over VecGame's C++ b
 import numpy as np
 
 from . import _core, spaces
+from .parallel import observation_space
 
 try:
     import gymnasium as _gym
@@ -43,9 +44,7 @@ class VectorEnv(_Base):
         self.task, self.num_envs, self._human, self._strict = task, int(num_envs), human, bool(strict)
         self._exploring_starts = float(exploring_starts)
         self._core = self._make(seed)
-        probe = _core.EnvCore(task, human=human, alone="robot")
-        from .parallel import observation_space  # the single game's spaces, as rarl.env has them
-
+        probe = _core.EnvCore(task, human=human, alone="robot")  # one game: its spaces, as rarl.env has them
         self.single_observation_space = observation_space(probe)
         self.single_action_space = spaces.discrete(probe.num_actions)
         self.observation_space = _batched(self.single_observation_space, self.num_envs)
@@ -68,8 +67,9 @@ class VectorEnv(_Base):
 
     def reset(self, seed=None, options=None):
         if seed is not None:
-            self._core = self._make(seed if isinstance(seed, int) else seed[0])
-            self.action_space.seed(seed if isinstance(seed, int) else seed[0])
+            seed = seed if isinstance(seed, int) else seed[0]  # gymnasium also passes a seed per env
+            self._core = self._make(seed)
+            self.action_space.seed(seed)
         else:
             self._core.reset()
         return self._observations(self._core.observations), {}

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <regex>
+#include <string_view>
 #include <vector>
 
 #include "util/suggest.hpp"
@@ -70,14 +72,12 @@ std::string usage_error(const CLI::App& app, const CLI::ParseError& error, int a
     return fmt::format("error: {}: a command is required (one of {}){}", where, join_alternatives(command_names(command)), help);
   }
   // Arguments nobody takes: an option misspelt, or a word too many.
-  if (const auto* extras = dynamic_cast<const CLI::ExtrasError*>(&error)) {
-    (void)extras;
-    std::vector<std::string> words;
-    for (int i = 1; i < argc; ++i) words.emplace_back(argv[i]);
-    for (const std::string& w : words) {
-      if (w.rfind("--", 0) != 0) continue;
-      const std::string name = w.substr(0, w.find('='));
-      const std::vector<std::string> known = option_names(command);
+  if (dynamic_cast<const CLI::ExtrasError*>(&error)) {
+    const std::vector<std::string> known = option_names(command);
+    for (int i = 1; i < argc; ++i) {
+      const std::string_view word = argv[i];
+      if (word.rfind("--", 0) != 0) continue;
+      const std::string name(word.substr(0, word.find('=')));
       if (std::find(known.begin(), known.end(), name) == known.end())
         return fmt::format("error: {}: unknown option {}{}{}", where, name, did_you_mean(name, known), help);
     }

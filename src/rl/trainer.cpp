@@ -106,11 +106,12 @@ struct Trainer::State {
   std::vector<int32_t> expert_now;  // the teacher's moves for the robot at this step
   std::vector<int> truncated_games;
 
+  // The share of the run done at the start of this iteration.
+  double progress() const { return static_cast<double>(iteration) / static_cast<double>(config.iterations()); }
   // The teacher's weight in this iteration: train.teach, decayed linearly to 0 at teach_until.
   double teach_weight() const {
     if (config.teach <= 0 || config.teach_until <= 0) return 0;
-    const double progress = static_cast<double>(iteration) / static_cast<double>(config.iterations());
-    return config.teach * std::max(0.0, 1.0 - progress / config.teach_until);
+    return config.teach * std::max(0.0, 1.0 - progress() / config.teach_until);
   }
 
   // Counters that a checkpoint carries.
@@ -313,7 +314,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     const auto t0 = Clock::now();
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
     if (s.games.opponent && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_opponent();
-    if (s.games.curriculum) s.games.curriculum(static_cast<double>(s.iteration) / static_cast<double>(iterations));
+    if (s.games.curriculum) s.games.curriculum(s.progress());
     s.collect();
     const auto t1 = Clock::now();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;

@@ -33,6 +33,7 @@ class VectorEnvApi(unittest.TestCase):
         self.assertEqual((rewards.shape, terms.shape, truncs.shape), ((6,), (6,), (6,)))
         self.assertEqual(rewards.dtype, np.float64)
         obs["observation"][0, 0] = 99.0  # a copy: the game's own buffers are untouched
+        self.assertNotEqual(float(env._core.observations[0, 0, 0]), 99.0)
         grid = rarl.vector_env(None, num_envs=3)
         o, _ = grid.reset()
         self.assertEqual(o.shape, (3, 4, 15, 7))
