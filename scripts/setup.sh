@@ -11,6 +11,7 @@ packages=(
   libcairo2-dev libgif-dev fonts-dejavu-core
   coinor-libcbc-dev libgraphviz-dev
   libcpp-httplib-dev
+  libgloo-dev
   clang
   pybind11-dev python3-dev python3-numpy
 )

@@ -37,16 +37,27 @@ if(RARL_BUILD_FUZZ)
   list(REMOVE_ITEM torch_includes /usr/include)  # already searched; -isystem would break #include_next
   list(TRANSFORM torch_includes PREPEND -isystem)
   set(plugin ${RARL_PLUGIN_DIR}/librarl_torch.so)
+  set(plugin_objects)
+  foreach(source torch_learner torch_collective)
+    set(object ${CMAKE_CURRENT_BINARY_DIR}/${source}.gcc.o)
+    add_custom_command(OUTPUT ${object}
+      COMMAND g++ -std=c++20 -O2 -g -fPIC -fvisibility=hidden ${TORCH_CXX_FLAGS} ${torch_defs} -DUSE_C10D_GLOO
+              -I${CMAKE_CURRENT_SOURCE_DIR} ${torch_includes} -MD -MF ${object}.d
+              -c ${CMAKE_CURRENT_SOURCE_DIR}/rl/${source}.cpp -o ${object}
+      DEPENDS rl/${source}.cpp DEPFILE ${object}.d
+      COMMENT "Compiling ${source}.cpp of the learner plugin (libtorch) with GCC" VERBATIM)
+    list(APPEND plugin_objects ${object})
+  endforeach()
   add_custom_command(OUTPUT ${plugin}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${RARL_PLUGIN_DIR}
-    COMMAND g++ -std=c++20 -O2 -g -fPIC -shared -fvisibility=hidden ${TORCH_CXX_FLAGS} ${torch_defs}
-            -I${CMAKE_CURRENT_SOURCE_DIR} ${torch_includes} -MD -MF ${plugin}.d
-            ${CMAKE_CURRENT_SOURCE_DIR}/rl/torch_learner.cpp -o ${plugin} -ltorch -ltorch_cpu -lc10
-    DEPENDS rl/torch_learner.cpp DEPFILE ${plugin}.d
-    COMMENT "Building the learner plugin (libtorch) with GCC" VERBATIM)
+    COMMAND g++ -shared ${plugin_objects} -o ${plugin} -ltorch -ltorch_cpu -lc10
+    DEPENDS ${plugin_objects}
+    COMMENT "Linking the learner plugin with GCC" VERBATIM)
   add_custom_target(rarl_torch ALL DEPENDS ${plugin})
 else()
-  add_library(rarl_torch_objects OBJECT rl/torch_learner.cpp)
+  # c10d's Gloo process group is declared only under USE_C10D_GLOO (Debian's libtorch_cpu has it).
+  add_library(rarl_torch_objects OBJECT rl/torch_learner.cpp rl/torch_collective.cpp)
+  set_source_files_properties(rl/torch_collective.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
   set_target_properties(rarl_torch_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_include_directories(rarl_torch_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(rarl_torch_objects SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
@@ -57,7 +68,8 @@ else()
   set_target_properties(rarl_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RARL_PLUGIN_DIR})
 endif()
 
-add_library(rarl_rl STATIC rl/rollout_buffer.cpp rl/checkpoint.cpp rl/learner_plugin.cpp rl/trained_run.cpp rl/trainer.cpp)
+add_library(rarl_rl STATIC rl/rollout_buffer.cpp rl/checkpoint.cpp rl/learner_plugin.cpp rl/rendezvous.cpp rl/trained_run.cpp
+                           rl/trainer.cpp)
 target_link_libraries(rarl_rl PUBLIC rarl_core PRIVATE fmt::fmt)
 add_dependencies(rarl_rl rarl_torch)
 target_compile_definitions(rarl_rl PRIVATE RARL_PLUGIN_DIR="${RARL_PLUGIN_DIR}")
@@ -110,7 +122,7 @@ target_compile_definitions(rarl_assembly PRIVATE RARL_CBC_LIBRARY="${RARL_CBC_LI
 add_library(rarl_kinds OBJECT kinds/grid/grid_kind.cpp kinds/assembly/assembly_kind.cpp)
 target_link_libraries(rarl_kinds PUBLIC rarl_grid rarl_assembly PRIVATE fmt::fmt)
 
-add_executable(rarl cli/main.cpp cli/usage_error.cpp cli/task_options.cpp cli/task_commands.cpp cli/rollout_command.cpp cli/train_command.cpp
+add_executable(rarl cli/main.cpp cli/usage_error.cpp cli/task_options.cpp cli/task_commands.cpp cli/rollout_command.cpp cli/train_command.cpp cli/rank_launcher.cpp
                     cli/eval_command.cpp cli/picture_commands.cpp cli/reproduce_command.cpp cli/serve_command.cpp
                     cli/assembly/assembly_commands.cpp cli/assembly/assembly_picture_commands.cpp)
 target_link_libraries(rarl PRIVATE rarl_kinds rarl_serve CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

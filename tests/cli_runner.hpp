@@ -39,10 +39,13 @@ inline std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-inline CliResult run_rarl(const std::vector<std::string>& args) {
+// `env`: NAME=VALUE settings added to the environment it runs in.
+inline CliResult run_rarl(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   static int counter = 0;
   const std::string err_file = (temp_root() / ("rarl_stderr_" + std::to_string(++counter))).string();
-  std::string cmd = shell_quote(RARL_BIN);
+  std::string cmd = env.empty() ? std::string() : std::string("env");
+  for (const auto& e : env) cmd.append(" ").append(shell_quote(e));
+  cmd.append(env.empty() ? "" : " ").append(shell_quote(RARL_BIN));
   // append() rather than operator+: GCC 12 warns falsely (-Wrestrict) on "literal" + string.
   for (const auto& a : args) cmd.append(" ").append(shell_quote(a));
   cmd.append(" 2>").append(shell_quote(err_file)).append(" </dev/null");
@@ -59,8 +62,10 @@ inline CliResult run_rarl(const std::vector<std::string>& args) {
   return r;
 }
 
-// `rarl ARGS` in the background: its stdout to `out`, its stderr thrown away.
-inline pid_t spawn_rarl(const std::vector<std::string>& args, const std::string& out = "/dev/null") {
+// `rarl ARGS` in the background: its stdout to `out`, its stderr to `err` (thrown away by
+// default), with the settings `env` (NAME=VALUE) added to its environment.
+inline pid_t spawn_rarl(const std::vector<std::string>& args, const std::string& out = "/dev/null",
+                        const std::vector<std::string>& env = {}, const std::string& err = "/dev/null") {
   std::vector<std::string> all = {RARL_BIN};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -69,9 +74,14 @@ inline pid_t spawn_rarl(const std::vector<std::string>& args, const std::string&
   posix_spawn_file_actions_t io;
   posix_spawn_file_actions_init(&io);
   posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&io, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> vars(env);
+  for (char** e = environ; *e; ++e) vars.push_back(*e);  // the first of a name wins: the given ones
+  std::vector<char*> envp;
+  for (auto& v : vars) envp.push_back(v.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  posix_spawn(&pid, RARL_BIN, &io, nullptr, argv.data(), environ);
+  posix_spawn(&pid, RARL_BIN, &io, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&io);
   return pid;
 }

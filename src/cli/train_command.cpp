@@ -1,6 +1,7 @@
 // `rarl train`: PPO training of the robot; a run folder per run; --resume continues one.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.hpp"
+#include "cli/rank_launcher.hpp"
 #include "cli/task_options.hpp"
 #include "core/kind.hpp"
 #include "rl/trainer.hpp"
@@ -28,6 +30,7 @@ struct Train {
   std::string config_file, mode = "single", out, resume, generate, init;
   std::vector<std::string> products;
   std::optional<uint64_t> seed;
+  int nproc = 0;
 
   bool across_products() const { return !products.empty() || !generate.empty(); }
 
@@ -56,7 +59,41 @@ struct Train {
     return p;
   }
 
+  // --nproc N: this command again as N ranks, each without --nproc and all with one --out.
+  int launch() const {
+    if (const char* w = std::getenv("WORLD_SIZE"); w && *w)
+      throw InputError({"--nproc", 0, 0}, "WORLD_SIZE is set: this process is already one rank of a run started elsewhere",
+                       "--nproc without the torchrun variables (MASTER_ADDR, MASTER_PORT, WORLD_SIZE, RANK), or those without --nproc");
+    std::vector<std::string> args;
+    const std::vector<std::string> given = own_command_line();
+    for (size_t i = 0; i < given.size(); ++i) {
+      if (given[i] == "--nproc") ++i;
+      else if (given[i].rfind("--nproc=", 0) != 0) args.push_back(given[i]);
+    }
+    if (resume.empty() && out.empty()) {  // every rank must name the same folder
+      const TrainConfig config = load_train_config(config_file, train_overrides());
+      args.push_back("--out");
+      args.push_back(default_out(task.load().name(), config.seed).string());
+    }
+    return launch_ranks(nproc, args, rank_timeout_from_environment() + 5);
+  }
+
   int run() const {
+    if (nproc > 0) return launch();
+    const std::optional<Rendezvous> rendezvous = rendezvous_from_environment();
+    const std::unique_ptr<Collective> ranks = rendezvous ? join_ranks(*rendezvous) : nullptr;
+    try {
+      return train(ranks.get());
+    } catch (const RanksLost& e) {
+      std::cerr << "error: " << e.what() << "\n"
+                << "The run's last checkpoint stays: continue it with `rarl train --resume RUN` and the same world size.\n";
+      return 4;
+    }
+  }
+
+  int train(Collective* ranks) const {
+    // The other ranks keep quiet: rank 0 speaks for the run.
+    const bool speaks = !ranks || ranks->rank() == 0;
     std::unique_ptr<Trainer> trainer;
     fs::path dir;
     if (!resume.empty()) {
@@ -65,24 +102,27 @@ struct Train {
         throw InputError({"train", 0, 0}, "--resume continues a run with its own config and task",
                          "expected only --resume RUN");
       dir = resume;
-      trainer = Trainer::resume(dir);
-      std::cerr << "resuming " << dir.string() << "\n";
+      trainer = Trainer::resume(dir, ranks);
+      if (speaks) std::cerr << "resuming " << dir.string() << "\n";
     } else {
       const TrainConfig config = load_train_config(config_file, train_overrides());
       const TaskFile t = task.load();
       dir = out.empty() ? default_out(t.name(), config.seed) : fs::path(out);
-      trainer = std::make_unique<Trainer>(config, t, dir);
+      trainer = std::make_unique<Trainer>(config, t, dir, ranks);
       const std::string who = config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
                                                            : "the robot " + t.kind().partner(config);
       const std::string more = across_products() ? " and the products of --products/--generate" : "";
-      std::cerr << fmt::format("training {} on '{}'{} for {} steps ({} games x {} steps per iteration) -> {}\n", who,
-                               t.name(), more, config.total_steps, config.num_games, config.rollout_steps, dir.string());
+      const std::string split = ranks ? fmt::format(" over {} ranks", ranks->world_size()) : "";
+      if (speaks)
+        std::cerr << fmt::format("training {} on '{}'{} for {} steps ({} games x {} steps per iteration{}) -> {}\n", who,
+                                 t.name(), more, config.total_steps, config.num_games, config.rollout_steps, split, dir.string());
     }
-    const bool tty = isatty(STDERR_FILENO);
+    const bool tty = speaks && isatty(STDERR_FILENO);
     const bool adversarial = trainer->config().mode == "adversarial";
     int64_t last_printed = -1;
     const TrainOutcome outcome = trainer->run([&](const TrainProgress& p) {
       // On a terminal one line that updates in place; in a log, about twenty lines in all.
+      if (!speaks) return true;
       const int64_t tenth = p.iteration * 20 / std::max<int64_t>(1, p.iterations);
       if (!tty && tenth == last_printed && p.iteration != p.iterations) return true;
       last_printed = tenth;
@@ -97,6 +137,7 @@ struct Train {
       std::cerr << "error: " << outcome.message << "\n";
       return 3;
     }
+    if (!speaks) return 0;
     std::cout << dir.string() << "\n";
     std::cerr << "done: run folder " << dir.string() << "; evaluate with: rarl eval " << dir.string() << " --greedy\n";
     return 0;
@@ -131,9 +172,17 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   cmd->add_option("--init", t->init,
                   "start the robot from RUN's final policy (train.robot_init): fine-tune a graph policy on this task")
       ->type_name("RUN");
+  cmd->add_option("--nproc", t->nproc,
+                  "data-parallel training (DD-PPO): start N ranks of this command on this machine, each playing "
+                  "train.num_games games of its own, gradients averaged with PyTorch's c10d over Gloo, so that an "
+                  "iteration is N times the steps; on several machines set MASTER_ADDR, MASTER_PORT, WORLD_SIZE and RANK "
+                  "instead, as torchrun does")
+      ->type_name("N")
+      ->check(CLI::Range(1, 256));
   cmd->footer(
       "--set train.KEY=VALUE sets a hyperparameter (see the README for the list); other --set keys change the task.\n"
-      "Exit code 0 when done, 2 on bad input, 3 when a NaN or infinite loss stopped training.\n\n"
+      "Exit code 0 when done, 2 on bad input, 3 when a NaN or infinite loss stopped training, 4 when another rank\n"
+      "of a distributed run died or stopped answering within RARL_DIST_TIMEOUT seconds (default 30).\n\n"
       "Examples:\n"
       "  rarl train                                 the robot alone on the built-in case study\n"
       "  rarl train --mode adversarial --set train.schedule=alternating\n"
@@ -141,6 +190,8 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
       "  rarl train --task tasks/gearbox_assembly.yaml --mode adversarial --out runs/gearbox\n"
       "  rarl train --task tasks/gearbox_assembly.yaml --generate ops=6..30,order-strength=0.2..0.6 --out runs/generalist\n"
       "  rarl train --task tasks/pump.yaml --init runs/generalist --set train.total_steps=50000\n"
+      "  rarl train --nproc 2 --out runs/two-ranks    two ranks on this machine\n"
+      "  MASTER_ADDR=host0 MASTER_PORT=29500 WORLD_SIZE=2 RANK=0 rarl train --out runs/big   (RANK=1 on host1)\n"
       "  rarl train --resume runs/long");
   commands.push_back({cmd, [t] { return t->run(); }});
 }

@@ -12,6 +12,7 @@
 #include "core/observation_shape.hpp"
 #include "core/policy.hpp"
 #include "core/train_config.hpp"
+#include "rl/collective.hpp"
 #include "rl/rollout_buffer.hpp"
 
 namespace rarl {
@@ -38,6 +39,14 @@ class Learner : public Policy {
   // loss over its valid steps, the policy loss over the steps at which the agent decided, and
   // with `teach` > 0 that weight times the cross-entropy to buffer.expert where it is set.
   virtual UpdateStats update(const RolloutBuffer& buffer, double learning_rate, double teach = 0) = 0;
+
+  // From now on one of the ranks of a data-parallel run (rl/collective.hpp): takes rank 0's whole
+  // state (parameters, optimiser, input statistics) and samples from a stream of its own (the
+  // seed, the rank and `stream`); then observe() pools the input statistics of every rank at the
+  // next update(), which takes the same number of minibatch steps on every rank with gradients
+  // averaged over them, and checks after each update that every rank holds the same parameters
+  // bit for bit (std::logic_error if not).
+  virtual void join(Collective& ranks, uint64_t stream) = 0;
 
   // Parameters, optimiser state and the sampling generator, as bytes; load() throws
   // std::runtime_error on data that does not fit this learner.

@@ -1,6 +1,7 @@
 // The learner's network and maths: the only translation unit that includes libtorch, built into
 // the plugin librarl_torch.so (learner.hpp says why).
 #include "rl/learner.hpp"
+#include "util/fnv1a.hpp"
 
 #include <malloc.h>
 
@@ -95,6 +96,8 @@ struct PolicyNet : torch::nn::Module {
   virtual torch::Tensor logits(const torch::Tensor& flat) { return forward(flat).first; }
   virtual torch::Tensor values(const torch::Tensor& flat) { return forward(flat).second; }
   virtual void observe(const torch::Tensor&) {}
+  // The running input statistics updated with a batch of n observations of these moments.
+  virtual void merge_moments(double, const torch::Tensor&, const torch::Tensor&) {}
 };
 
 // Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
@@ -122,10 +125,12 @@ struct ActorCriticImpl : PolicyNet {
   // fall to zero and the few cells that tell states apart stand out.
   void observe(const torch::Tensor& flat) override {
     torch::NoGradGuard no_grad;
-    const double n = static_cast<double>(flat.size(0));
+    merge_moments(static_cast<double>(flat.size(0)), flat.mean(0), flat.var(0, /*unbiased=*/false));
+  }
+
+  void merge_moments(double n, const torch::Tensor& batch_mean, const torch::Tensor& batch_var) override {
+    torch::NoGradGuard no_grad;
     const double m = obs_count.item<double>();
-    const torch::Tensor batch_mean = flat.mean(0);
-    const torch::Tensor batch_var = flat.var(0, /*unbiased=*/false);
     const torch::Tensor delta = batch_mean - obs_mean;
     const double total = m + n;
     obs_mean.add_(delta * (n / total));
@@ -343,6 +348,7 @@ class TorchLearner final : public Learner {
   int num_actions() const override;
   int observation_size() const override;
   UpdateStats update(const RolloutBuffer& buffer, double learning_rate, double teach) override;
+  void join(Collective& ranks, uint64_t stream) override;
   std::string save() const override;
   void load(std::string_view bytes) override;
   std::string save_policy() const override;
@@ -368,6 +374,92 @@ struct TorchLearner::Impl {
   at::Generator generator;
   std::shared_ptr<PolicyNet> net;
   torch::optim::Adam optimizer;
+
+  // Data-parallel training (join): the other ranks, this rank's observations since the last
+  // update (their count, sums and sums of squares), and the buffer gradients are reduced in.
+  Collective* ranks = nullptr;
+  double pooled_count = 0;
+  torch::Tensor pooled_sum, pooled_squares;
+  std::vector<float> reduced;
+
+  void pool(const torch::Tensor& flat) {
+    const torch::Tensor d = flat.to(torch::kDouble);
+    if (!pooled_sum.defined()) pooled_sum = torch::zeros({shape.size()}, torch::kDouble), pooled_squares = torch::zeros_like(pooled_sum);
+    pooled_sum.add_(d.sum(0));
+    pooled_squares.add_(d.pow(2).sum(0));
+    pooled_count += static_cast<double>(flat.size(0));
+  }
+
+  // Every rank's observations since the last update into the input statistics, as one batch.
+  void merge_pooled() {
+    if (!config.norm_obs) return;
+    const int64_t size = shape.size();
+    std::vector<double> moments(1 + 2 * size, 0.0);
+    moments[0] = pooled_count;
+    if (pooled_sum.defined()) {
+      std::copy_n(pooled_sum.data_ptr<double>(), size, moments.begin() + 1);
+      std::copy_n(pooled_squares.data_ptr<double>(), size, moments.begin() + 1 + size);
+      pooled_sum.zero_(), pooled_squares.zero_();
+    }
+    pooled_count = 0;
+    ranks->sum(moments, "pooling the input statistics");
+    const double n = moments[0];
+    if (n == 0) return;
+    const torch::Tensor all = torch::from_blob(moments.data(), {1 + 2 * size}, torch::kDouble);
+    const torch::Tensor mean = all.slice(0, 1, 1 + size) / n;
+    const torch::Tensor var = (all.slice(0, 1 + size) / n - mean.pow(2)).clamp_min(0);
+    net->merge_moments(n, mean.to(torch::kFloat), var.to(torch::kFloat));
+  }
+
+  enum class Step { apply, skip, diverged };
+  // The gradients of this minibatch step averaged over the ranks that had samples for it;
+  // skip when none had, diverged when a rank's loss was NaN or infinite.
+  Step average_gradients(bool has_samples, bool finite) {
+    const std::vector<torch::Tensor> params = net->parameters();
+    size_t total = 0;
+    for (const auto& p : params) total += static_cast<size_t>(p.numel());
+    reduced.assign(total + 2, 0.0f);
+    size_t at = 0;
+    for (const auto& p : params) {
+      if (has_samples && finite && p.grad().defined()) {
+        const torch::Tensor g = p.grad().contiguous();
+        std::copy_n(g.data_ptr<float>(), g.numel(), reduced.begin() + static_cast<ptrdiff_t>(at));
+      }
+      at += static_cast<size_t>(p.numel());
+    }
+    reduced[total] = has_samples && finite ? 1.0f : 0.0f;
+    reduced[total + 1] = finite ? 0.0f : 1.0f;
+    ranks->sum(reduced, "averaging the gradients");
+    if (reduced[total + 1] > 0) return Step::diverged;
+    const float contributors = reduced[total];
+    if (contributors == 0) return Step::skip;
+    at = 0;
+    for (auto p : params) {
+      if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+      p.mutable_grad().copy_(torch::from_blob(reduced.data() + at, p.sizes(), torch::kFloat)).div_(contributors);
+      at += static_cast<size_t>(p.numel());
+    }
+    return Step::apply;
+  }
+
+  // Every rank holds the same parameters and input statistics, bit for bit: a fingerprint of
+  // them compared over the ranks (its largest and its negated largest give its range).
+  void check_same_parameters() {
+    uint64_t h = 1469598103934665603ull;
+    auto add = [&h](const torch::Tensor& t) {
+      const torch::Tensor c = t.contiguous();
+      h = fnv1a({static_cast<const char*>(c.data_ptr()), static_cast<size_t>(c.nbytes())}, h);
+    };
+    for (const auto& p : net->parameters()) add(p);
+    for (const auto& b : net->buffers()) add(b);
+    const int64_t mine = static_cast<int64_t>(h >> 2);
+    std::vector<int64_t> range = {mine, -mine};
+    ranks->max(range, "comparing the parameters");
+    if (range[0] != -range[1])
+      throw std::logic_error("rank " + std::to_string(ranks->rank()) +
+                             ": the ranks' parameters differ after an update (fingerprints " + std::to_string(-range[1]) +
+                             " to " + std::to_string(range[0]) + ")");
+  }
 };
 
 // OpenBLAS keeps its own thread pool; a weak reference finds it when it is the BLAS in use.
@@ -425,7 +517,24 @@ void TorchLearner::act(std::span<const float> observations, std::span<const uint
 }
 
 void TorchLearner::observe(std::span<const float> observations, int n) {
-  if (impl_->config.norm_obs) impl_->net->observe(copy_floats(observations, {n, impl_->shape.size()}));
+  if (!impl_->config.norm_obs) return;
+  const torch::Tensor flat = copy_floats(observations, {n, impl_->shape.size()});
+  if (impl_->ranks) impl_->pool(flat);  // merged with the other ranks' at the next update
+  else impl_->net->observe(flat);
+}
+
+void TorchLearner::join(Collective& ranks, uint64_t stream) {
+  std::string state = ranks.rank() == 0 ? save() : std::string();
+  ranks.broadcast(state, "taking rank 0's learner");
+  if (ranks.rank() != 0) {
+    load(state);
+    // Rank 0 keeps its stream (a one-rank run samples as a run without ranks); the others
+    // draw their own.
+    const uint64_t seed = impl_->config.seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(ranks.rank()) + 0xD1B54A32D192ED03ull * stream;
+    impl_->generator = at::detail::createCPUGenerator(seed);
+  }
+  impl_->ranks = &ranks;
+  impl_->check_same_parameters();
 }
 
 void TorchLearner::value(std::span<const float> observations, int n, std::span<float> values) {
@@ -473,6 +582,7 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
   for (auto& group : impl_->optimizer.param_groups())
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
 
+  if (impl_->ranks) impl_->merge_pooled();
   const int64_t n = static_cast<int64_t>(b.steps) * b.games;
   const torch::Tensor obs = copy_floats(b.observations, {n, impl_->shape.size()});
   const torch::Tensor actions = torch::from_blob(const_cast<int64_t*>(b.actions.data()), {n}, torch::kLong).clone();
@@ -496,7 +606,8 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
       forced ? torch::from_blob(const_cast<uint8_t*>(b.decided.data()), {n}, torch::kUInt8).to(torch::kFloat) : torch::Tensor();
   UpdateStats stats;
   const int64_t n_valid = static_cast<int64_t>(valid.size());
-  if (n_valid < 2) return stats;
+  const bool ranked = impl_->ranks != nullptr;
+  if (n_valid < 2 && !ranked) return stats;
   // The teacher's labels (DAgger): where it named a move, how often the sampled one was it.
   int64_t labelled = 0, agreed = 0;
   for (int64_t k : valid)
@@ -506,12 +617,25 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
   const torch::Tensor expert =
       teaching ? torch::from_blob(const_cast<int32_t*>(b.expert.data()), {n}, torch::kInt).to(torch::kLong) : torch::Tensor();
   const torch::Tensor valid_index = torch::tensor(valid, torch::kLong);
-  const int64_t mb = std::max<int64_t>(2, n_valid / c.minibatches);
+  // With ranks, every rank takes exactly `minibatches` steps an epoch (each one a reduction),
+  // however many samples it has: a rank short of them sits a step out.
+  const int64_t mb = std::max<int64_t>(ranked ? 1 : 2, n_valid / c.minibatches);
+  const int64_t steps = ranked ? c.minibatches : n_valid / mb;
 
   int count = 0;
   for (int epoch = 0; epoch < c.epochs; ++epoch) {
     const torch::Tensor order = valid_index.index_select(0, torch::randperm(n_valid, impl_->generator, torch::kLong));
-    for (int64_t start = 0; start + mb <= n_valid; start += mb) {
+    for (int64_t step = 0; step < steps; ++step) {
+      const int64_t start = step * mb;
+      if (start + mb > n_valid) {  // ranked only: nothing of this rank's in this step
+        const auto done = impl_->average_gradients(false, true);
+        if (done == Impl::Step::diverged) return stats.finite = false, stats;
+        if (done == Impl::Step::apply) {
+          torch::nn::utils::clip_grad_norm_(net->parameters(), c.max_grad_norm);
+          impl_->optimizer.step();
+        }
+        continue;
+      }
       const torch::Tensor idx = order.slice(0, start, start + mb);
       const auto [logits, values] = net->forward(obs.index_select(0, idx));
       const torch::Tensor logp_all = masked_log_softmax(logits, legal.defined() ? legal.index_select(0, idx) : legal);
@@ -537,12 +661,11 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
         loss.total = loss.total + teach * ce;
         stats.imitation += ce.item<double>();
       }
-      if (!std::isfinite(loss.total.item<double>())) {
-        stats.finite = false;
-        return stats;
-      }
+      const bool finite = std::isfinite(loss.total.item<double>());
+      if (!finite && !ranked) return stats.finite = false, stats;
       impl_->optimizer.zero_grad();
-      loss.total.backward();
+      if (finite) loss.total.backward();
+      if (ranked && impl_->average_gradients(true, finite) == Impl::Step::diverged) return stats.finite = false, stats;
       torch::nn::utils::clip_grad_norm_(net->parameters(), c.max_grad_norm);
       impl_->optimizer.step();
       stats.policy_loss += loss.policy.item<double>();
@@ -561,6 +684,8 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
     stats.clip_fraction /= count;
     stats.imitation /= count;
   }
+  if (ranked) impl_->check_same_parameters();
+  if (n_valid < 2) return stats;
   const torch::Tensor r = returns.index_select(0, valid_index), v = old_values.index_select(0, valid_index);
   const double var_returns = r.var().item<double>();
   stats.explained_variance = var_returns == 0 ? 0.0 : 1.0 - (r - v).var().item<double>() / var_returns;

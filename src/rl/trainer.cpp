@@ -7,6 +7,8 @@
 #include <fstream>
 #include <numeric>
 
+#include <fmt/format.h>
+
 #include "core/kind.hpp"
 #include "rl/checkpoint.hpp"
 #include "rl/learner.hpp"
@@ -50,18 +52,44 @@ struct AgentLearner {
   std::string name() const { return std::string(name_of(agent)); }
 };
 
+// A rank of a data-parallel run plays train.num_games games of its own, seeded apart (rank 0 as
+// a run without ranks): as in DD-PPO, an iteration's batch is every rank's, so N ranks take
+// 1/N of the iterations for the same train.total_steps.
+TrainConfig rank_config(const TrainConfig& c, const Collective* ranks) {
+  TrainConfig mine = c;
+  if (ranks) mine.seed = c.seed + 1000000007ull * static_cast<uint64_t>(ranks->rank());
+  return mine;
+}
+
+int64_t world_of(const Collective* ranks) { return ranks ? ranks->world_size() : 1; }
+
+// Iterations of the whole run: its steps over every rank's batch.
+int64_t iterations_of(const TrainConfig& c, const Collective* ranks) {
+  const int64_t batch = c.batch_size() * world_of(ranks);
+  if (c.total_steps < batch)
+    throw InputError({"train.total_steps", 0, 0},
+                     fmt::format("{} steps are less than one iteration of {} ranks ({} games x {} steps each)", c.total_steps,
+                                 world_of(ranks), c.num_games, c.rollout_steps),
+                     fmt::format("at least {}", batch));
+  return c.total_steps / batch;
+}
+
 struct Trainer::State {
-  State(const TrainConfig& c, const TaskFile& t, fs::path dir)
-      : config(c),
+  State(const TrainConfig& whole, const TaskFile& t, fs::path dir, Collective* r)
+      : config(whole),
+        local(rank_config(whole, r)),
+        ranks(r),
+        iterations(iterations_of(whole, r)),
         task(t),
         run_dir(std::move(dir)),
-        games(task.kind().training_games(task, c, copies_of(c))),
+        games(task.kind().training_games(task, local, copies_of(local))),
         batch(*games.batch),
-        joint(static_cast<size_t>(c.num_games) * batch.num_agents()),
+        joint(static_cast<size_t>(local.num_games) * batch.num_agents()),
         live(joint.size(), 1),
-        final_obs(static_cast<size_t>(c.num_games) * batch.observation_size()),
-        final_values(c.num_games),
-        expert_now(c.num_games, -1) {
+        final_obs(static_cast<size_t>(local.num_games) * batch.observation_size()),
+        final_values(local.num_games),
+        expert_now(local.num_games, -1) {
+    const TrainConfig& c = local;
     if (c.teach > 0 && !games.teacher)
       throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (the assembly's exact programme teaches)");
     if (c.curriculum > 0 && !games.curriculum)
@@ -94,7 +122,10 @@ struct Trainer::State {
     }
   }
 
-  TrainConfig config;
+  TrainConfig config;  // the whole run's
+  TrainConfig local;   // this rank's seed
+  Collective* ranks;   // null: a run of one process
+  int64_t iterations;  // of the whole run
   TaskFile task;
   fs::path run_dir;
   TrainingGames games;
@@ -106,8 +137,38 @@ struct Trainer::State {
   std::vector<int32_t> expert_now;  // the teacher's moves for the robot at this step
   std::vector<int> truncated_games;
 
+  // Rank 0 (or a run without ranks) writes the run folder; the other ranks write nothing.
+  bool writes() const { return !ranks || ranks->rank() == 0; }
+
+  // Every rank takes rank 0's learners, counters and opponent, and learns with the others from
+  // now on.
+  void join_ranks() {
+    if (!ranks) return;
+    std::string counters = writes() ? Json{{"iteration", iteration}, {"global_step", global_step}, {"episodes", episodes}}.dump()
+                                    : std::string();
+    ranks->broadcast(counters, "taking rank 0's counters");
+    const Json j = Json::parse(counters);
+    iteration = j.at("iteration").get<int64_t>();
+    global_step = j.at("global_step").get<int64_t>();
+    episodes = j.at("episodes").get<int64_t>();
+    for (auto& a : agents) a->learner->join(*ranks, static_cast<uint64_t>(iteration));
+    if (games.opponent) {
+      std::string robot = writes() ? games.opponent->policy() : std::string();
+      ranks->broadcast(robot, "taking rank 0's opponent");
+      games.opponent->refresh(robot);
+    }
+  }
+
+  // The episodes every rank ended in this iteration.
+  int64_t episodes_of_all_ranks(int64_t mine) const {
+    if (!ranks) return mine;
+    double n[1] = {static_cast<double>(mine)};
+    ranks->sum(n, "counting the episodes");
+    return static_cast<int64_t>(n[0]);
+  }
+
   // The share of the run done at the start of this iteration.
-  double progress() const { return static_cast<double>(iteration) / static_cast<double>(config.iterations()); }
+  double progress() const { return static_cast<double>(iteration) / static_cast<double>(iterations); }
   // The teacher's weight in this iteration: train.teach, decayed linearly to 0 at teach_until.
   double teach_weight() const {
     if (config.teach <= 0 || config.teach_until <= 0) return 0;
@@ -116,6 +177,7 @@ struct Trainer::State {
 
   // Counters that a checkpoint carries.
   int64_t iteration = 0, global_step = 0, episodes = 0;
+  int64_t episodes_now = 0;  // ended on this rank in this iteration
   std::ofstream metrics;
 
   void open_metrics(uint64_t keep_bytes, bool fresh) {
@@ -133,7 +195,8 @@ struct Trainer::State {
   }
 
   void log_episode(int game) {
-    ++episodes;
+    ++episodes_now;
+    if (!writes()) return;
     const int n = batch.num_agents();
     for (int slot = 0; slot < n; ++slot) {
       AgentLearner& a = *agents[slot];
@@ -157,7 +220,8 @@ struct Trainer::State {
   // episode is a sample of each agent's value; the steps at which it decides are samples of its
   // policy (on an assembly, an agent that is busy or waits for its turn does not decide).
   void collect() {
-    const int n = config.num_games, slots = batch.num_agents();
+    const int n = local.num_games, slots = batch.num_agents();
+    const int64_t world = world_of(ranks);
     const size_t obs = batch.observation_size(), acts = batch.num_actions();
     const float scale = static_cast<float>(config.reward_scale);
     const bool teaching = teach_weight() > 0;
@@ -185,7 +249,7 @@ struct Trainer::State {
         for (int i = 0; i < n; ++i) joint[static_cast<size_t>(i) * slots + slot] = a.actions[i];
       }
       batch.step(joint);
-      global_step += n;
+      global_step += n * world;
       for (int slot = 0; slot < slots; ++slot) {
         AgentLearner& a = *agents[slot];
         RolloutBuffer& b = a.buffer;
@@ -228,11 +292,13 @@ struct Trainer::State {
   std::string learner_section(const AgentLearner& a) const { return "learner_" + a.name(); }
 
   void save_checkpoint() {
+    if (!writes()) return;
     metrics.flush();
     Json counters;
     counters["iteration"] = iteration;
     counters["global_step"] = global_step;
     counters["episodes"] = episodes;
+    counters["world_size"] = world_of(ranks);
     for (const auto& a : agents) counters["recent_returns_" + a->name()] = a->recent_returns;
     counters["metrics_bytes"] = fs::file_size(run_dir / run_files::kMetrics);
     counters["live"] = live;
@@ -253,6 +319,12 @@ struct Trainer::State {
       iteration = counters.at("iteration").get<int64_t>();
       global_step = counters.at("global_step").get<int64_t>();
       episodes = counters.at("episodes").get<int64_t>();
+      // An iteration is every rank's batch: another world size would change the run's length.
+      const int64_t world = counters.value("world_size", int64_t{1});
+      if (world != world_of(ranks))
+        throw InputError({path.string(), 0, 0}, fmt::format("the run was checkpointed with {} rank(s), this resume has {}", world, world_of(ranks)),
+                         world == 1 ? std::string("rarl train --resume RUN without --nproc or WORLD_SIZE")
+                                    : fmt::format("the same world size: --nproc {} (or WORLD_SIZE={})", world, world));
       for (auto& a : agents) {
         for (double r : counters.at("recent_returns_" + a->name())) a->recent_returns.push_back(r);
         a->learner->load(section(sections, learner_section(*a), path));
@@ -271,6 +343,7 @@ struct Trainer::State {
   }
 
   void save_policies() {
+    if (!writes()) return;
     Sections sections;
     for (const auto& a : agents) sections.emplace_back(run_files::policy_section(a->agent), a->learner->save_policy());
     write_checkpoint(run_dir / run_files::kPolicy, sections);
@@ -281,41 +354,52 @@ Trainer::Trainer(std::unique_ptr<State> state) : s_(std::move(state)) {}
 Trainer::~Trainer() = default;
 const TrainConfig& Trainer::config() const { return s_->config; }
 
-Trainer::Trainer(const TrainConfig& config, const TaskFile& task, const fs::path& run_dir) {
-  if (fs::exists(run_dir / run_files::kConfig))
+Trainer::Trainer(const TrainConfig& config, const TaskFile& task, const fs::path& run_dir, Collective* ranks) {
+  const bool writes = !ranks || ranks->rank() == 0;
+  if (writes && fs::exists(run_dir / run_files::kConfig))
     throw InputError({run_dir.string(), 0, 0}, "already holds a training run",
                      "expected a new folder (--out), or --resume to continue that run");
-  s_ = std::make_unique<State>(config, task, run_dir);  // first: a bad warm start writes nothing
-  // config.yaml last: it marks the folder as a run, and resume() needs everything before it.
-  fs::create_directories(run_dir / "checkpoints");
-  write_file_atomic(run_dir / run_files::kTask, to_yaml(task));
-  s_->open_metrics(0, true);
-  write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
+  s_ = std::make_unique<State>(config, task, run_dir, ranks);  // first: a bad warm start writes nothing
+  if (writes) {
+    // config.yaml last: it marks the folder as a run, and resume() needs everything before it.
+    fs::create_directories(run_dir / "checkpoints");
+    write_file_atomic(run_dir / run_files::kTask, to_yaml(task));
+    s_->open_metrics(0, true);
+    write_file_atomic(run_dir / run_files::kConfig, to_yaml(config));
+  }
+  s_->join_ranks();
 }
 
-std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir) {
+std::unique_ptr<Trainer> Trainer::resume(const fs::path& run_dir, Collective* ranks) {
   const RunFolder run = open_run_folder(run_dir);
-  auto state = std::make_unique<State>(run.config, run.task, run_dir);
+  auto state = std::make_unique<State>(run.config, run.task, run_dir, ranks);
   // Killed before its first checkpoint: the run starts again from the beginning, which is
   // where a checkpoint would have left it (a run is a function of its config and task).
-  if (fs::exists(run_dir / run_files::kCheckpoint)) state->load_checkpoint();
-  else state->open_metrics(0, true);
+  if (state->writes()) {
+    if (fs::exists(run_dir / run_files::kCheckpoint)) state->load_checkpoint();
+    else state->open_metrics(0, true);
+  }
+  state->join_ranks();
   return std::unique_ptr<Trainer>(new Trainer(std::move(state)));
 }
 
 TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_progress) {
   State& s = *s_;
   const TrainConfig& c = s.config;
-  const int64_t iterations = c.iterations();
+  const int64_t iterations = s.iterations;
+  const int64_t batch = c.batch_size() * world_of(s.ranks);  // every rank's
   const auto start = Clock::now();
   const int64_t start_step = s.global_step;
   TrainOutcome outcome;
   while (s.iteration < iterations) {
     const auto t0 = Clock::now();
+    const double collective_before = s.ranks ? s.ranks->seconds() : 0.0;
     const double lr = c.anneal_lr ? c.learning_rate * (1.0 - static_cast<double>(s.iteration) / iterations) : c.learning_rate;
     if (s.games.opponent && s.iteration > 0 && s.iteration % c.oracle_every == 0) s.refresh_opponent();
     if (s.games.curriculum) s.games.curriculum(s.progress());
     s.collect();
+    s.episodes += s.episodes_of_all_ranks(s.episodes_now);
+    s.episodes_now = 0;
     const auto t1 = Clock::now();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;
     for (auto& a : s.agents) {
@@ -332,7 +416,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     }
     ++s.iteration;
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double sps = static_cast<double>(c.batch_size()) / std::max(seconds, 1e-9);
+    const double sps = static_cast<double>(batch) / std::max(seconds, 1e-9);
     for (const auto& [a, u] : updates) {
       Json j;
       j["type"] = "update";
@@ -353,13 +437,14 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
       j["charts/steps_per_second"] = sps;
       j["charts/rollout_seconds"] = std::chrono::duration<double>(t1 - t0).count();
       j["charts/update_seconds"] = std::chrono::duration<double>(t2 - t1).count();
+      if (s.ranks) j["charts/collective_seconds"] = s.ranks->seconds() - collective_before;  // all agents' updates
       s.metrics << j.dump() << '\n';
     }
     if (s.iteration % c.checkpoint_every == 0 || s.iteration == iterations) s.save_checkpoint();
     if (on_progress) {
       TrainProgress p;
       p.step = s.global_step;
-      p.total_steps = iterations * c.batch_size();
+      p.total_steps = iterations * batch;
       p.iteration = s.iteration;
       p.iterations = iterations;
       p.episodes = s.episodes;

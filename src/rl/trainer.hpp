@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/run_folder.hpp"
+#include "rl/collective.hpp"
 
 namespace rarl {
 
@@ -29,10 +30,17 @@ struct TrainOutcome {
 
 class Trainer {
  public:
-  // A new run in `run_dir`, which must not hold a run yet.
-  Trainer(const TrainConfig& config, const TaskFile& task, const std::filesystem::path& run_dir);
+  // A new run in `run_dir`, which must not hold a run yet. With `ranks`, this is one rank of a
+  // data-parallel run (rl/collective.hpp): it plays train.num_games games of its own, with a seed
+  // of its own, and learns with the others (an iteration is every rank's batch); rank 0 alone
+  // writes the run folder.
+  Trainer(const TrainConfig& config, const TaskFile& task, const std::filesystem::path& run_dir,
+          Collective* ranks = nullptr);
   // The run in `run_dir`, continued from its last checkpoint with the config it was started with.
-  static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir);
+  // With `ranks`, every rank reads the folder's config and task, and takes the learners and
+  // counters of rank 0, which reads the checkpoint; rank 0's games continue exactly, the other
+  // ranks' start anew.
+  static std::unique_ptr<Trainer> resume(const std::filesystem::path& run_dir, Collective* ranks = nullptr);
   ~Trainer();
 
   // Trains to the end. After every iteration `on_progress` is told where training stands; when

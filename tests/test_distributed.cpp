@@ -1,0 +1,186 @@
+// Data-parallel learners (rl/collective.hpp): two ranks in two threads of this process, joined
+// over loopback with c10d's Gloo, each updating on a rollout of its own.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <functional>
+#include <random>
+#include <thread>
+
+#include "kinds/grid/grid_action.hpp"
+#include "kinds/grid/grid_layout.hpp"
+#include "free_port.hpp"
+#include "rl/collective.hpp"
+#include "rl/learner.hpp"
+#include "util/input_error.hpp"
+
+namespace rarl {
+namespace {
+
+const ObservationShape kShape{kNumChannels, 2, 3};
+
+TrainConfig small_config(uint64_t seed) {
+  TrainConfig c;
+  c.num_games = 4;
+  c.rollout_steps = 8;
+  c.seed = seed;
+  return c;
+}
+
+// A rollout of random observations and returns; `valid` of its steps are samples.
+RolloutBuffer random_rollout(Learner& learner, const TrainConfig& c, uint64_t seed, size_t valid) {
+  RolloutBuffer b(c.rollout_steps, c.num_games, kShape.size(), kGridActions);
+  std::mt19937 rng(static_cast<uint32_t>(seed));
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (float& x : b.observations) x = u(rng);
+  const int n = c.rollout_steps * c.num_games;
+  std::vector<int32_t> actions(n);
+  learner.act(b.observations, {}, n, false, actions, b.log_probs, b.values);
+  for (int k = 0; k < n; ++k) {
+    b.actions[k] = actions[k];
+    b.advantages[k] = u(rng), b.returns[k] = u(rng);
+    b.valid[k] = static_cast<size_t>(k) < valid;
+    b.decided[k] = 1;
+  }
+  return b;
+}
+
+// Runs `body(rank, ranks)` on two ranks at once, each in its own thread.
+void on_two_ranks(const std::function<void(int, Collective&)>& body, double timeout_seconds = 20) {
+  const int port = testing::free_port();
+  std::vector<std::thread> threads;
+  std::vector<std::string> errors(2);
+  for (int rank = 0; rank < 2; ++rank)
+    threads.emplace_back([&, rank] {
+      try {
+        Rendezvous r;
+        r.master_port = port, r.world_size = 2, r.rank = rank, r.local_rank = rank, r.timeout_seconds = timeout_seconds;
+        const std::unique_ptr<Collective> ranks = join_ranks(r);
+        body(rank, *ranks);
+      } catch (const std::exception& e) {
+        errors[rank] = e.what();
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(errors[0], "");
+  EXPECT_EQ(errors[1], "");
+}
+
+TEST(RankedLearners, TwoRanksHoldTheSameParametersAfterUpdatesOnRolloutsOfTheirOwn) {
+  std::string after[2], alone;
+  on_two_ranks([&](int rank, Collective& ranks) {
+    const TrainConfig c = small_config(11 + rank);  // initialised apart: join takes rank 0's
+    const auto learner = make_learner(c, kShape, kGridActions);
+    if (rank == 0) {  // what rank 0 would learn from its own rollouts alone
+      const auto solo = make_learner(c, kShape, kGridActions);
+      for (int u = 0; u < 3; ++u) {
+        const RolloutBuffer b = random_rollout(*solo, c, 100 * u, 32);
+        solo->observe(b.observations, 32);
+        solo->update(b, 1e-3);
+      }
+      alone = solo->save_policy();
+    }
+    learner->join(ranks, 0);
+    for (int u = 0; u < 3; ++u) {
+      // Rank 1 has fewer samples (a short episode): it still takes every minibatch step.
+      const RolloutBuffer b = random_rollout(*learner, c, 100 * u + rank, rank == 0 ? 32 : 3);
+      learner->observe(b.observations, 32);
+      EXPECT_TRUE(learner->update(b, 1e-3).finite);
+    }
+    after[rank] = learner->save_policy();
+  });
+  ASSERT_FALSE(after[0].empty());
+  EXPECT_EQ(after[0], after[1]);  // bit for bit, input statistics included
+  EXPECT_NE(after[0], alone);     // and rank 1's gradients and observations counted
+}
+
+TEST(RankedLearners, ARankWithoutSamplesSitsOutAndTheOthersStillLearn) {
+  std::string before, after[2];
+  on_two_ranks([&](int rank, Collective& ranks) {
+    const TrainConfig c = small_config(5);
+    const auto learner = make_learner(c, kShape, kGridActions);
+    learner->join(ranks, 0);
+    if (rank == 0) before = learner->save_policy();
+    const RolloutBuffer b = random_rollout(*learner, c, 7 + rank, rank == 0 ? 32 : 0);
+    EXPECT_TRUE(learner->update(b, 1e-3).finite);
+    after[rank] = learner->save_policy();
+  });
+  EXPECT_EQ(after[0], after[1]);
+  EXPECT_NE(after[0], before);
+}
+
+TEST(RankedLearners, ParametersThatDifferBetweenRanksAreCaught) {
+  std::string errors[2];
+  on_two_ranks([&](int rank, Collective& ranks) {
+    const TrainConfig c = small_config(3);
+    const auto learner = make_learner(c, kShape, kGridActions);
+    learner->join(ranks, 0);
+    if (rank == 1) learner->load_policy(make_learner(small_config(99), kShape, kGridActions)->save_policy());
+    const RolloutBuffer b = random_rollout(*learner, c, 1, 32);
+    try {
+      learner->update(b, 1e-3);
+    } catch (const std::logic_error& e) {
+      errors[rank] = e.what();
+    }
+  });
+  for (const auto& e : errors) EXPECT_NE(e.find("parameters differ"), std::string::npos) << e;
+}
+
+TEST(RankedLearners, ANonFiniteLossOnOneRankStopsEveryRankUnchanged) {
+  bool finite[2] = {true, true};
+  std::string before[2], after[2];
+  on_two_ranks([&](int rank, Collective& ranks) {
+    const TrainConfig c = small_config(3);
+    const auto learner = make_learner(c, kShape, kGridActions);
+    learner->join(ranks, 0);
+    RolloutBuffer b = random_rollout(*learner, c, rank, 32);
+    if (rank == 1) std::fill(b.advantages.begin(), b.advantages.end(), std::numeric_limits<float>::quiet_NaN());
+    before[rank] = learner->save_policy();
+    finite[rank] = learner->update(b, 1e-3).finite;
+    after[rank] = learner->save_policy();
+  });
+  EXPECT_FALSE(finite[0]);
+  EXPECT_FALSE(finite[1]);
+  EXPECT_EQ(after[0], before[0]);
+  EXPECT_EQ(after[1], before[1]);
+}
+
+TEST(RankedLearners, ADeadRankIsReportedWithinTheTimeout) {
+  std::string lost;
+  double seconds = 0;
+  on_two_ranks(
+      [&](int rank, Collective& ranks) {
+        const TrainConfig c = small_config(3);
+        const auto learner = make_learner(c, kShape, kGridActions);
+        learner->join(ranks, 0);
+        if (rank == 1) return;  // leaves: its process group closes its connections
+        const RolloutBuffer b = random_rollout(*learner, c, 1, 32);
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          learner->update(b, 1e-3);
+        } catch (const RanksLost& e) {
+          lost = e.what();
+        }
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      /*timeout_seconds=*/5);
+  EXPECT_NE(lost.find("rank 0 of 2: "), std::string::npos) << lost;
+  EXPECT_NE(lost.find("another rank died or did not answer within 5 s"), std::string::npos) << lost;
+  EXPECT_LT(seconds, 10);
+}
+
+TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
+  Rendezvous r;
+  r.master_port = testing::free_port(), r.world_size = 2, r.rank = 0, r.timeout_seconds = 1;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    join_ranks(r);
+    FAIL() << "joined no one";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rendezvous at 127.0.0.1:" + std::to_string(r.master_port)), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
+}
+
+}  // namespace
+}  // namespace rarl
