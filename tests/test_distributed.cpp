@@ -45,16 +45,16 @@ RolloutBuffer random_rollout(Learner& learner, const TrainConfig& c, uint64_t se
   return b;
 }
 
-// Runs `body(rank, ranks)` on two ranks at once, each in its own thread.
-void on_two_ranks(const std::function<void(int, Collective&)>& body, double timeout_seconds = 20) {
+// Runs `body(rank, ranks)` on `world` ranks at once, each in its own thread.
+void on_ranks(int world, const std::function<void(int, Collective&)>& body, double timeout_seconds = 20) {
   const int port = testing::free_port();
   std::vector<std::thread> threads;
-  std::vector<std::string> errors(2);
-  for (int rank = 0; rank < 2; ++rank)
+  std::vector<std::string> errors(world);
+  for (int rank = 0; rank < world; ++rank)
     threads.emplace_back([&, rank] {
       try {
         Rendezvous r;
-        r.master_port = port, r.world_size = 2, r.rank = rank, r.local_rank = rank, r.timeout_seconds = timeout_seconds;
+        r.master_port = port, r.world_size = world, r.rank = rank, r.local_rank = rank, r.timeout_seconds = timeout_seconds;
         const std::unique_ptr<Collective> ranks = join_ranks(r);
         body(rank, *ranks);
       } catch (const std::exception& e) {
@@ -62,8 +62,11 @@ void on_two_ranks(const std::function<void(int, Collective&)>& body, double time
       }
     });
   for (auto& t : threads) t.join();
-  EXPECT_EQ(errors[0], "");
-  EXPECT_EQ(errors[1], "");
+  for (const auto& e : errors) EXPECT_EQ(e, "");
+}
+
+void on_two_ranks(const std::function<void(int, Collective&)>& body, double timeout_seconds = 20) {
+  on_ranks(2, body, timeout_seconds);
 }
 
 TEST(RankedLearners, TwoRanksHoldTheSameParametersAfterUpdatesOnRolloutsOfTheirOwn) {
@@ -92,6 +95,33 @@ TEST(RankedLearners, TwoRanksHoldTheSameParametersAfterUpdatesOnRolloutsOfTheirO
   ASSERT_FALSE(after[0].empty());
   EXPECT_EQ(after[0], after[1]);  // bit for bit, input statistics included
   EXPECT_NE(after[0], alone);     // and rank 1's gradients and observations counted
+}
+
+// Past two ranks the values are gathered (not exchanged) and combined in rank order: the sums
+// and the maxima every rank gets are the same, and right.
+TEST(RankedLearners, ThreeRanksSumAndCompareAlike) {
+  std::vector<std::vector<double>> sums(3);
+  std::vector<std::vector<int64_t>> maxima(3);
+  std::string after[3];
+  on_ranks(3, [&](int rank, Collective& ranks) {
+    sums[rank] = {1.0 * rank, 0.1, 1e16};
+    ranks.sum(sums[rank], "a test sum");
+    maxima[rank] = {rank, -rank};
+    ranks.max(maxima[rank], "a test max");
+    const TrainConfig c = small_config(21 + rank);
+    const auto learner = make_learner(c, kShape, kGridActions);
+    learner->join(ranks, 0);
+    const RolloutBuffer b = random_rollout(*learner, c, 40 + rank, 32 - 10 * rank);
+    learner->observe(b.observations, 32);
+    EXPECT_TRUE(learner->update(b, 1e-3).finite);
+    after[rank] = learner->save_policy();
+  });
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(sums[r], (std::vector<double>{3.0, (0.1 + 0.1) + 0.1, 3e16})) << r;
+    EXPECT_EQ(maxima[r], (std::vector<int64_t>{2, 0})) << r;
+  }
+  EXPECT_EQ(after[0], after[1]);
+  EXPECT_EQ(after[0], after[2]);
 }
 
 TEST(RankedLearners, ARankWithoutSamplesSitsOutAndTheOthersStillLearn) {

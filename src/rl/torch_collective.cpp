@@ -4,6 +4,7 @@
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <functional>
@@ -48,9 +49,15 @@ class GlooRanks final : public Collective {
   double seconds() const override { return seconds_; }
   int world_size() const override { return world_; }
 
-  void sum(std::span<float> values, const char* what) override { reduce(values.data(), values.size(), at::kFloat, c10d::ReduceOp::SUM, what); }
-  void sum(std::span<double> values, const char* what) override { reduce(values.data(), values.size(), at::kDouble, c10d::ReduceOp::SUM, what); }
-  void max(std::span<int64_t> values, const char* what) override { reduce(values.data(), values.size(), at::kLong, c10d::ReduceOp::MAX, what); }
+  void sum(std::span<float> values, const char* what) override {
+    reduce(values, at::kFloat, [](float a, float b) { return a + b; }, what);
+  }
+  void sum(std::span<double> values, const char* what) override {
+    reduce(values, at::kDouble, [](double a, double b) { return a + b; }, what);
+  }
+  void max(std::span<int64_t> values, const char* what) override {
+    reduce(values, at::kLong, [](int64_t a, int64_t b) { return std::max(a, b); }, what);
+  }
 
   void broadcast(std::string& bytes, const char* what) override {
     int64_t size = static_cast<int64_t>(bytes.size());
@@ -76,12 +83,40 @@ class GlooRanks final : public Collective {
     }
   }
 
-  void reduce(void* data, size_t n, at::ScalarType type, c10d::ReduceOp op, const char* what) {
-    if (n == 0) return;
-    std::vector<at::Tensor> t{at::from_blob(data, {static_cast<int64_t>(n)}, at::TensorOptions().dtype(type))};
-    c10d::AllreduceOptions options;
-    options.reduceOp = op;
-    guarded(what, [&] { group_->allreduce(t, options)->wait(timeout_); });
+  // Every rank's values, combined in rank order, so that every rank computes the same bits from
+  // the same inputs. Gathered rather than all-reduced: measured on this project's machine (two
+  // ranks over loopback), c10d's Gloo all-reduce took 1.15-1.48 ms a call whatever the size (4
+  // or 20,000 floats), a send and a receive 80-116 us, an all-gather about 300 us.
+  template <class T, class Combine>
+  void reduce(std::span<T> values, at::ScalarType type, Combine combine, const char* what) {
+    if (values.empty() || world_ == 1) return;
+    const int64_t n = static_cast<int64_t>(values.size());
+    const auto options = at::TensorOptions().dtype(type);
+    std::vector<at::Tensor> mine{at::from_blob(values.data(), {n}, options)};
+    std::vector<at::Tensor> all(world_);
+    if (world_ == 2) {  // an exchange: one message each way
+      const int other = 1 - rank_;
+      all[rank_] = mine[0];
+      std::vector<at::Tensor> theirs{at::empty({n}, options)};
+      guarded(what, [&] {
+        auto sent = group_->send(mine, other, 0);
+        auto received = group_->recv(theirs, other, 0);
+        sent->wait(timeout_);
+        received->wait(timeout_);
+      });
+      all[other] = theirs[0];
+    } else {
+      std::vector<std::vector<at::Tensor>> gathered(1);
+      for (int r = 0; r < world_; ++r) gathered[0].push_back(at::empty({n}, options));
+      guarded(what, [&] { group_->allgather(gathered, mine)->wait(timeout_); });
+      all = gathered[0];
+    }
+    std::vector<T> result(all[0].template data_ptr<T>(), all[0].template data_ptr<T>() + n);
+    for (int r = 1; r < world_; ++r) {
+      const T* v = all[r].template data_ptr<T>();
+      for (int64_t i = 0; i < n; ++i) result[i] = combine(result[i], v[i]);
+    }
+    std::copy(result.begin(), result.end(), values.begin());
   }
 
   void broadcast_blob(void* data, int64_t n, at::ScalarType type, const char* what) {
