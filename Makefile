@@ -3,7 +3,7 @@ PRESET ?= release
 BUILD  := build/$(PRESET)
 RARL   := $(BUILD)/src/cli/rarl
 
-.PHONY: all setup configure build test demo bench bench-serve bench-python fuzz clean
+.PHONY: all setup configure build test demo bench bench-serve bench-python bench-distributed fuzz clean
 
 all: build
 
@@ -31,6 +31,11 @@ bench: build
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE $(BUILD)/bench/bench_graph
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_serve.sh $(BUILD)
 	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/bench_python.py
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_distributed.sh $(BUILD) 5
+
+# Distributed training alone: 1 rank against 2, on the grid and on a graph policy across products.
+bench-distributed: build
+	@env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE bash scripts/bench_distributed.sh $(BUILD) 5
 
 # The Python module alone: VecGame and the PettingZoo env from Python.
 bench-python: build
