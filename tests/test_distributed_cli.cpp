@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "cli_runner.hpp"
@@ -72,6 +73,23 @@ TEST(DistributedTrainCli, TwoRanksFromTheEnvironmentWriteOneRunFolder) {
   }
   EXPECT_EQ(updates, 4);
   EXPECT_EQ(last_step, 16384);
+}
+
+// Across products each rank plays its share of the run's products (rank 0: the task, the 2nd,
+// the 4th...), all drawn from the run's seed; rank 0's episode lines name the run's numbers.
+TEST(DistributedTrainCli, AGeneralistsProductsArePartitionedOverTheRanks) {
+  const fs::path dir = testing::fresh_dir("dist_products");
+  const auto r = run_rarl({"train", "--nproc", "2", "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/gearbox_assembly.yaml").string(),
+                           "--generate", "ops=3..6,order-strength=0.3,count=5", "--set", "train.total_steps=8192", "--set",
+                           "train.num_games=16", "--out", (dir / "run").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<int> products;
+  std::ifstream metrics(dir / "run" / "metrics.jsonl");
+  for (std::string line; std::getline(metrics, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["type"] == "episode") products.insert(j.at("product").get<int>());
+  }
+  EXPECT_EQ(products, (std::set<int>{0, 2, 4}));  // of the task and 5 generated: 0..5
 }
 
 TEST(DistributedTrainCli, BadRendezvousSettingsAreLocatedErrors) {

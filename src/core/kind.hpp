@@ -103,8 +103,10 @@ class Kind {
 
   // ---- learning
   // The games a run trains on (InputError for settings the kind does not take); `copies` makes
-  // frozen copies of the robot for an opponent that answers it.
-  virtual TrainingGames training_games(const TaskFile& task, const TrainConfig& config, const PolicyFactory& copies) const = 0;
+  // frozen copies of the robot for an opponent that answers it; `share`: this rank's, of a
+  // data-parallel run (its seed: share.seed(config.seed)).
+  virtual TrainingGames training_games(const TaskFile& task, const TrainConfig& config, const PolicyFactory& copies,
+                                       const RankShare& share) const = 0;
   // What the run's network reads: as training_games' shape.
   virtual ObservationShape network_input(const TaskFile& task, const TrainConfig& config) const = 0;
   // Whom the robot trains with when it is not against a learning human (train --mode single),

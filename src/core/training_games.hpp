@@ -14,6 +14,14 @@
 
 namespace rarl {
 
+// Which share of a data-parallel run (rl/collective.hpp) one rank plays: its games, and its
+// learner's sampling, are seeded apart (rank 0 as a run of one process), and where the run trains
+// across products each rank plays its own share of them.
+struct RankShare {
+  int rank = 0, ranks = 1;
+  uint64_t seed(uint64_t run_seed) const { return run_seed + 1000000007ull * static_cast<uint64_t>(rank); }
+};
+
 // Meets the robot as it is now: the trainer hands it the robot's latest policy at the start and
 // every train.oracle_every iterations, logs whether it answered exactly, and keeps in each
 // checkpoint the policy it answers, so a resumed run meets the same opponent.

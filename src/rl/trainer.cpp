@@ -52,12 +52,15 @@ struct AgentLearner {
   std::string name() const { return std::string(name_of(agent)); }
 };
 
-// A rank of a data-parallel run plays train.num_games games of its own, seeded apart (rank 0 as
-// a run without ranks): as in DD-PPO, an iteration's batch is every rank's, so N ranks take
-// 1/N of the iterations for the same train.total_steps.
+// A rank of a data-parallel run plays train.num_games games of its own (RankShare): as in DD-PPO,
+// an iteration's batch is every rank's, so N ranks take 1/N of the iterations for the same
+// train.total_steps.
+RankShare share_of(const Collective* ranks) { return ranks ? RankShare{ranks->rank(), ranks->world_size()} : RankShare{}; }
+
+// Its learners sample with a seed of its own.
 TrainConfig rank_config(const TrainConfig& c, const Collective* ranks) {
   TrainConfig mine = c;
-  if (ranks) mine.seed = c.seed + 1000000007ull * static_cast<uint64_t>(ranks->rank());
+  mine.seed = share_of(ranks).seed(c.seed);
   return mine;
 }
 
@@ -82,7 +85,7 @@ struct Trainer::State {
         iterations(iterations_of(whole, r)),
         task(t),
         run_dir(std::move(dir)),
-        games(task.kind().training_games(task, local, copies_of(local))),
+        games(task.kind().training_games(task, whole, copies_of(local), share_of(r))),
         batch(*games.batch),
         joint(static_cast<size_t>(local.num_games) * batch.num_agents()),
         live(joint.size(), 1),
@@ -123,7 +126,7 @@ struct Trainer::State {
   }
 
   TrainConfig config;  // the whole run's
-  TrainConfig local;   // this rank's seed
+  TrainConfig local;   // this rank's seed, for its learners
   Collective* ranks;   // null: a run of one process
   int64_t iterations;  // of the whole run
   TaskFile task;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 
 #include "core/kind_registry.hpp"
@@ -61,14 +62,29 @@ class AssemblyKind final : public Kind {
     return make_assembly_environment(assembly(t), s);
   }
 
-  TrainingGames training_games(const TaskFile& t, const TrainConfig& c, const PolicyFactory& copies) const override {
+  TrainingGames training_games(const TaskFile& t, const TrainConfig& run, const PolicyFactory& copies,
+                               const RankShare& share) const override {
     const AssemblyTask& task = assembly(t);
+    TrainConfig c = run;  // this rank's seed; the products are the run's, drawn from its own
+    c.seed = share.seed(run.seed);
     if (c.network == "cnn")
       throw InputError({"train.network", 0, 0}, "a cnn needs a grid; an assembly's observation is a vector",
                        "train.network: mlp for assembly tasks");
-    const std::vector<AssemblyTask> products = training_products(task, c);
+    std::vector<AssemblyTask> products = training_products(task, run);
     const std::vector<std::string> humans = c.mode == "single" ? training_humans(c) : std::vector<std::string>{};
-    if (products.size() > 1 || humans.size() > 1) return training_across(t, products, humans, c, copies);
+    // Across products each rank plays every ranks-th of them (rank 0 the task itself), so that
+    // N ranks share the products' oracles and teachers; fewer products than ranks: all of them.
+    std::vector<int> numbers(products.size());
+    std::iota(numbers.begin(), numbers.end(), 0);
+    if (share.ranks > 1 && products.size() >= static_cast<size_t>(share.ranks)) {
+      std::vector<AssemblyTask> mine;
+      std::vector<int> kept;
+      for (size_t i = static_cast<size_t>(share.rank); i < products.size(); i += static_cast<size_t>(share.ranks))
+        mine.push_back(std::move(products[i])), kept.push_back(static_cast<int>(i));
+      products = std::move(mine), numbers = std::move(kept);
+    }
+    if (products.size() > 1 || humans.size() > 1 || numbers[0] != 0)  // (a rank's one product need not be the task)
+      return training_across(t, products, numbers, humans, c, copies);
     auto layout = std::make_shared<const AssemblyLayout>(task);
     TrainingGames g;
     g.shape = network_input(t, c);
@@ -96,9 +112,10 @@ class AssemblyKind final : public Kind {
   // game (train.human: a list), or both: one entry per product and human, each episode drawing
   // its own. Several products need the graph network, which reads a product of any size; the
   // humans are scripted, or an exact oracle per product.
-  TrainingGames training_across(const TaskFile& t, const std::vector<AssemblyTask>& products, const std::vector<std::string>& humans,
-                                const TrainConfig& c, const PolicyFactory& copies) const {
-    const bool across = products.size() > 1;
+  // `numbers`: each product's number in the run's list (the metrics say which).
+  TrainingGames training_across(const TaskFile& t, const std::vector<AssemblyTask>& products, const std::vector<int>& numbers,
+                                const std::vector<std::string>& humans, const TrainConfig& c, const PolicyFactory& copies) const {
+    const bool across = products.size() > 1 || numbers[0] != 0;
     const std::string where = !across ? "train.human" : c.generate.empty() ? "train.products" : "train.generate";
     if (across && c.network != "graph")
       throw InputError({where, 0, 0}, "training across products needs a network that reads any size",
@@ -140,10 +157,10 @@ class AssemblyKind final : public Kind {
     } else {
       g.shape = network_input(t, c);
     }
-    g.describe = [p = games.get(), across, mixed = humans.size() > 1, humans](int game, int, Json& j) {
+    g.describe = [p = games.get(), across, mixed = humans.size() > 1, humans, numbers](int game, int, Json& j) {
       if (p->terminated()[game]) j["makespan"] = p->episode_times()[game];
       const int entry = p->episode_entries()[game];
-      if (across) j["product"] = p->product_of_entry(entry);
+      if (across) j["product"] = numbers[static_cast<size_t>(p->product_of_entry(entry))];
       if (mixed) j["human"] = humans[static_cast<size_t>(entry) % humans.size()];
     };
     if (!oracles.empty()) g.opponent = std::make_shared<OracleHumans>(std::move(oracles));

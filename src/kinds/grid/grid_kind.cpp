@@ -61,12 +61,13 @@ class GridKind final : public Kind {
     return make_grid_environment(grid(t), s);
   }
 
-  TrainingGames training_games(const TaskFile& t, const TrainConfig& c, const PolicyFactory&) const override {
+  TrainingGames training_games(const TaskFile& t, const TrainConfig& c, const PolicyFactory&,
+                               const RankShare& share) const override {
     if (c.network == "graph")
       throw InputError({"train.network", 0, 0}, "a graph network reads an assembly's precedence graph; a grid has none",
                        "train.network: mlp or cnn for grid tasks");
     auto batch = std::make_unique<GridVecGame>(grid(t), training_mode(c), c.num_games);
-    batch->set_exploring_starts(c.exploring_starts, c.seed);
+    batch->set_exploring_starts(c.exploring_starts, share.seed(c.seed));
     batch->reset();
     TrainingGames g;
     g.describe = [p = batch.get()](int game, int slot, Json& j) {
