@@ -199,6 +199,36 @@ TEST(RankedLearners, ADeadRankIsReportedWithinTheTimeout) {
   EXPECT_LT(seconds, 10);
 }
 
+// wait_for_all waits for a rank that is slow past the timeout while its heartbeat goes on, and
+// names one whose heartbeat stopped.
+TEST(RankedLearners, WaitingForAllTellsASlowRankFromADeadOne) {
+  double waited = 0;
+  on_ranks(
+      2,
+      [&](int rank, Collective& ranks) {
+        const auto start = std::chrono::steady_clock::now();
+        if (rank == 1) std::this_thread::sleep_for(std::chrono::milliseconds(3500));  // past the 2 s timeout
+        ranks.wait_for_all("a test barrier");
+        if (rank == 0) waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      /*timeout_seconds=*/2);
+  EXPECT_GT(waited, 3.0);
+  std::string lost;
+  on_ranks(
+      2,
+      [&](int rank, Collective& ranks) {
+        if (rank == 1) return;  // leaves: its heartbeat stops
+        try {
+          ranks.wait_for_all("a test barrier");
+        } catch (const RanksLost& e) {
+          lost = e.what();
+        }
+      },
+      /*timeout_seconds=*/2);
+  EXPECT_NE(lost.find("rank 0 of 2: a test barrier: another rank died"), std::string::npos) << lost;
+  EXPECT_NE(lost.find("rank 1's heartbeat stopped"), std::string::npos) << lost;
+}
+
 TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
   Rendezvous r;
   r.master_port = testing::free_port(), r.world_size = 2, r.rank = 0, r.timeout_seconds = 1;

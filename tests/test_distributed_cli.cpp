@@ -92,6 +92,26 @@ TEST(DistributedTrainCli, AGeneralistsProductsArePartitionedOverTheRanks) {
   EXPECT_EQ(products, (std::set<int>{0, 2, 4}));  // of the task and 5 generated: 0..5
 }
 
+// `rarl reproduce --nproc 2`: each rank trains its share of the runs into the one folder, rank 0
+// reports once both are done.
+TEST(DistributedTrainCli, AReproductionSpreadsItsRunsOverTheRanks) {
+  const fs::path dir = testing::fresh_dir("dist_reproduce");
+  const auto r = run_rarl({"reproduce", "--nproc", "2", "--workers", "1", "--seeds", "1", "--episodes", "3", "--set",
+                           "train.total_steps=4096", "--out", (dir / "report").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, (dir / "report" / "index.html").string() + "\n");  // rank 0 alone
+  auto count = [&](const std::string& text) {
+    size_t n = 0;
+    for (size_t at = r.err.find(text); at != std::string::npos; at = r.err.find(text, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("trained "), 2u) << r.err;         // two runs in all,
+  EXPECT_EQ(count("rank 1: trained "), 1u) << r.err;  // one of them on rank 1
+  for (const char* run : {"single-seed1", "adversarial-seed1"})
+    EXPECT_TRUE(fs::exists(dir / "report" / "runs" / run / "policy.ckpt")) << run;
+  EXPECT_TRUE(fs::exists(dir / "report" / "index.html"));
+}
+
 TEST(DistributedTrainCli, BadRendezvousSettingsAreLocatedErrors) {
   const fs::path dir = testing::fresh_dir("dist_bad");
   const std::vector<std::string> train = {"train", "--set", "train.total_steps=4096", "--out", (dir / "run").string()};

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -16,6 +17,8 @@
 #include <thread>
 
 #include <fmt/format.h>
+
+#include "util/input_error.hpp"
 
 extern char** environ;
 
@@ -44,14 +47,21 @@ std::string how_it_ended(int status) {
 
 }  // namespace
 
-std::vector<std::string> own_command_line() {
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+std::vector<std::string> command_line_of_a_rank() {
+  if (const char* w = std::getenv("WORLD_SIZE"); w && *w)
+    throw InputError({"--nproc", 0, 0}, "WORLD_SIZE is set: this process is already one rank of a run started elsewhere",
+                     "--nproc without the torchrun variables (MASTER_ADDR, MASTER_PORT, WORLD_SIZE, RANK), or those without --nproc");
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);  // as the kernel keeps it
   const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<std::string> args;
+  bool value_of_nproc = false;
   for (size_t at = 0; at < all.size();) {
     const size_t end = all.find('\0', at);
-    args.push_back(all.substr(at, end - at));
+    const std::string arg = all.substr(at, end - at);
     at = end == std::string::npos ? all.size() : end + 1;
+    if (value_of_nproc) value_of_nproc = false;
+    else if (arg == "--nproc") value_of_nproc = true;
+    else if (arg.rfind("--nproc=", 0) != 0) args.push_back(arg);
   }
   return args;
 }

@@ -12,7 +12,8 @@ namespace rarl::cli {
 // rank's exit code (4 when a signal ended it).
 int launch_ranks(int nproc, const std::vector<std::string>& arguments, double grace_seconds);
 
-// This process's command line, as the kernel keeps it.
-std::vector<std::string> own_command_line();
+// This process's command line without --nproc and its value: what every rank runs. InputError
+// when WORLD_SIZE is set (--nproc inside a rank of a run started elsewhere).
+std::vector<std::string> command_line_of_a_rank();
 
 }  // namespace rarl::cli

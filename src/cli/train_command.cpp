@@ -1,7 +1,6 @@
 // `rarl train`: PPO training of the robot; a run folder per run; --resume continues one.
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -61,15 +60,7 @@ struct Train {
 
   // --nproc N: this command again as N ranks, each without --nproc and all with one --out.
   int launch() const {
-    if (const char* w = std::getenv("WORLD_SIZE"); w && *w)
-      throw InputError({"--nproc", 0, 0}, "WORLD_SIZE is set: this process is already one rank of a run started elsewhere",
-                       "--nproc without the torchrun variables (MASTER_ADDR, MASTER_PORT, WORLD_SIZE, RANK), or those without --nproc");
-    std::vector<std::string> args;
-    const std::vector<std::string> given = own_command_line();
-    for (size_t i = 0; i < given.size(); ++i) {
-      if (given[i] == "--nproc") ++i;
-      else if (given[i].rfind("--nproc=", 0) != 0) args.push_back(given[i]);
-    }
+    std::vector<std::string> args = command_line_of_a_rank();
     if (resume.empty() && out.empty()) {  // every rank must name the same folder
       const TrainConfig config = load_train_config(config_file, train_overrides());
       args.push_back("--out");

@@ -32,6 +32,8 @@ class Node;
 
 namespace rarl {
 
+class Collective;  // core/collective.hpp
+
 // `rarl rollout`: scripted actions played through one game, a JSON line (or a table row) each.
 struct RolloutRequest {
   std::string mode;                         // empty: the kind's default
@@ -72,6 +74,9 @@ struct ReproduceRequest {
   std::vector<int> sizes;                 // generated products of these many operations
   int64_t max_states = 4'000'000;
   std::function<void(const std::string&)> progress;  // one line per finished step
+  // A data-parallel run's ranks (rarl reproduce --nproc, or torchrun's variables): each trains
+  // its share of the runs into the one folder; rank 0 then evaluates and reports. Null: alone.
+  Collective* ranks = nullptr;
 };
 
 class Kind {

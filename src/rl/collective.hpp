@@ -4,12 +4,11 @@
 // input statistics, a fingerprint of the parameters) is reduced over all of them. The maths is
 // PyTorch's own distributed engine, c10d with Gloo over TCP, inside the learner plugin; the
 // rendezvous is torchrun's: MASTER_ADDR, MASTER_PORT, WORLD_SIZE, RANK, LOCAL_RANK.
-#include <cstdint>
 #include <memory>
 #include <optional>
-#include <span>
-#include <stdexcept>
 #include <string>
+
+#include "core/collective.hpp"
 
 namespace rarl {
 
@@ -27,26 +26,6 @@ struct Rendezvous {
 std::optional<Rendezvous> rendezvous_from_environment();
 // RARL_DIST_TIMEOUT, seconds (default 30; InputError when not a number from 1 to 86400).
 double rank_timeout_from_environment();
-
-// Another rank died or stopped answering within the timeout: training on this rank cannot go on.
-struct RanksLost : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-class Collective {
- public:
-  virtual ~Collective() = default;
-  virtual int rank() const = 0;
-  virtual int world_size() const = 0;
-  // In place, over every rank; each throws RanksLost naming `what` when a rank is gone.
-  virtual void sum(std::span<float> values, const char* what) = 0;
-  virtual void sum(std::span<double> values, const char* what) = 0;
-  virtual void max(std::span<int64_t> values, const char* what) = 0;
-  // Rank 0's bytes, on every rank.
-  virtual void broadcast(std::string& bytes, const char* what) = 0;
-  // Seconds spent in the calls above so far (waiting for the slowest rank included).
-  virtual double seconds() const = 0;
-};
 
 // Joins the other ranks (blocks until all of them have, or the timeout: RanksLost). Loads the
 // learner plugin.

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -31,7 +34,8 @@ class GlooRanks final : public Collective {
       o.numWorkers = static_cast<size_t>(r.world_size);
       o.waitWorkers = true;
       o.timeout = timeout_;
-      auto store = c10::make_intrusive<c10d::TCPStore>(r.master_addr, o);
+      store_ = c10::make_intrusive<c10d::TCPStore>(r.master_addr, o);
+      auto& store = store_;
       auto options = c10d::ProcessGroupGloo::Options::create(timeout_);
       // As torch.distributed picks the address others reach this rank at: GLOO_SOCKET_IFNAME's
       // interface, loopback when rank 0 is on this machine's loopback, else the host name's.
@@ -43,6 +47,16 @@ class GlooRanks final : public Collective {
         options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
       group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store, r.rank, r.world_size, options);
     });
+    heartbeat_ = std::thread([this] { beat(); });
+  }
+
+  ~GlooRanks() override {
+    {
+      std::lock_guard lock(beating_);
+      stopping_ = true;
+    }
+    stop_.notify_all();
+    heartbeat_.join();
   }
 
   int rank() const override { return rank_; }
@@ -57,6 +71,25 @@ class GlooRanks final : public Collective {
   }
   void max(std::span<int64_t> values, const char* what) override {
     reduce(values, at::kLong, [](int64_t a, int64_t b) { return std::max(a, b); }, what);
+  }
+
+  void wait_for_all(const char* what) override {
+    const std::string arrived = "rarl/arrived/" + std::to_string(generation_++);
+    std::vector<int64_t> beats(world_, -1);
+    std::vector<std::chrono::steady_clock::time_point> since(world_, std::chrono::steady_clock::now());
+    guarded(what, [&] {
+      store_->add(arrived, 1);
+      while (store_->add(arrived, 0) < world_) {
+        const auto now = std::chrono::steady_clock::now();
+        for (int r = 0; r < world_; ++r) {
+          const int64_t beat = store_->add("rarl/alive/" + std::to_string(r), 0);
+          if (beat != beats[r]) beats[r] = beat, since[r] = now;
+          else if (now - since[r] > timeout_)
+            throw std::runtime_error("rank " + std::to_string(r) + "'s heartbeat stopped");
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
   }
 
   void broadcast(std::string& bytes, const char* what) override {
@@ -124,8 +157,28 @@ class GlooRanks final : public Collective {
     guarded(what, [&] { group_->broadcast(t)->wait(timeout_); });
   }
 
+  // Every second, this rank's count in the store: wait_for_all tells a slow rank from a dead one.
+  void beat() {
+    const std::string key = "rarl/alive/" + std::to_string(rank_);
+    std::unique_lock lock(beating_);
+    while (!stopping_) {
+      try {
+        store_->add(key, 1);
+      } catch (const std::exception&) {
+        return;  // rank 0's store is gone: the next collective says so
+      }
+      stop_.wait_for(lock, std::chrono::seconds(1));
+    }
+  }
+
   int rank_, world_;
   double seconds_ = 0;
+  int64_t generation_ = 0;  // of wait_for_all
+  c10::intrusive_ptr<c10d::TCPStore> store_;
+  std::thread heartbeat_;
+  std::mutex beating_;
+  std::condition_variable stop_;
+  bool stopping_ = false;
   std::chrono::milliseconds timeout_;
   c10::intrusive_ptr<c10d::ProcessGroupGloo> group_;
 };

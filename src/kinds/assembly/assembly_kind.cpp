@@ -226,6 +226,7 @@ class AssemblyKind final : public Kind {
     o.config = load_train_config(r.config_file, overrides);
     o.values.max_states = r.max_states;
     o.progress = r.progress;
+    o.ranks = r.ranks;
     std::vector<StudyProduct> list;
     for (const auto& f : r.products) {
       StudyProduct p;

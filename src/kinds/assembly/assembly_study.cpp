@@ -359,7 +359,11 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     }
     Trainer(c, assembly_task_file(products[j.product].task), j.dir).run();
     return fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string());
-  }, o.progress);
+  }, o.progress, o.ranks ? o.ranks->rank() : 0, o.ranks ? o.ranks->world_size() : 1);
+  if (o.ranks) {  // rank 0 certifies and reports once every rank has trained its share
+    o.ranks->wait_for_all("waiting for the other ranks' runs");
+    if (o.ranks->rank() != 0) return {};
+  }
 
   // Certify every run; draw each product's pictures.
   for (auto& p : results) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/collective.hpp"
 #include "core/train_config.hpp"
 #include "kinds/assembly/solve/values.hpp"
 
@@ -43,9 +44,11 @@ struct AssemblyStudyOptions {
   std::filesystem::path out = "reports/assembly";
   int workers = 2;  // runs trained at once
   std::function<void(const std::string&)> progress;  // one line per finished step
+  Collective* ranks = nullptr;  // each rank trains its share of the runs; rank 0 reports
 };
 
-// Returns the path of index.html.
+// Returns the path of index.html (on a rank other than 0: empty, once every rank's runs are
+// trained).
 std::filesystem::path study_assemblies(const std::vector<StudyProduct>& products, const AssemblyStudyOptions& options);
 
 }  // namespace rarl

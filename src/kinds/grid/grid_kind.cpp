@@ -112,6 +112,7 @@ class GridKind final : public Kind {
     o.out = r.out.empty() ? "reports/reproduction" : r.out;
     o.config = load_train_config(r.config_file, r.train_overrides);
     o.progress = r.progress;
+    o.ranks = r.ranks;
     if (o.progress)
       o.progress(fmt::format("reproducing on '{}': {} seeds x (robot alone, robot with a learning human)", task.name(), r.seeds));
     return reproduce_paper(task, o);

@@ -101,7 +101,11 @@ fs::path reproduce_paper(const TaskFile& task_file, const ReproduceOptions& o) {
     c.seed = static_cast<uint64_t>(j.seed);
     Trainer(c, task_file, j.dir).run();
     return fmt::format("trained {} seed {} -> {}", j.mode, j.seed, j.dir.string());
-  }, o.progress);
+  }, o.progress, o.ranks ? o.ranks->rank() : 0, o.ranks ? o.ranks->world_size() : 1);
+  if (o.ranks) {  // rank 0 reports once every rank has trained its share
+    o.ranks->wait_for_all("waiting for the other ranks' runs");
+    if (o.ranks->rank() != 0) return {};
+  }
 
   // Evaluate every robot against every human model (the trained adversary of the same seed).
   std::vector<Row> rows;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "core/collective.hpp"
 #include "core/task_file.hpp"
 #include "core/train_config.hpp"
 
@@ -20,9 +21,11 @@ struct ReproduceOptions {
   std::filesystem::path out = "reports/reproduction";
   int workers = 2;                 // runs trained at once
   std::function<void(const std::string&)> progress;  // one line per finished step
+  Collective* ranks = nullptr;     // each rank trains its share of the runs; rank 0 reports
 };
 
-// `task`: a grid task. Returns the path of index.html.
+// `task`: a grid task. Returns the path of index.html (on a rank other than 0: empty, once every
+// rank's runs are trained).
 std::filesystem::path reproduce_paper(const TaskFile& task, const ReproduceOptions& options);
 
 }  // namespace rarl
