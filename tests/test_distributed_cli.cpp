@@ -42,6 +42,27 @@ TEST(DistributedTrainCli, TwoRanksStartedByNprocLearnTheRedPath) {
   EXPECT_EQ(nlohmann::json::parse(ev.out)["robot"]["sequence"], nlohmann::json(kRedPath));
 }
 
+// An assembly (the gearbox, default config, the cooperative human): two ranks schedule it in
+// the same makespan as one process.
+TEST(DistributedTrainCli, TwoRanksScheduleTheGearboxAsOneProcessDoes) {
+  const fs::path dir = testing::fresh_dir("dist_gearbox");
+  const std::string task = (fs::path(RARL_SOURCE_DIR) / "tasks/gearbox_assembly.yaml").string();
+  double makespan[2] = {0, 0};
+  for (int n = 1; n <= 2; ++n) {
+    const std::string run = (dir / ("run" + std::to_string(n))).string();
+    std::vector<std::string> args = {"train", "--task", task, "--out", run};
+    if (n == 2) args.insert(args.begin() + 1, {"--nproc", "2"});
+    const auto t = run_rarl(args);
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    const auto ev = run_rarl({"eval", run, "--greedy", "--episodes", "5", "--json"});
+    ASSERT_EQ(ev.exit_code, 0) << ev.err;
+    const auto j = nlohmann::json::parse(ev.out);
+    EXPECT_EQ(j["completed"], 5);
+    makespan[n - 1] = j["mean_makespan"].get<double>();
+  }
+  EXPECT_EQ(makespan[1], makespan[0]);
+}
+
 // torchrun's way, two processes started by hand: rank 0 writes the run; rank 1, told another
 // folder, writes nothing at all.
 TEST(DistributedTrainCli, TwoRanksFromTheEnvironmentWriteOneRunFolder) {
