@@ -411,6 +411,10 @@ struct TorchLearner::Impl {
         slot = std::move(fresh);
       }
       auto& state = static_cast<torch::optim::AdamParamState&>(*slot);
+      // The loops index raw floats (the network's parameters are dense; its Adam has no weight
+      // decay or AMSGrad, which they leave out).
+      if (!p.is_contiguous() || !state.exp_avg().is_contiguous() || !state.exp_avg_sq().is_contiguous())
+        throw std::logic_error("a parameter or its Adam state is not contiguous");
       state.step(state.step() + 1);
       const double step = static_cast<double>(state.step());
       const float step_size = static_cast<float>(o.lr() / (1 - std::pow(beta1, step)));

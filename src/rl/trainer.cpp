@@ -87,11 +87,11 @@ struct Trainer::State {
         run_dir(std::move(dir)),
         games(task.kind().training_games(task, whole, copies_of(local), share_of(r))),
         batch(*games.batch),
-        joint(static_cast<size_t>(local.num_games) * batch.num_agents()),
+        joint(static_cast<size_t>(config.num_games) * batch.num_agents()),
         live(joint.size(), 1),
-        final_obs(static_cast<size_t>(local.num_games) * batch.observation_size()),
-        final_values(local.num_games),
-        expert_now(local.num_games, -1) {
+        final_obs(static_cast<size_t>(config.num_games) * batch.observation_size()),
+        final_values(config.num_games),
+        expert_now(config.num_games, -1) {
     const TrainConfig& c = local;
     if (c.teach > 0 && !games.teacher)
       throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (the assembly's exact programme teaches)");
@@ -223,7 +223,7 @@ struct Trainer::State {
   // episode is a sample of each agent's value; the steps at which it decides are samples of its
   // policy (on an assembly, an agent that is busy or waits for its turn does not decide).
   void collect() {
-    const int n = local.num_games, slots = batch.num_agents();
+    const int n = config.num_games, slots = batch.num_agents();
     const int64_t world = world_of(ranks);
     const size_t obs = batch.observation_size(), acts = batch.num_actions();
     const float scale = static_cast<float>(config.reward_scale);
