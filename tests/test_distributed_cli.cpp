@@ -164,6 +164,13 @@ TEST(DistributedTrainCli, BadRendezvousSettingsAreLocatedErrors) {
   EXPECT_EQ(short_run.exit_code, 2);
   EXPECT_NE(short_run.err.find("train.total_steps: 4096 steps are less than one iteration of 3 ranks"), std::string::npos)
       << short_run.err;
+  // A bad setting under --nproc: said once, by the launcher, before any rank starts.
+  const auto bad_key = run_rarl({"train", "--nproc", "2", "--set", "train.learning_rat=0.1", "--out", (dir / "bad").string()});
+  EXPECT_EQ(bad_key.exit_code, 2);
+  const size_t first = bad_key.err.find("train.learning_rat");
+  EXPECT_NE(first, std::string::npos) << bad_key.err;
+  EXPECT_EQ(bad_key.err.find("error:", bad_key.err.find("error:") + 1), std::string::npos) << bad_key.err;
+  EXPECT_EQ(bad_key.err.find("rank 0 of 2"), std::string::npos) << bad_key.err;
   const auto nested = run_rarl({"train", "--nproc", "2"}, {"WORLD_SIZE=2"});
   EXPECT_EQ(nested.exit_code, 2);
   EXPECT_NE(nested.err.find("--nproc: WORLD_SIZE is set"), std::string::npos) << nested.err;

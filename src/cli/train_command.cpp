@@ -61,10 +61,14 @@ struct Train {
   // --nproc N: this command again as N ranks, each without --nproc and all with one --out.
   int launch() const {
     std::vector<std::string> args = command_line_of_a_rank();
-    if (resume.empty() && out.empty()) {  // every rank must name the same folder
+    if (resume.empty()) {
+      // Bad settings said once, here, rather than by every rank.
       const TrainConfig config = load_train_config(config_file, train_overrides());
-      args.push_back("--out");
-      args.push_back(default_out(task.load().name(), config.seed).string());
+      const TaskFile t = task.load();
+      if (out.empty()) {  // every rank must name the same folder
+        args.push_back("--out");
+        args.push_back(default_out(t.name(), config.seed).string());
+      }
     }
     return launch_ranks(nproc, args, rank_timeout_from_environment() + 5);
   }
