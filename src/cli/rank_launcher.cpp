@@ -109,15 +109,15 @@ int launch_ranks(int nproc, const std::vector<std::string>& arguments, double gr
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (!ok && failed < 0) {
         failed = rank, code = WIFEXITED(status) ? WEXITSTATUS(status) : 4;
-        std::cerr << fmt::format("rarl train --nproc: rank {} of {} {}\n", rank, nproc, how_it_ended(status));
+        std::cerr << fmt::format("rarl --nproc: rank {} of {} {}\n", rank, nproc, how_it_ended(status));
         deadline = Clock::now() + std::chrono::milliseconds(static_cast<int64_t>(grace_seconds * 1000));
       }
       continue;
     }
-    if (Clock::now() > deadline) {
+    if (failed >= 0 && Clock::now() > deadline) {  // (a blocking wait interrupted is no failure)
       for (int r = 0; r < nproc; ++r)
         if (pids[r] > 0) {
-          std::cerr << fmt::format("rarl train --nproc: stopping rank {}, still running {:.0f} s after rank {} failed\n", r,
+          std::cerr << fmt::format("rarl --nproc: stopping rank {}, still running {:.0f} s after rank {} failed\n", r,
                                    grace_seconds, failed);
           kill(pids[r], SIGKILL);
         }
