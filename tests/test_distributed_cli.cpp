@@ -133,6 +133,21 @@ TEST(DistributedTrainCli, AReproductionSpreadsItsRunsOverTheRanks) {
   EXPECT_TRUE(fs::exists(dir / "report" / "index.html"));
 }
 
+// Ranks whose shares of the products differ in size lay their observations out differently
+// (each as its own largest product): the graph network still learns as one.
+TEST(DistributedTrainCli, RanksWithProductsOfDifferentSizesLearnTogether) {
+  const fs::path dir = testing::fresh_dir("dist_sizes");
+  const std::string small = (dir / "small.yaml").string(), big = (dir / "big.yaml").string();
+  ASSERT_EQ(run_rarl({"assembly", "generate", "--ops", "3", "--order-strength", "0.3", "--out", small}).exit_code, 0);
+  ASSERT_EQ(run_rarl({"assembly", "generate", "--ops", "14", "--order-strength", "0.3", "--out", big}).exit_code, 0);
+  // The products: the gearbox, small, big; rank 0 plays the gearbox and big, rank 1 small alone.
+  const auto r = run_rarl({"train", "--nproc", "2", "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/gearbox_assembly.yaml").string(),
+                           "--products", small, big, "--set", "train.total_steps=8192", "--set", "train.num_games=16", "--out",
+                           (dir / "run").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "run" / "policy.ckpt"));
+}
+
 TEST(DistributedTrainCli, BadRendezvousSettingsAreLocatedErrors) {
   const fs::path dir = testing::fresh_dir("dist_bad");
   const std::vector<std::string> train = {"train", "--set", "train.total_steps=4096", "--out", (dir / "run").string()};

@@ -96,6 +96,8 @@ struct PolicyNet : torch::nn::Module {
   virtual torch::Tensor logits(const torch::Tensor& flat) { return forward(flat).first; }
   virtual torch::Tensor values(const torch::Tensor& flat) { return forward(flat).second; }
   virtual void observe(const torch::Tensor&) {}
+  // Whether it keeps running input statistics (observe does something).
+  virtual bool normalises() const { return false; }
   // The running input statistics updated with a batch of n observations of these moments.
   virtual void merge_moments(double, const torch::Tensor&, const torch::Tensor&) {}
 };
@@ -127,6 +129,8 @@ struct ActorCriticImpl : PolicyNet {
     torch::NoGradGuard no_grad;
     merge_moments(static_cast<double>(flat.size(0)), flat.mean(0), flat.var(0, /*unbiased=*/false));
   }
+
+  bool normalises() const override { return norm_obs; }
 
   void merge_moments(double n, const torch::Tensor& batch_mean, const torch::Tensor& batch_var) override {
     torch::NoGradGuard no_grad;
@@ -452,7 +456,9 @@ struct TorchLearner::Impl {
 
   // Every rank's observations since the last update into the input statistics, as one batch.
   void merge_pooled() {
-    if (!config.norm_obs) return;
+    // (A network without statistics pools nothing: across products the ranks' observations are
+    // not even of one size, each laid out as its own largest product.)
+    if (!config.norm_obs || !net->normalises()) return;
     const int64_t size = shape.size();
     std::vector<double> moments(1 + 2 * size, 0.0);
     moments[0] = pooled_count;
@@ -577,7 +583,7 @@ void TorchLearner::act(std::span<const float> observations, std::span<const uint
 }
 
 void TorchLearner::observe(std::span<const float> observations, int n) {
-  if (!impl_->config.norm_obs) return;
+  if (!impl_->config.norm_obs || !impl_->net->normalises()) return;
   const torch::Tensor flat = copy_floats(observations, {n, impl_->shape.size()});
   if (impl_->ranks) impl_->pool(flat);  // merged with the other ranks' at the next update
   else impl_->net->observe(flat);
