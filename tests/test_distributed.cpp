@@ -229,6 +229,24 @@ TEST(RankedLearners, WaitingForAllTellsASlowRankFromADeadOne) {
   EXPECT_NE(lost.find("rank 1's heartbeat stopped"), std::string::npos) << lost;
 }
 
+// Two ranks whose exchange differs in length (a bug) both stop with RanksLost at the timeout,
+// rather than the receiving process aborting inside Gloo.
+TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) {
+  std::string lost[2];
+  on_ranks(
+      2,
+      [&](int rank, Collective& ranks) {
+        std::vector<float> values(rank == 0 ? 3 : 4, 1.0f);
+        try {
+          ranks.sum(values, "a test sum");
+        } catch (const RanksLost& e) {
+          lost[rank] = e.what();
+        }
+      },
+      /*timeout_seconds=*/2);
+  for (int r = 0; r < 2; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
+}
+
 TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
   Rendezvous r;
   r.master_port = testing::free_port(), r.world_size = 2, r.rank = 0, r.timeout_seconds = 1;

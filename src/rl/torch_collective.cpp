@@ -131,9 +131,12 @@ class GlooRanks final : public Collective {
       const int other = 1 - rank_;
       all[rank_] = mine[0];
       std::vector<at::Tensor> theirs{at::empty({n}, options)};
+      // Tagged with its length: exchanges of different lengths (a bug) never match, and time out
+      // as a located error, where Gloo would abort the receiving process.
+      const int tag = static_cast<int>(n % (1 << 30));
       guarded(what, [&] {
-        auto sent = group_->send(mine, other, 0);
-        auto received = group_->recv(theirs, other, 0);
+        auto sent = group_->send(mine, other, tag);
+        auto received = group_->recv(theirs, other, tag);
         sent->wait(timeout_);
         received->wait(timeout_);
       });
