@@ -13,11 +13,14 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include "rl/collective.hpp"
 #include "util/input_error.hpp"
 
 extern char** environ;
@@ -66,7 +69,8 @@ std::vector<std::string> command_line_of_a_rank() {
   return args;
 }
 
-int launch_ranks(int nproc, const std::vector<std::string>& arguments, double grace_seconds) {
+int launch_ranks(int nproc, const std::vector<std::string>& arguments) {
+  const double grace_seconds = rank_timeout_from_environment() + 5;
   const int port = free_port();
   std::vector<char*> argv;
   for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
@@ -126,6 +130,18 @@ int launch_ranks(int nproc, const std::vector<std::string>& arguments, double gr
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return code;
+}
+
+int run_as_a_rank(const std::function<int(Collective*)>& body, std::string_view after_loss) {
+  const std::optional<Rendezvous> rendezvous = rendezvous_from_environment();
+  const std::unique_ptr<Collective> ranks = rendezvous ? join_ranks(*rendezvous) : nullptr;
+  try {
+    return body(ranks.get());
+  } catch (const RanksLost& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    if (!after_loss.empty()) std::cerr << after_loss << "\n";
+    return 4;
+  }
 }
 
 }  // namespace rarl::cli

@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include <fmt/format.h>
 
@@ -12,7 +11,6 @@
 #include "cli/task_options.hpp"
 #include "core/kind.hpp"
 #include "core/kind_registry.hpp"
-#include "rl/collective.hpp"
 
 namespace rarl::cli {
 namespace {
@@ -38,10 +36,12 @@ struct Reproduce {
   }
 
   int run() {
-    if (nproc > 0) return launch_ranks(nproc, command_line_of_a_rank(), rank_timeout_from_environment() + 5);
-    const std::optional<Rendezvous> rendezvous = rendezvous_from_environment();
-    const std::unique_ptr<Collective> ranks = rendezvous ? join_ranks(*rendezvous) : nullptr;
-    request.ranks = ranks.get();
+    if (nproc > 0) return launch_ranks(nproc, command_line_of_a_rank());
+    return run_as_a_rank([this](Collective* ranks) { return reproduce(ranks); });
+  }
+
+  int reproduce(Collective* ranks) {
+    request.ranks = ranks;
     const std::string who = ranks && ranks->rank() > 0 ? fmt::format("rank {}: ", ranks->rank()) : "";
     const Kind* kind = nullptr;
     for (const Kind* k : registered_kinds())
@@ -50,13 +50,7 @@ struct Reproduce {
     request.task_overrides = task.task_overrides();
     request.train_overrides = task.train_overrides();
     request.progress = [who](const std::string& line) { std::cerr << who << line << "\n"; };
-    fs::path index;
-    try {
-      index = kind->reproduce(request);
-    } catch (const RanksLost& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      return 4;
-    }
+    const fs::path index = kind->reproduce(request);
     if (index.empty()) return 0;  // another rank's: rank 0 reports
     std::cout << index.string() << "\n";
     std::cerr << "report: " << index.string() << " (open it in a browser)\n";

@@ -70,20 +70,13 @@ struct Train {
         args.push_back(default_out(t.name(), config.seed).string());
       }
     }
-    return launch_ranks(nproc, args, rank_timeout_from_environment() + 5);
+    return launch_ranks(nproc, args);
   }
 
   int run() const {
     if (nproc > 0) return launch();
-    const std::optional<Rendezvous> rendezvous = rendezvous_from_environment();
-    const std::unique_ptr<Collective> ranks = rendezvous ? join_ranks(*rendezvous) : nullptr;
-    try {
-      return train(ranks.get());
-    } catch (const RanksLost& e) {
-      std::cerr << "error: " << e.what() << "\n"
-                << "The run's last checkpoint stays: continue it with `rarl train --resume RUN` and the same world size.\n";
-      return 4;
-    }
+    return run_as_a_rank([this](Collective* ranks) { return train(ranks); },
+                         "The run's last checkpoint stays: continue it with `rarl train --resume RUN` and the same world size.");
   }
 
   int train(Collective* ranks) const {

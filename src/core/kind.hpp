@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/batched_game.hpp"
+#include "core/collective.hpp"
 #include "core/environment.hpp"
 #include "core/observation_shape.hpp"
 #include "core/policy.hpp"
@@ -31,8 +32,6 @@ class Node;
 }
 
 namespace rarl {
-
-class Collective;  // core/collective.hpp
 
 // `rarl rollout`: scripted actions played through one game, a JSON line (or a table row) each.
 struct RolloutRequest {

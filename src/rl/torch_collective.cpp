@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
-#include <mutex>
-#include <thread>
 #include <cstdlib>
 #include <functional>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rl/collective.hpp"
@@ -35,7 +35,6 @@ class GlooRanks final : public Collective {
       o.waitWorkers = true;
       o.timeout = timeout_;
       store_ = c10::make_intrusive<c10d::TCPStore>(r.master_addr, o);
-      auto& store = store_;
       auto options = c10d::ProcessGroupGloo::Options::create(timeout_);
       // As torch.distributed picks the address others reach this rank at: GLOO_SOCKET_IFNAME's
       // interface, loopback when rank 0 is on this machine's loopback, else the host name's.
@@ -45,7 +44,7 @@ class GlooRanks final : public Collective {
         options->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
       else
         options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
-      group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store, r.rank, r.world_size, options);
+      group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store_, r.rank, r.world_size, options);
     });
     heartbeat_ = std::thread([this] { beat(); });
   }
@@ -126,11 +125,16 @@ class GlooRanks final : public Collective {
     const int64_t n = static_cast<int64_t>(values.size());
     const auto options = at::TensorOptions().dtype(type);
     std::vector<at::Tensor> mine{at::from_blob(values.data(), {n}, options)};
-    std::vector<at::Tensor> all(world_);
+    // The other ranks' values land in a buffer kept between calls (a gradient's is reduced 16
+    // times an iteration): rank r's at r * n, this rank's own slot unused for an exchange.
+    scratch_.resize(static_cast<size_t>(world_ * n) * sizeof(T));
+    T* const landed = reinterpret_cast<T*>(scratch_.data());
+    std::vector<const T*> all(world_);
+    for (int r = 0; r < world_; ++r) all[r] = landed + r * n;
     if (world_ == 2) {  // an exchange: one message each way
       const int other = 1 - rank_;
-      all[rank_] = mine[0];
-      std::vector<at::Tensor> theirs{at::empty({n}, options)};
+      all[rank_] = values.data();
+      std::vector<at::Tensor> theirs{at::from_blob(landed + other * n, {n}, options)};
       // Tagged with its length: exchanges of different lengths (a bug) never match, and time out
       // as a located error, where Gloo would abort the receiving process.
       const int tag = static_cast<int>(n % (1 << 30));
@@ -140,19 +144,17 @@ class GlooRanks final : public Collective {
         sent->wait(timeout_);
         received->wait(timeout_);
       });
-      all[other] = theirs[0];
     } else {
       std::vector<std::vector<at::Tensor>> gathered(1);
-      for (int r = 0; r < world_; ++r) gathered[0].push_back(at::empty({n}, options));
+      for (int r = 0; r < world_; ++r) gathered[0].push_back(at::from_blob(landed + r * n, {n}, options));
       guarded(what, [&] { group_->allgather(gathered, mine)->wait(timeout_); });
-      all = gathered[0];
     }
-    std::vector<T> result(all[0].template data_ptr<T>(), all[0].template data_ptr<T>() + n);
-    for (int r = 1; r < world_; ++r) {
-      const T* v = all[r].template data_ptr<T>();
-      for (int64_t i = 0; i < n; ++i) result[i] = combine(result[i], v[i]);
+    // In place: element i of every rank is read before this rank's is written.
+    for (int64_t i = 0; i < n; ++i) {
+      T v = all[0][i];
+      for (int r = 1; r < world_; ++r) v = combine(v, all[r][i]);
+      values[i] = v;
     }
-    std::copy(result.begin(), result.end(), values.begin());
   }
 
   void broadcast_blob(void* data, int64_t n, at::ScalarType type, const char* what) {
@@ -177,6 +179,7 @@ class GlooRanks final : public Collective {
   int rank_, world_;
   double seconds_ = 0;
   int64_t generation_ = 0;  // of wait_for_all
+  std::vector<unsigned char> scratch_;  // where reduce() receives the other ranks' values
   c10::intrusive_ptr<c10d::TCPStore> store_;
   std::thread heartbeat_;
   std::mutex beating_;

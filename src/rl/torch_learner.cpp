@@ -458,7 +458,7 @@ struct TorchLearner::Impl {
   void merge_pooled() {
     // (A network without statistics pools nothing: across products the ranks' observations are
     // not even of one size, each laid out as its own largest product.)
-    if (!config.norm_obs || !net->normalises()) return;
+    if (!net->normalises()) return;
     const int64_t size = shape.size();
     std::vector<double> moments(1 + 2 * size, 0.0);
     moments[0] = pooled_count;
@@ -475,6 +475,21 @@ struct TorchLearner::Impl {
     const torch::Tensor mean = all.slice(0, 1, 1 + size) / n;
     const torch::Tensor var = (all.slice(0, 1 + size) / n - mean.pow(2)).clamp_min(0);
     net->merge_moments(n, mean.to(torch::kFloat), var.to(torch::kFloat));
+  }
+
+  // One optimiser step from this minibatch's gradients (`has_samples`: it had any; `finite`: its
+  // loss was), with ranks averaged over those that had samples. False when a rank's loss was NaN
+  // or infinite: nothing is applied. With ranks, none with samples: nothing to apply.
+  bool optimiser_step(bool has_samples, bool finite, double max_norm) {
+    if (ranks) {
+      const Step s = average_gradients(has_samples, finite);
+      if (s == Step::diverged) return false;
+      if (s == Step::skip) return true;
+    } else if (!finite) {
+      return false;
+    }
+    clip_and_step(max_norm);
+    return true;
   }
 
   enum class Step { apply, skip, diverged };
@@ -511,7 +526,7 @@ struct TorchLearner::Impl {
   // Every rank holds the same parameters and input statistics, bit for bit: a fingerprint of
   // them compared over the ranks (its largest and its negated largest give its range).
   void check_same_parameters() {
-    uint64_t h = 1469598103934665603ull;
+    uint64_t h = fnv1a({});
     auto add = [&h](const torch::Tensor& t) {
       const torch::Tensor c = t.contiguous();
       h = fnv1a({static_cast<const char*>(c.data_ptr()), static_cast<size_t>(c.nbytes())}, h);
@@ -583,7 +598,7 @@ void TorchLearner::act(std::span<const float> observations, std::span<const uint
 }
 
 void TorchLearner::observe(std::span<const float> observations, int n) {
-  if (!impl_->config.norm_obs || !impl_->net->normalises()) return;
+  if (!impl_->net->normalises()) return;
   const torch::Tensor flat = copy_floats(observations, {n, impl_->shape.size()});
   if (impl_->ranks) impl_->pool(flat);  // merged with the other ranks' at the next update
   else impl_->net->observe(flat);
@@ -694,9 +709,7 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
     for (int64_t step = 0; step < steps; ++step) {
       const int64_t start = step * mb;
       if (start + mb > n_valid) {  // ranked only: nothing of this rank's in this step
-        const auto done = impl_->average_gradients(false, true);
-        if (done == Impl::Step::diverged) return stats.finite = false, stats;
-        if (done == Impl::Step::apply) impl_->clip_and_step(c.max_grad_norm);
+        if (!impl_->optimiser_step(false, true, c.max_grad_norm)) return stats.finite = false, stats;
         continue;
       }
       const torch::Tensor idx = order.slice(0, start, start + mb);
@@ -725,11 +738,9 @@ UpdateStats TorchLearner::update(const RolloutBuffer& b, double learning_rate, d
         stats.imitation += ce.item<double>();
       }
       const bool finite = std::isfinite(loss.total.item<double>());
-      if (!finite && !ranked) return stats.finite = false, stats;
       impl_->optimizer.zero_grad();
       if (finite) loss.total.backward();
-      if (ranked && impl_->average_gradients(true, finite) == Impl::Step::diverged) return stats.finite = false, stats;
-      impl_->clip_and_step(c.max_grad_norm);
+      if (!impl_->optimiser_step(true, finite, c.max_grad_norm)) return stats.finite = false, stats;
       stats.policy_loss += loss.policy.item<double>();
       stats.value_loss += loss.value.item<double>();
       stats.entropy += loss.entropy.item<double>();

@@ -66,6 +66,9 @@ TrainConfig rank_config(const TrainConfig& c, const Collective* ranks) {
 
 int64_t world_of(const Collective* ranks) { return ranks ? ranks->world_size() : 1; }
 
+// Rank 0 (or a run without ranks) writes the run folder; the other ranks write nothing.
+bool writes_the_folder(const Collective* ranks) { return !ranks || ranks->rank() == 0; }
+
 // Iterations of the whole run: its steps over every rank's batch.
 int64_t iterations_of(const TrainConfig& c, const Collective* ranks) {
   const int64_t batch = c.batch_size() * world_of(ranks);
@@ -140,8 +143,7 @@ struct Trainer::State {
   std::vector<int32_t> expert_now;  // the teacher's moves for the robot at this step
   std::vector<int> truncated_games;
 
-  // Rank 0 (or a run without ranks) writes the run folder; the other ranks write nothing.
-  bool writes() const { return !ranks || ranks->rank() == 0; }
+  bool writes() const { return writes_the_folder(ranks); }
 
   // Every rank takes rank 0's learners, counters and opponent, and learns with the others from
   // now on.
@@ -358,7 +360,7 @@ Trainer::~Trainer() = default;
 const TrainConfig& Trainer::config() const { return s_->config; }
 
 Trainer::Trainer(const TrainConfig& config, const TaskFile& task, const fs::path& run_dir, Collective* ranks) {
-  const bool writes = !ranks || ranks->rank() == 0;
+  const bool writes = writes_the_folder(ranks);
   if (writes && fs::exists(run_dir / run_files::kConfig))
     throw InputError({run_dir.string(), 0, 0}, "already holds a training run",
                      "expected a new folder (--out), or --resume to continue that run");

@@ -344,7 +344,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
       for (int seed = 1; seed <= o.seeds; ++seed) jobs.push_back({i, &r, seed, run_dir(products[i].name, r, seed)});
     }
   }
-  train_in_parallel(jobs.size(), o.workers, [&](size_t k) {
+  const bool reports = train_in_parallel(jobs.size(), o.workers, [&](size_t k) {
     const Job& j = jobs[k];
     fs::remove_all(j.dir);
     TrainConfig c = o.config;
@@ -359,11 +359,8 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     }
     Trainer(c, assembly_task_file(products[j.product].task), j.dir).run();
     return fmt::format("trained {} ({}) seed {} -> {}", products[j.product].name, j.recipe->name, j.seed, j.dir.string());
-  }, o.progress, o.ranks ? o.ranks->rank() : 0, o.ranks ? o.ranks->world_size() : 1);
-  if (o.ranks) {  // rank 0 certifies and reports once every rank has trained its share
-    o.ranks->wait_for_all("waiting for the other ranks' runs");
-    if (o.ranks->rank() != 0) return {};
-  }
+  }, o.progress, o.ranks);
+  if (!reports) return {};  // another rank's share: rank 0 reports
 
   // Certify every run; draw each product's pictures.
   for (auto& p : results) {

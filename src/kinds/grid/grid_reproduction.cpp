@@ -93,7 +93,7 @@ fs::path reproduce_paper(const TaskFile& task_file, const ReproduceOptions& o) {
   for (int seed = 1; seed <= o.seeds; ++seed)
     for (const char* mode : {"single", "adversarial"})
       jobs.push_back({mode, seed, o.out / "runs" / fmt::format("{}-seed{}", mode, seed)});
-  train_in_parallel(jobs.size(), o.workers, [&](size_t i) {
+  const bool reports = train_in_parallel(jobs.size(), o.workers, [&](size_t i) {
     const Job& j = jobs[i];
     fs::remove_all(j.dir);
     TrainConfig c = o.config;
@@ -101,11 +101,8 @@ fs::path reproduce_paper(const TaskFile& task_file, const ReproduceOptions& o) {
     c.seed = static_cast<uint64_t>(j.seed);
     Trainer(c, task_file, j.dir).run();
     return fmt::format("trained {} seed {} -> {}", j.mode, j.seed, j.dir.string());
-  }, o.progress, o.ranks ? o.ranks->rank() : 0, o.ranks ? o.ranks->world_size() : 1);
-  if (o.ranks) {  // rank 0 reports once every rank has trained its share
-    o.ranks->wait_for_all("waiting for the other ranks' runs");
-    if (o.ranks->rank() != 0) return {};
-  }
+  }, o.progress, o.ranks);
+  if (!reports) return {};  // another rank's share: rank 0 reports
 
   // Evaluate every robot against every human model (the trained adversary of the same seed).
   std::vector<Row> rows;
