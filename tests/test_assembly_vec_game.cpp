@@ -14,6 +14,7 @@
 #include "kinds/assembly/assembly_teacher.hpp"
 #include "kinds/assembly/assembly_vec_game.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl {
@@ -172,7 +173,7 @@ TEST(AssemblyTeacher, ItsLabelsPlayTheRobustFastRobot) {
     expected.push_back(*ExactSolver(t, r).solve().fastest_cooperative);
   }
   AssemblyVecGame batch(products, 4, 5);
-  AssemblyTeacher teacher(tasks, 1'000'000);
+  AssemblyTeacher teacher(tasks, "exact", 1'000'000);
   ASSERT_EQ(teacher.products_taught(), 2);
   std::vector<int32_t> expert(4), actions(4);
   int episodes = 0;
@@ -191,6 +192,62 @@ TEST(AssemblyTeacher, ItsLabelsPlayTheRobustFastRobot) {
       }
   }
   EXPECT_GT(episodes, 20);
+}
+
+// The critical-path teacher's labels are the rule's moves: followed with the cooperative human
+// in a padded batch of the gearbox and two generated products of 40 and 120 operations (task
+// times to 2,000 on the larger, one robot-only and one human-only operation in ten), every
+// episode ends at the rule's own makespan with that human, product by product. The mixed
+// teacher is the exact robot where the programme runs (the gearbox: 18, where the rule takes
+// 19) and the rule on the others.
+TEST(AssemblyTeacher, TheRuleTeachesWhereTheExactProgrammeDoesNot) {
+  std::vector<AssemblyTask> tasks = {testing::assembly_from(testing::kGearboxAssembly)};
+  for (const auto& [ops, max_time] : {std::pair{40, 30}, std::pair{120, 2000}}) {
+    GeneratorSettings s;
+    s.ops = ops;
+    s.order_strength = 0.4;
+    s.max_time = max_time;
+    s.seed = static_cast<uint64_t>(ops);
+    AgentAssignment who;
+    who.human_only = who.robot_only = 0.1;
+    who.seed = 7;
+    tasks.push_back(to_assembly(generate_product(s), who));
+  }
+  std::vector<AssemblyProduct> products;
+  std::vector<int> rule;
+  for (const auto& t : tasks) {
+    products.push_back({std::make_shared<const AssemblyLayout>(t), make_scripted_human("cooperative", t)});
+    rule.push_back(cooperative_makespan(t, critical_path_rule(t)));
+  }
+  SolveRequest robust;
+  robust.budget = tasks[0].human;
+  const int fastest = *ExactSolver(tasks[0], robust).solve().fastest_cooperative;
+  ASSERT_NE(fastest, rule[0]);
+  for (const char* kind : {"critical-path", "mixed"}) {
+    std::vector<int> expected = rule;
+    if (kind == std::string("mixed")) expected[0] = fastest;
+    AssemblyVecGame batch(products, 6, 5);
+    AssemblyTeacher teacher(tasks, kind, 20000);  // the gearbox within the limit, the others past it
+    ASSERT_EQ(teacher.products_taught(), 3);
+    std::vector<int32_t> expert(6), actions(6);
+    std::set<int> played;
+    for (int step = 0; step < 3000 && played.size() < 3; ++step) {
+      teacher.label(batch, expert);
+      for (int i = 0; i < 6; ++i) {
+        ASSERT_EQ(expert[i] >= 0, batch.deciding()[i] != 0) << kind << ", game " << i;
+        actions[i] = std::max(expert[i], 0);
+      }
+      batch.step(actions);
+      for (int i = 0; i < 6; ++i)
+        if (batch.terminated()[i]) {
+          const int product = batch.product_of_entry(batch.episode_entries()[i]);
+          EXPECT_EQ(batch.episode_times()[i], expected[product]) << kind << ", product " << product;
+          played.insert(product);
+        }
+    }
+    EXPECT_EQ(played.size(), 3u) << kind;
+  }
+  EXPECT_EQ(AssemblyTeacher(tasks, "exact", 20000).products_taught(), 1);
 }
 
 // Humans mixed per game: entries that share a product's layout are one product (no padding, no

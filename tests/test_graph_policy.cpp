@@ -16,6 +16,7 @@
 #include "kinds/assembly/assembly_game.hpp"
 #include "kinds/assembly/assembly_kind.hpp"
 #include "kinds/assembly/product_import.hpp"
+#include "kinds/assembly/solve/baselines.hpp"
 #include "rl/learner.hpp"
 #include "rl/trained_run.hpp"
 #include "rl/trainer.hpp"
@@ -251,6 +252,31 @@ TEST(GraphPolicy, TrainsAcrossProductsAgainstTheWorstCaseHumanWithTheTeacher) {
   }
   EXPECT_EQ(refreshes, 1);  // at iteration 2 (the first answer is set up at the start)
   EXPECT_EQ(taught, 4);
+}
+
+// The critical-path rule as a teacher (train.teacher: critical-path, DAgger) on 4 generated
+// products of 20 to 30 operations, 10,240 steps: zero-shot, with the cooperative human, the
+// generalist is within 3% of the rule's makespan on held-out products of 30, 60 and 120
+// operations (measured 98, 152, 327 against 96, 152, 326); the same run without the teacher
+// took 176, 288 and 595.
+TEST(GraphPolicy, TheRuleAsTeacherBringsTheGeneralistToTheRuleOnLargerProducts) {
+  TrainConfig c = graph_config(10240);
+  c.seed = 1;
+  c.generate = "ops=20..30,order-strength=0.3..0.5,count=4";
+  c.teach = 1;
+  c.teacher = "critical-path";
+  c.teach_until = 1;
+  const fs::path dir = testing::temp_root() / "rarl_rule_teacher";
+  fs::remove_all(dir);
+  Trainer(c, file_of(assembly_from(testing::kGearboxAssembly)), dir).run();
+  for (int ops : {30, 60, 120}) {
+    const AssemblyTask product = generated(ops, static_cast<uint64_t>(ops));
+    const TaskFile other = file_of(product);
+    TrainedRun run = load_trained_run(dir, &other);
+    const AssemblyEvaluation e = evaluate_assembly(run, "cooperative", 1, true, 1, 1000, "test");
+    ASSERT_EQ(e.completed, 1) << ops << " operations";
+    EXPECT_LE(e.worst, 1.03 * cooperative_makespan(product, critical_path_rule(product))) << ops << " operations";
+  }
 }
 
 TEST(GraphPolicy, BadSettingsAcrossProductsAreLocatedErrors) {

@@ -17,10 +17,13 @@ struct TrainConfig {
   // Assembly, network graph: more products to train on beside the run's task, in one batch:
   std::string products;          // task files and folders of them, comma-separated
   std::string generate;          // products drawn at the start: ops=A..B,order-strength=X..Y[,count=N][,min-time=T][,max-time=T]
-  // Assembly: the exact programme as a teacher (DAgger): the weight of the cross-entropy to the
-  // robust-then-fast robot's move, decayed linearly to 0 at teach_until (a share of the run);
-  // products past teach_states states are not taught. 0: no teacher.
+  // Assembly: a teacher (DAgger): the weight of the cross-entropy to the teacher's move, decayed
+  // linearly to 0 at teach_until (a share of the run). 0: no teacher. `teacher`: exact (the
+  // robust-then-fast robot of the exact programme; products past teach_states states are not
+  // taught), critical-path (the rule, on every product of any size) or mixed (exact where the
+  // programme runs within teach_states, the rule on the other products).
   double teach = 0.0;
+  std::string teacher = "exact";
   double teach_until = 0.5;
   int64_t teach_states = 200000;
   // Assembly across products: a curriculum over size. The products drawn grow from the smallest

@@ -97,7 +97,7 @@ struct Trainer::State {
         expert_now(config.num_games, -1) {
     const TrainConfig& c = local;
     if (c.teach > 0 && !games.teacher)
-      throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (the assembly's exact programme teaches)");
+      throw InputError({"train.teach", 0, 0}, "this kind of task has no teacher", "train.teach: 0 (an assembly's exact programme or rule teaches)");
     if (c.curriculum > 0 && !games.curriculum)
       throw InputError({"train.curriculum", 0, 0}, "a curriculum over size needs products of several sizes",
                        "train.products or train.generate (assembly tasks), or train.curriculum: 0");

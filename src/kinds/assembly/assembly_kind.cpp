@@ -177,11 +177,12 @@ class AssemblyKind final : public Kind {
     return g;
   }
 
-  // train.teach: the exact programme labels the robot's decisions (assembly_teacher.hpp).
+  // train.teach: the exact programme or the critical-path rule labels the robot's decisions
+  // (assembly_teacher.hpp).
   static void add_teacher(TrainingGames& g, const AssemblyVecGame& batch, const std::vector<AssemblyTask>& products,
                           const TrainConfig& c) {
     if (c.teach <= 0) return;
-    auto teacher = std::make_shared<AssemblyTeacher>(products, c.teach_states);
+    auto teacher = std::make_shared<AssemblyTeacher>(products, c.teacher, c.teach_states);
     if (teacher->products_taught() == 0)
       throw InputError({"train.teach", 0, 0},
                        fmt::format("no product of the run is within {} states of the exact programme", c.teach_states),

@@ -2,17 +2,24 @@
 
 #include <stdexcept>
 
+#include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
 
 namespace rarl {
 
-AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, int64_t max_states) {
+AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, const std::string& kind, int64_t max_states) {
+  if (kind != "exact" && kind != "critical-path" && kind != "mixed") throw std::invalid_argument("no teacher named " + kind);
   for (const AssemblyTask& t : products) {
-    SolveRequest r;
-    r.budget = t.human;
-    r.max_states = max_states;
-    auto solver = std::make_unique<ExactSolver>(t, r);
-    if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
+    std::unique_ptr<ExactSolver> solver;
+    if (kind != "critical-path") {
+      SolveRequest r;
+      r.budget = t.human;
+      r.max_states = max_states;
+      solver = std::make_unique<ExactSolver>(t, r);
+      if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
+    }
+    // The rule teaches where no search does (mixed), or everywhere (critical-path).
+    ranks_.push_back(!solver && kind != "exact" ? critical_path_rule(t).rank : std::vector<int>{});
     solvers_.push_back(std::move(solver));
   }
 }
@@ -21,19 +28,33 @@ AssemblyTeacher::~AssemblyTeacher() = default;
 
 int AssemblyTeacher::products_taught() const {
   int n = 0;
-  for (const auto& s : solvers_) n += s != nullptr;
+  for (size_t p = 0; p < solvers_.size(); ++p) n += solvers_[p] || !ranks_[p].empty();
   return n;
+}
+
+// The teacher's move at game i's robot decision, in its product's own actions; throws
+// std::runtime_error where an exact search did not reach the state within its limit.
+AssemblyAction AssemblyTeacher::move_of(const AssemblyVecGame& batch, int game) {
+  const AssemblyEpisode& ep = batch.episode(game);
+  const int product = batch.product(game);
+  if (solvers_[product]) return solvers_[product]->best_robot(ep, batch.view(game), ExactSolver::RobustTies::fastest);
+  // The rule reads the robot's mask as the product lays it out; the batch's may be padded.
+  const AssemblyLayout& L = batch.layout(game);
+  const uint8_t* padded = batch.action_masks().data() + static_cast<size_t>(game) * batch.num_agents() * batch.num_actions();
+  mask_.assign(static_cast<size_t>(L.num_actions), 0);
+  for (int i = 0; i < L.num_actions; ++i) mask_[i] = padded[batch.batch_action(action_at(i, L.n))];
+  return priority_action({L, ep, batch.view(game), mask_, {}}, ranks_[product]);
 }
 
 void AssemblyTeacher::label(const AssemblyVecGame& batch, std::span<int32_t> expert) {
   const int A = batch.num_actions(), slots = batch.num_agents();
   for (int i = 0; i < batch.num_games(); ++i) {
     expert[i] = -1;
-    ExactSolver* solver = solvers_[batch.product(i)].get();
     const AssemblyEpisode& ep = batch.episode(i);
-    if (!solver || ep.over() || !ep.decides(Agent::robot)) continue;
+    const int p = batch.product(i);
+    if ((!solvers_[p] && ranks_[p].empty()) || ep.over() || !ep.decides(Agent::robot)) continue;
     try {
-      const int32_t a = batch.batch_action(solver->best_robot(ep, batch.view(i), ExactSolver::RobustTies::fastest));
+      const int32_t a = batch.batch_action(move_of(batch, i));
       if (batch.action_masks()[(static_cast<size_t>(i) * slots) * A + a]) expert[i] = a;
     } catch (const std::runtime_error&) {
       // a state the search did not reach within its limit: no label

@@ -1,11 +1,15 @@
 #pragma once
-// The exact programme as a teacher (train.teach): for each product of a run within the exact
-// frontier, the robust-then-fast robot (T_rob in the worst case, among those moves the soonest
-// done with the cooperative human) names its move at every robot decision the learner meets
-// (DAgger: the learner's own states, labelled by the expert), and the learner's loss adds the
-// cross-entropy to it. Products past train.teach_states get no labels.
+// A teacher for the robot (train.teach, DAgger): at every robot decision the learner meets, the
+// teacher names its move and the learner's loss adds the cross-entropy to it.
+//   exact          for each product within the exact frontier, the robust-then-fast robot (T_rob
+//                  in the worst case, among those moves the soonest done with the cooperative
+//                  human); products past train.teach_states get no labels
+//   critical-path  the critical-path rule (baselines.hpp), on every product of any size: a
+//                  start a generalist can hold to where no exact programme runs
+//   mixed          the exact robot on the products within train.teach_states, the rule on the others
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "kinds/assembly/assembly_task.hpp"
@@ -17,18 +21,24 @@ class ExactSolver;
 
 class AssemblyTeacher {
  public:
-  // One solver per product (the batch's product order); each searched once, here.
-  AssemblyTeacher(const std::vector<AssemblyTask>& products, int64_t max_states);
+  // One teacher per product (the batch's product order); each exact one searched once, here.
+  // `kind`: exact, critical-path or mixed.
+  AssemblyTeacher(const std::vector<AssemblyTask>& products, const std::string& kind, int64_t max_states);
   ~AssemblyTeacher();
 
-  // expert[game]: the expert's move at each game's robot decision, as the batch's action index;
-  // -1 where the robot does not decide, the product has no solver, or the shield leaves the move out.
+  // expert[game]: the teacher's move at each game's robot decision, as the batch's action index;
+  // -1 where the robot does not decide, the product has no teacher, or the shield leaves the move out.
   void label(const AssemblyVecGame& batch, std::span<int32_t> expert);
 
   int products_taught() const;
 
  private:
-  std::vector<std::unique_ptr<ExactSolver>> solvers_;  // null: past the limit
+  AssemblyAction move_of(const AssemblyVecGame& batch, int game);
+
+  // Per product: its exact robot (null: none, or past the limit), else its rule's ranks (empty: none).
+  std::vector<std::unique_ptr<ExactSolver>> solvers_;
+  std::vector<std::vector<int>> ranks_;
+  std::vector<uint8_t> mask_;                          // the robot's mask as its product lays it out
 };
 
 }  // namespace rarl
