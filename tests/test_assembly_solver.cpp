@@ -623,6 +623,70 @@ TEST(AssemblySolver, WhatTheShieldCosts) {
   EXPECT_LE(dearer, 6);
 }
 
+// A policy asked in batches (SolveRequest::policies, as the worst-case oracle asks a network):
+// the programme gathers the states it will meet first and asks the robot's decisions a wave
+// at a time, so that the one-state policy is never asked; the worst case and the worst human's
+// moves are those of the one-state search, on hundreds of random tasks of every rule setting.
+// A policy that reads its observation (the first open operation, or holds when it may) tells
+// apart states that a wrong observation would confuse.
+TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
+  int compared = 0;
+  int64_t batched_states = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 2741);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const int n = t.size();
+    const bool holds = seed % 3 == 0;
+    const ObservedPolicy one = [n, holds](std::span<const float> obs, std::span<const uint8_t> mask) {
+      if (holds)
+        for (int x = 0; x < n; ++x)
+          if (mask[1 + 2 * n + x]) return 1 + 2 * n + x;
+      for (int x = n - 1; x >= 0; --x)
+        if (obs[static_cast<size_t>(x) * kOpFeatures + kOpOpenToMe] > 0.5f) return mask[1 + x] ? 1 + x : 1 + n + x;
+      for (int i = 0; i < 1 + 3 * n; ++i)
+        if (mask[i]) return i;
+      return 0;
+    };
+    int single_calls = 0, batch_calls = 0;
+    const ObservedPolicy counted = [&](std::span<const float> obs, std::span<const uint8_t> mask) {
+      ++single_calls;
+      return one(obs, mask);
+    };
+    const size_t obs_size = assembly_observation_size(n), actions = static_cast<size_t>(1 + 3 * n);
+    const ObservedPolicies batched = [&](std::span<const float> obs, std::span<const uint8_t> masks, int count,
+                                         std::span<int32_t> out) {
+      ++batch_calls;
+      ASSERT_EQ(obs.size(), count * obs_size);
+      ASSERT_EQ(masks.size(), count * actions);
+      for (int i = 0; i < count; ++i) out[i] = one(obs.subspan(i * obs_size, obs_size), masks.subspan(i * actions, actions));
+    };
+    SolveRequest r = worst_case_of(one, rng);
+    const SolveResult plain = ExactSolver(t, r).solve();
+    r.policy = &counted;
+    r.policies = &batched;
+    ExactSolver solver(t, r);
+    const SolveResult gathered = solver.solve();
+    ASSERT_EQ(plain.exact, gathered.exact) << "seed " << seed;
+    EXPECT_EQ(gathered.value, plain.value) << "seed " << seed;
+    EXPECT_EQ(gathered.states, plain.states) << "seed " << seed;
+    EXPECT_EQ(single_calls, 0) << "seed " << seed;
+    EXPECT_GE(batch_calls, 1) << "seed " << seed;
+    // The worst human's first move, asked of a live game as the oracle asks it.
+    if (plain.exact && plain.value < kUnbounded) {
+      AssemblyGame g(t);
+      r.policy = &one;
+      r.policies = nullptr;
+      ExactSolver alone(t, r);
+      const AssemblyAction a = alone.best_human(g), b = ExactSolver(t, [&] { SolveRequest q = r; q.policy = &counted; q.policies = &batched; return q; }()).best_human(g);
+      EXPECT_EQ(action_index(a, n), action_index(b, n)) << "seed " << seed;
+    }
+    batched_states += gathered.states;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 300);
+  EXPECT_GT(batched_states, 30000);
+}
+
 // Under the shield no robot policy can keep the assembly from finishing: a policy that holds
 // whenever its mask lets it, else waits, else takes the last legal move, has a finite worst
 // case on every random task (without the shield it is stalled for ever by a human who waits).

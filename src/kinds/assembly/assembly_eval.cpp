@@ -31,6 +31,12 @@ ObservedPolicy learned_policy(Policy& learner) {
   };
 }
 
+ObservedPolicies learned_policies(Policy& learner) {
+  return [&learner](std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) {
+    learner.act(observations, masks, n, true, actions, {}, {});
+  };
+}
+
 static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
   task.human = budget;
   return task;
@@ -39,10 +45,12 @@ static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
 WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states) {
   WorstCase w;
   const ObservedPolicy policy = learned_policy(*run.robot);
+  const ObservedPolicies policies = learned_policies(*run.robot);
   SolveRequest request;
   request.objective = Objective::worst_case;
   request.budget = budget;
   request.policy = &policy;
+  request.policies = &policies;
   request.max_states = max_states;
   request.bound_past_limit = true;
   const AssemblyTask task = with_budget(assembly_task(run), budget);

@@ -22,6 +22,8 @@ inline const AssemblyTask& assembly_task(const TrainedRun& run) { return run.tas
 Chooser learned_chooser(Policy& learner, Agent agent, bool greedy);
 // The same, greedy, as the exact solver asks it: from the observation and mask alone.
 ObservedPolicy learned_policy(Policy& learner);
+// The same for many states in one forward pass (the solver gathers them: SolveRequest::policies).
+ObservedPolicies learned_policies(Policy& learner);
 
 // T_worst of the run's greedy robot: the exact best response of a human within `budget`.
 // Empty past the solver's state limit (`why_not` says why).

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "kinds/assembly/assembly_eval.hpp"
+
 namespace rarl {
 
 OracleHuman::OracleHuman(const AssemblyTask& task, const TrainConfig& config, std::unique_ptr<Policy> robot_copy)
@@ -12,9 +14,8 @@ OracleHuman::OracleHuman(const AssemblyTask& task, const TrainConfig& config, st
       fallback_(make_scripted_human("cooperative", task)),
       random_(make_scripted_human("random", task)),
       noise_(config.oracle_noise) {
-  policy_ = [this](std::span<const float> observation, std::span<const uint8_t> mask) {
-    return robot_->greedy_action(observation, mask);
-  };
+  policy_ = learned_policy(*robot_);
+  policies_ = learned_policies(*robot_);
 }
 
 OracleHuman::~OracleHuman() = default;
@@ -26,6 +27,7 @@ void OracleHuman::refresh(std::string_view robot_policy) {
   r.objective = Objective::worst_case;
   r.budget = task_.human;
   r.policy = &policy_;
+  r.policies = &policies_;
   r.max_states = max_states_;
   solver_ = std::make_unique<ExactSolver>(task_, r);
   stopped_ = false;

@@ -34,6 +34,7 @@ class OracleHuman final : public ScriptedHuman, public TrainingOpponent {
   int64_t max_states_;
   std::unique_ptr<Policy> robot_;  // the frozen copy
   ObservedPolicy policy_;
+  ObservedPolicies policies_;  // the same, batched: the programme gathers the states it will ask
   std::unique_ptr<ExactSolver> solver_;
   std::unique_ptr<ScriptedHuman> fallback_, random_;
   double noise_;

@@ -6,6 +6,8 @@
 #include <climits>
 #include <optional>
 #include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -111,6 +113,23 @@ Key<W> pack(const State<W>& s) {
   return k;
 }
 
+template <int W>
+size_t hash_key(const Key<W>& k) {
+  uint64_t h = 0x9E3779B97F4A7C15ull;
+  auto mix = [&h](uint64_t v) {
+    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h *= 0xBF58476D1CE4E5B9ull;
+  };
+  for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
+  mix(k.agents);
+  mix(k.misc);
+  return static_cast<size_t>(h ^ (h >> 29));
+}
+template <int W>
+struct KeyHash {
+  size_t operator()(const Key<W>& k) const { return hash_key(k); }
+};
+
 double physical_memory() {
   static const double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   return bytes;
@@ -165,17 +184,7 @@ class Table {
     while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
     return i;
   }
-  static size_t hash(const Key<W>& k) {
-    uint64_t h = 0x9E3779B97F4A7C15ull;
-    auto mix = [&h](uint64_t v) {
-      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h *= 0xBF58476D1CE4E5B9ull;
-    };
-    for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
-    mix(k.agents);
-    mix(k.misc);
-    return static_cast<size_t>(h ^ (h >> 29));
-  }
+  static size_t hash(const Key<W>& k) { return hash_key(k); }
   void grow(size_t capacity) {
     // The old table and the new one live side by side while it grows: refuse to take more
     // than 3/4 of the machine's memory rather than be killed by the system for it.
@@ -224,6 +233,8 @@ class Core {
     if (objective_ == Objective::worst_case) {
       if (req.policy) {
         policy_ = *req.policy;
+        if (req.policies) policies_ = *req.policies;
+        max_states_ = req.max_states;
         observer_.emplace(t);
         bound_past_limit_ = req.bound_past_limit;
       } else if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_) {
@@ -367,6 +378,7 @@ class Core {
     // (The nominal search orders the two choices of an instant as it likes, so a plan played
     // through the game must still answer the robot's, or both may pick the same operation.)
     if (simultaneous_ && s.r.kind == kFree && s.h.kind == kFree) s = robot_applied(s, robot_now, instant(s));
+    gather(s);
     const bool maximise = objective_ != Objective::nominal;
     AssemblyAction best;
     int64_t best_v = maximise ? -1 : kInf + 1;
@@ -451,6 +463,79 @@ class Core {
   // The policy's choice at a robot decision: the state set into a game's buffers, observed as
   // the game would show it, and the policy asked.
   AssemblyAction policy_choice(const State<W>& s) {
+    if (!chosen_.empty())
+      if (const auto it = chosen_.find(pack(s)); it != chosen_.end()) return it->second;
+    Observer& o = *observer_;
+    observe(s, o.observation.data(), o.mask.data());
+    const int32_t i = policy_(o.observation, o.mask);
+    return legal_choice(i, o.mask.data());
+  }
+  AssemblyAction legal_choice(int32_t i, const uint8_t* mask) const {
+    if (i < 0 || i >= observer_->layout.num_actions || !mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
+    return action_at(i, n_);
+  }
+
+ public:
+  // Before a search from `root` (worst_case with a batched policy): the states reachable from
+  // it, gathered breadth first through the same moves as expand(), the robot's decisions of
+  // each wave asked in one batch and kept for policy_choice. Stops adding past max_states (the
+  // search asks one at a time for the rest, and soon stops itself).
+  void gather(const State<W>& root) {
+    if (!policies_ || gathered_.size() >= static_cast<size_t>(max_states_)) return;
+    std::vector<State<W>> todo{root}, deciding;
+    const auto after = [&](State<W> c) {  // advance(): to the next instant, unless the product is done
+      run_to_next_instant(c);
+      if (c.done != all_) todo.push_back(c);
+    };
+    while (!todo.empty()) {
+      while (!todo.empty()) {
+        const State<W> s = todo.back();
+        todo.pop_back();
+        if (gathered_.size() >= static_cast<size_t>(max_states_)) break;
+        if (!gathered_.insert(pack(s)).second) continue;
+        if (!human_decides(s)) {
+          deciding.push_back(s);
+          continue;
+        }
+        const bool robot_free = s.r.kind == kFree;
+        for_human_moves(s, [&](const HumanMove& m) {
+          const State<W> child = human_applied(s, m);
+          if (!s.pending && robot_free) todo.push_back(child);
+          else after(child);
+        });
+      }
+      todo.clear();
+      ask_in_batches(deciding);
+      for (const State<W>& s : deciding) {
+        const AssemblyAction a = chosen_.at(pack(s));
+        const State<W> child = robot_applied(s, a, instant(s));
+        if (!alternating_ && s.h.kind == kFree) todo.push_back(child);
+        else after(child);
+      }
+      deciding.clear();
+    }
+  }
+  void ask_in_batches(const std::vector<State<W>>& states) {
+    const AssemblyLayout& L = observer_->layout;
+    constexpr size_t kBatch = 512;
+    for (size_t first = 0; first < states.size(); first += kBatch) {
+      const int n = static_cast<int>(std::min(kBatch, states.size() - first));
+      batch_observations_.resize(static_cast<size_t>(n) * L.obs_size);
+      batch_masks_.resize(static_cast<size_t>(n) * L.num_actions);
+      batch_actions_.resize(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i)
+        observe(states[first + i], batch_observations_.data() + static_cast<size_t>(i) * L.obs_size,
+                batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
+      policies_(batch_observations_, batch_masks_, n, batch_actions_);
+      for (int i = 0; i < n; ++i)
+        chosen_.emplace(pack(states[first + i]),
+                        legal_choice(batch_actions_[i], batch_masks_.data() + static_cast<size_t>(i) * L.num_actions));
+    }
+  }
+
+ private:
+  // A robot decision state as the game would show it to the robot: its observation and mask.
+  void observe(const State<W>& s, float* observation, uint8_t* mask) {
     Observer& o = *observer_;
     const AssemblyLayout& L = o.layout;
     AssemblyEpisode ep;
@@ -473,11 +558,8 @@ class Core {
       o.status[x] = static_cast<uint8_t>(st);
       o.missing[x] = static_cast<int16_t>(pred_[x].minus(s.done).count());
     }
-    const AssemblyBuffers b{o.status.data(), o.missing.data(), {o.observation.data(), nullptr}, {o.mask.data(), nullptr}};
+    const AssemblyBuffers b{o.status.data(), o.missing.data(), {observation, nullptr}, {mask, nullptr}};
     observe_assembly(L, ep, b);
-    const int32_t i = policy_(o.observation, o.mask);
-    if (i < 0 || i >= L.num_actions || !o.mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
-    return action_at(i, n_);
   }
 
   // What the human sees at the start of an instant, computed once per robot decision: which
@@ -807,6 +889,14 @@ class Core {
   };
   ObservedPolicy policy_;
   std::optional<Observer> observer_;
+  // The batched policy, the states gathered for it and the robot's answers (gather()).
+  ObservedPolicies policies_;
+  int64_t max_states_ = 0;
+  std::unordered_set<Key<W>, KeyHash<W>> gathered_;
+  std::unordered_map<Key<W>, AssemblyAction, KeyHash<W>> chosen_;
+  std::vector<float> batch_observations_;
+  std::vector<uint8_t> batch_masks_;
+  std::vector<int32_t> batch_actions_;
   Table<W> table_;
   int64_t memoised_ = 0;
 };
@@ -832,11 +922,13 @@ struct CoreOf final : AnyCore {
   CoreOf(const AssemblyTask& t, const SolveRequest& r) : core(t, r) {}
   std::pair<int64_t, int64_t> value_from_start() override {
     int low = INT_MAX;
+    core.gather(core.start());
     const int64_t v = core.value(core.start(), 0, low);
     return {core.worst_of(v), core.lexicographic() ? core.cooperative_of(v) : kInf};
   }
   int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
     int low = INT_MAX;
+    core.gather(core.from_state(ep, view));
     return core.worst_of(core.value(core.from_state(ep, view), 0, low));
   }
   AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) override {

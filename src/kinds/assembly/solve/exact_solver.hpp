@@ -37,12 +37,21 @@ struct PriorityRule {
 // A robot policy of what the robot observes (a learned robot, played greedily): the action
 // index it takes given its observation and action mask. It must be deterministic and legal.
 using ObservedPolicy = std::function<int32_t(std::span<const float> observation, std::span<const uint8_t> mask)>;
+// The same policy asked for n states at once ([n][observation] floats, [n][actions] masks, an
+// action each): a learned robot answers a batch in one forward pass, where it spends most of a
+// one-state call on overhead.
+using ObservedPolicies =
+    std::function<void(std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions)>;
 
 struct SolveRequest {
   Objective objective = Objective::robust;
   HumanBudget budget;                  // K and D (nominal ignores them)
   const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
+  // worst_case with `policy`, optional: the same policy batched. Before searching from a state,
+  // the states reachable from it are gathered breadth first and the robot's decisions asked in
+  // batches; `policy` is then asked only for what the gathering left out (past max_states).
+  const ObservedPolicies* policies = nullptr;
   int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
   // worst_case: past max_states, states not yet met are bounded instead of searched (from the
   // work left, see work_bound; sound for a rule and for a policy under the shield), so the
