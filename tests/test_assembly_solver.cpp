@@ -630,7 +630,7 @@ TEST(AssemblySolver, WhatTheShieldCosts) {
 // A policy that reads its observation (the first open operation, or holds when it may) tells
 // apart states that a wrong observation would confuse.
 TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
-  int compared = 0;
+  int compared = 0, past_limit = 0;
   int64_t batched_states = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     std::mt19937_64 rng(seed * 2741);
@@ -661,6 +661,9 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
       for (int i = 0; i < count; ++i) out[i] = one(obs.subspan(i * obs_size, obs_size), masks.subspan(i * actions, actions));
     };
     SolveRequest r = worst_case_of(one, rng);
+    // Some searches past a small limit: they stop as the one-state search stops, or, with
+    // bounds past the limit, end at its bound (asking one state at a time what was not gathered).
+    if (seed % 5 == 0) r.max_states = 40, r.bound_past_limit = seed % 10 == 0;
     const SolveResult plain = ExactSolver(t, r).solve();
     r.policy = &counted;
     r.policies = &batched;
@@ -668,11 +671,15 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
     const SolveResult gathered = solver.solve();
     ASSERT_EQ(plain.exact, gathered.exact) << "seed " << seed;
     EXPECT_EQ(gathered.value, plain.value) << "seed " << seed;
-    EXPECT_EQ(gathered.states, plain.states) << "seed " << seed;
-    EXPECT_EQ(single_calls, 0) << "seed " << seed;
+    EXPECT_EQ(gathered.upper, plain.upper) << "seed " << seed;
+    EXPECT_EQ(gathered.why_not, plain.why_not) << "seed " << seed;
+    // (a search that would stop is stopped before it starts: no states memoised)
+    if (plain.exact || r.bound_past_limit) EXPECT_EQ(gathered.states, plain.states) << "seed " << seed;
+    if (plain.exact) EXPECT_EQ(single_calls, 0) << "seed " << seed;
+    past_limit += !plain.exact;
     EXPECT_GE(batch_calls, 1) << "seed " << seed;
     // The worst human's first move, asked of a live game as the oracle asks it.
-    if (plain.exact && plain.value < kUnbounded) {
+    if (plain.exact && plain.value < kUnbounded && r.max_states > 40) {
       AssemblyGame g(t);
       r.policy = &one;
       r.policies = nullptr;
@@ -685,6 +692,7 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
   }
   EXPECT_EQ(compared, 300);
   EXPECT_GT(batched_states, 30000);
+  EXPECT_GT(past_limit, 30);
 }
 
 // Under the shield no robot policy can keep the assembly from finishing: a policy that holds

@@ -6,8 +6,6 @@
 #include <climits>
 #include <optional>
 #include <stdexcept>
-#include <unordered_map>
-#include <unordered_set>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -113,23 +111,6 @@ Key<W> pack(const State<W>& s) {
   return k;
 }
 
-template <int W>
-size_t hash_key(const Key<W>& k) {
-  uint64_t h = 0x9E3779B97F4A7C15ull;
-  auto mix = [&h](uint64_t v) {
-    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h *= 0xBF58476D1CE4E5B9ull;
-  };
-  for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
-  mix(k.agents);
-  mix(k.misc);
-  return static_cast<size_t>(h ^ (h >> 29));
-}
-template <int W>
-struct KeyHash {
-  size_t operator()(const Key<W>& k) const { return hash_key(k); }
-};
-
 double physical_memory() {
   static const double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   return bytes;
@@ -184,7 +165,17 @@ class Table {
     while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
     return i;
   }
-  static size_t hash(const Key<W>& k) { return hash_key(k); }
+  static size_t hash(const Key<W>& k) {
+    uint64_t h = 0x9E3779B97F4A7C15ull;
+    auto mix = [&h](uint64_t v) {
+      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xBF58476D1CE4E5B9ull;
+    };
+    for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
+    mix(k.agents);
+    mix(k.misc);
+    return static_cast<size_t>(h ^ (h >> 29));
+  }
   void grow(size_t capacity) {
     // The old table and the new one live side by side while it grows: refuse to take more
     // than 3/4 of the machine's memory rather than be killed by the system for it.
@@ -463,36 +454,52 @@ class Core {
   // The policy's choice at a robot decision: the state set into a game's buffers, observed as
   // the game would show it, and the policy asked.
   AssemblyAction policy_choice(const State<W>& s) {
-    if (!chosen_.empty())
-      if (const auto it = chosen_.find(pack(s)); it != chosen_.end()) return it->second;
+    if (const auto* e = gathered_.lookup(pack(s)); e && e->value >= 0) return action_at(static_cast<int32_t>(e->value), n_);
     Observer& o = *observer_;
     observe(s, o.observation.data(), o.mask.data());
     const int32_t i = policy_(o.observation, o.mask);
     return legal_choice(i, o.mask.data());
   }
   AssemblyAction legal_choice(int32_t i, const uint8_t* mask) const {
-    if (i < 0 || i >= observer_->layout.num_actions || !mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
+    check_legal(i, mask);
     return action_at(i, n_);
+  }
+  void check_legal(int32_t i, const uint8_t* mask) const {
+    if (i < 0 || i >= observer_->layout.num_actions || !mask[i]) throw std::logic_error("the robot's policy chose an illegal action");
   }
 
  public:
   // Before a search from `root` (worst_case with a batched policy): the states reachable from
   // it, gathered breadth first through the same moves as expand(), the robot's decisions of
-  // each wave asked in one batch and kept for policy_choice. Stops adding past max_states (the
-  // search asks one at a time for the rest, and soon stops itself).
+  // each wave asked in one batch and kept for policy_choice. Every state gathered but the roots
+  // is one the search will put in its table (it meets every reachable state), so past
+  // max_states gathered the search would stop: without bounds past the limit it stops now; with
+  // them it goes on, asking one state at a time what the gathering did not reach.
   void gather(const State<W>& root) {
-    if (!policies_ || gathered_.size() >= static_cast<size_t>(max_states_)) return;
-    std::vector<State<W>> todo{root}, deciding;
+    if (!policies_ || gathering_full_) return;
+    std::vector<State<W>> todo, deciding;
+    const auto meet = [&](const State<W>& c) {  // each state once, as value() meets it
+      if (gathering_full_) return false;
+      if (gathered_.used() >= max_states_ + roots_) {
+        gathering_full_ = true;
+        return false;
+      }
+      const int64_t before = gathered_.used();
+      auto& e = gathered_.insert(pack(c));
+      if (gathered_.used() == before) return false;
+      e.value = -1;  // no answer (yet)
+      todo.push_back(c);
+      return true;
+    };
     const auto after = [&](State<W> c) {  // advance(): to the next instant, unless the product is done
       run_to_next_instant(c);
-      if (c.done != all_) todo.push_back(c);
+      if (c.done != all_) meet(c);
     };
+    roots_ += meet(root);
     while (!todo.empty()) {
       while (!todo.empty()) {
         const State<W> s = todo.back();
         todo.pop_back();
-        if (gathered_.size() >= static_cast<size_t>(max_states_)) break;
-        if (!gathered_.insert(pack(s)).second) continue;
         if (!human_decides(s)) {
           deciding.push_back(s);
           continue;
@@ -500,20 +507,20 @@ class Core {
         const bool robot_free = s.r.kind == kFree;
         for_human_moves(s, [&](const HumanMove& m) {
           const State<W> child = human_applied(s, m);
-          if (!s.pending && robot_free) todo.push_back(child);
+          if (!s.pending && robot_free) meet(child);
           else after(child);
         });
       }
-      todo.clear();
       ask_in_batches(deciding);
       for (const State<W>& s : deciding) {
-        const AssemblyAction a = chosen_.at(pack(s));
-        const State<W> child = robot_applied(s, a, instant(s));
-        if (!alternating_ && s.h.kind == kFree) todo.push_back(child);
+        const State<W> child = robot_applied(s, action_at(static_cast<int32_t>(gathered_.find(pack(s)).value), n_), instant(s));
+        if (!alternating_ && s.h.kind == kFree) meet(child);
         else after(child);
       }
       deciding.clear();
     }
+    if (gathering_full_ && !bound_past_limit_)
+      throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
   }
   void ask_in_batches(const std::vector<State<W>>& states) {
     const AssemblyLayout& L = observer_->layout;
@@ -527,9 +534,10 @@ class Core {
         observe(states[first + i], batch_observations_.data() + static_cast<size_t>(i) * L.obs_size,
                 batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
       policies_(batch_observations_, batch_masks_, n, batch_actions_);
-      for (int i = 0; i < n; ++i)
-        chosen_.emplace(pack(states[first + i]),
-                        legal_choice(batch_actions_[i], batch_masks_.data() + static_cast<size_t>(i) * L.num_actions));
+      for (int i = 0; i < n; ++i) {
+        check_legal(batch_actions_[i], batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
+        gathered_.find(pack(states[first + i])).value = batch_actions_[i];
+      }
     }
   }
 
@@ -892,8 +900,12 @@ class Core {
   // The batched policy, the states gathered for it and the robot's answers (gather()).
   ObservedPolicies policies_;
   int64_t max_states_ = 0;
-  std::unordered_set<Key<W>, KeyHash<W>> gathered_;
-  std::unordered_map<Key<W>, AssemblyAction, KeyHash<W>> chosen_;
+  // Every state gathered, with the robot's answer where it decides (value: the action index,
+  // else -1). A flat table, not nodes: small allocations between the network's large buffers
+  // kept the freed buffers from being reused (measured 8.5 KB of heap per state gathered).
+  Table<W> gathered_{INT64_MAX};
+  int64_t roots_ = 0;  // gathered as roots (a best_human root need not be a state of the table)
+  bool gathering_full_ = false;
   std::vector<float> batch_observations_;
   std::vector<uint8_t> batch_masks_;
   std::vector<int32_t> batch_actions_;

@@ -50,7 +50,8 @@ struct SolveRequest {
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   // worst_case with `policy`, optional: the same policy batched. Before searching from a state,
   // the states reachable from it are gathered breadth first and the robot's decisions asked in
-  // batches; `policy` is then asked only for what the gathering left out (past max_states).
+  // batches, so `policy` is not asked at all; past max_states the search stops at once, or with
+  // bound_past_limit it goes on, asking `policy` for the states the gathering did not reach.
   const ObservedPolicies* policies = nullptr;
   int64_t max_states = 4'000'000;      // beyond this the solver gives up and says so
   // worst_case: past max_states, states not yet met are bounded instead of searched (from the
