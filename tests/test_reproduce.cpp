@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "assembly_tasks.hpp"
+#include "core/run_folder.hpp"
+#include "core/train_config.hpp"
 #include "kinds/assembly/assembly_study.hpp"
 #include "kinds/grid/grid_reproduction.hpp"
 #include "temp_folder.hpp"
@@ -97,6 +99,11 @@ TEST(Reproduce, TheAssemblyStudyReportHoldsEveryFileItLinksTo) {
   for (const char* f : {"gap.png", "gap.svg", "gearbox-rarl-curve.png", "gearbox-oracle-cooperative.svg", "gen6-generalist-cooperative.png",
                         "runs/generalist-seed2/policy.ckpt", "results.md"})
     EXPECT_TRUE(fs::exists(o.out / f)) << f;
+  // The generalist learns from the rule until half its run (the recipe that measured best).
+  const TrainConfig generalist = load_train_config((o.out / "runs/generalist-seed1" / run_files::kConfig).string(), {});
+  EXPECT_EQ(generalist.teacher, "critical-path");
+  EXPECT_EQ(generalist.teach, 1);
+  EXPECT_EQ(generalist.teach_until, 0.5);
 }
 
 }  // namespace

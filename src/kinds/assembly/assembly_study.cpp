@@ -354,6 +354,7 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
     if (j.recipe->across) {
       c.network = "graph";
       c.generate = o.generalist_products;
+      if (!o.generalist_teacher.empty()) c.teach = 1, c.teacher = o.generalist_teacher, c.teach_until = 0.5;
       Trainer(c, assembly_task_file(generalist_base(j.seed).task), j.dir).run();
       return fmt::format("trained the generalist seed {} -> {}", j.seed, j.dir.string());
     }
@@ -508,12 +509,12 @@ fs::path study_assemblies(const std::vector<StudyProduct>& products, const Assem
   md += fmt::format("{} seeds per product and recipe, {} environment steps per run; rarl: adversarial training with a "
                     "learning human ({} schedule); oracle: training against the exact worst-case human, refreshed every "
                     "{} iterations (products the exact programme can solve); generalist: one graph policy per seed "
-                    "trained on generated products only ({}, humans {}), played on each product zero-shot. "
+                    "trained on generated products only ({}, humans {}, teacher {}), played on each product zero-shot. "
                     "T_worst of a learned robot is exact (dynamic programming against its greedy policy) where the "
                     "programme can run; \"≥\" marks the worst the trained adversaries and the scripted humans reached. "
                     "\"coop\": with the cooperative human.\n\n",
                     o.seeds, o.config.total_steps, o.config.schedule, o.config.oracle_every, o.generalist_products,
-                    o.generalist_humans);
+                    o.generalist_humans, o.generalist_teacher.empty() ? "none" : o.generalist_teacher + " until half the run");
   md += table.markdown() + "\n";
   for (const auto& p : results) md += fmt::format("- {}: {}\n", p.product->name, p.product->origin);
   md += "\n![gap](gap.png)\n";

@@ -41,6 +41,9 @@ struct AssemblyStudyOptions {
   // generalist. Its base task is a generated product of 10 operations none of the study has.
   std::string generalist_products = "ops=5..15,order-strength=0.3..0.6,count=32";
   std::string generalist_humans = "worst-case,cooperative";
+  // Its teacher (train.teacher, weight 1 until half the run; empty: none): the rule, which
+  // measured best on held-out products (README, Findings); the exact robot made it worse there.
+  std::string generalist_teacher = "critical-path";
   std::filesystem::path out = "reports/assembly";
   int workers = 2;  // runs trained at once
   std::function<void(const std::string&)> progress;  // one line per finished step
