@@ -34,7 +34,7 @@ TEST(AssemblyTrainCli, AGeneralistFromTheCommandLine) {
   const auto t = run_rarl({"train", "--task", task, "--generate", "ops=3..6,order-strength=0.3,count=4", "--out", run,
                            "--set", "train.total_steps=2048", "--set", "train.num_games=16", "--set", "train.rollout_steps=32"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
-  EXPECT_NE(t.err.find("the products of --products/--generate"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("the products of --task/--products/--generate"), std::string::npos) << t.err;
   const auto r = run_rarl({"eval", run, "--task", (fs::path(RARL_SOURCE_DIR) / "tasks/drive_unit.yaml").string(), "--greedy",
                            "--certify", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -64,6 +64,43 @@ TEST(AssemblyTrainCli, AGeneralistFromTheCommandLine) {
     EXPECT_EQ(e.exit_code, 2) << bad[3] << ": " << e.err;
     EXPECT_EQ(e.err.rfind("error: ", 0), 0u) << e.err;
   }
+}
+
+// --task repeated, or a folder of task files: one graph policy across them all, the first (in
+// name order) the run's task, every other one a product whose episodes the metrics log; a
+// folder without task files is a located error, exit 2.
+TEST(AssemblyTrainCli, SeveralTasksOrAFolderOfThem) {
+  const fs::path dir = fresh_dir("several");
+  const fs::path folder = dir / "products";
+  fs::create_directories(folder);
+  std::ofstream(folder / "a_pair.yaml") << testing::kRobotThenHuman;
+  fs::copy_file(fs::path(RARL_SOURCE_DIR) / "tasks/gearbox_assembly.yaml", folder / "b_gearbox.yaml");
+  fs::copy_file(fs::path(RARL_SOURCE_DIR) / "tasks/pump.yaml", folder / "c_pump.yaml");
+  const std::vector<std::string> small = {"--set", "train.total_steps=2048", "--set", "train.num_games=16", "--set",
+                                          "train.rollout_steps=32"};
+  const auto products_played = [](const fs::path& run) {
+    std::ifstream in(run / "metrics.jsonl");
+    std::set<std::string> seen;
+    for (std::string line; std::getline(in, line);)
+      if (const size_t at = line.find("\"product\":"); at != std::string::npos) seen.insert(line.substr(at + 10, 2));
+    return seen.size();
+  };
+  for (const bool as_folder : {false, true}) {
+    const fs::path run = dir / (as_folder ? "folder" : "repeated");
+    std::vector<std::string> args = {"train", "--out", run.string()};
+    if (as_folder) args.insert(args.end(), {"--task", folder.string()});
+    else
+      for (const char* f : {"a_pair.yaml", "b_gearbox.yaml", "c_pump.yaml"}) args.insert(args.end(), {"--task", (folder / f).string()});
+    args.insert(args.end(), small.begin(), small.end());
+    const auto t = run_rarl(args);
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    EXPECT_NE(t.err.find("on 'pair'"), std::string::npos) << t.err;
+    EXPECT_EQ(products_played(run), 3u) << run;
+  }
+  fs::create_directories(dir / "empty");
+  const auto e = run_rarl({"train", "--task", (dir / "empty").string(), "--out", (dir / "none").string()});
+  EXPECT_EQ(e.exit_code, 2) << e.err;
+  EXPECT_NE(e.err.find("holds no .yaml task files"), std::string::npos) << e.err;
 }
 
 // train.human as a list: the humans are mixed per game, every episode line names its own, and

@@ -4,10 +4,20 @@
 
 namespace rarl::cli {
 
-void TaskOptions::add_to(CLI::App& app, bool positional) {
+void TaskOptions::add_to(CLI::App& app, bool positional, bool repeatable) {
   const char* help = "task file (YAML); default: the built-in workcell case study";
   if (positional)
     app.add_option("file", file, help);
+  else if (repeatable)
+    app.add_option_function<std::vector<std::string>>(
+           "--task",
+           [this](const std::vector<std::string>& files) {
+             file = files.front();
+             more.assign(files.begin() + 1, files.end());
+           },
+           "task file (YAML); default: the built-in workcell case study. Assembly: repeated, or a folder of task "
+           "files, trains across them all (the first, in name order, is the run's task; the others as --products)")
+        ->type_name("FILE|DIR");
   else
     app.add_option("--task", file, help)->type_name("FILE");
   app.add_option("--set", sets,

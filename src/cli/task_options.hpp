@@ -15,7 +15,10 @@ struct TaskOptions {
   std::vector<std::string> sets;  // "KEY=VALUE"
   bool takes_train_settings = false;  // rarl train and reproduce also take --set train.KEY=VALUE
 
-  void add_to(CLI::App& app, bool positional = false);
+  // `repeatable` (rarl train): --task may be given more than once; the first is the task, the
+  // others land in `more`.
+  void add_to(CLI::App& app, bool positional = false, bool repeatable = false);
+  std::vector<std::string> more;
   TaskFile load() const;  // a task of any kind; throws InputError, ignoring train.* settings
   // The `--set` settings of the task (train.* left out, and refused where nothing is trained).
   std::vector<Override> task_overrides() const;

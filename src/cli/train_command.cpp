@@ -1,6 +1,7 @@
 // `rarl train`: PPO training of the robot; a run folder per run; --resume continues one.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -32,6 +33,22 @@ struct Train {
   int nproc = 0;
 
   bool across_products() const { return !products.empty() || !generate.empty(); }
+
+  // --task repeated, or a folder: the first task file (in name order) is the run's task, the
+  // others are products to train across, before those of --products.
+  void resolve_tasks() {
+    std::vector<std::string> others = task.more;
+    if (!task.file.empty() && fs::is_directory(task.file)) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(task.file))
+        if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+      if (files.empty()) throw InputError({task.file, 0, 0}, "holds no .yaml task files", "expected a task file, or a folder of assembly task files");
+      others.insert(others.begin(), files.begin() + 1, files.end());
+      task.file = files.front();
+    }
+    products.insert(products.begin(), others.begin(), others.end());
+  }
 
   std::vector<Override> train_overrides() const {
     // Across products the network is the graph one (the only one that reads any size), unless --set says otherwise.
@@ -99,7 +116,7 @@ struct Train {
       trainer = std::make_unique<Trainer>(config, t, dir, ranks);
       const std::string who = config.mode == "adversarial" ? "the robot against a learning human (" + config.schedule + ")"
                                                            : "the robot " + t.kind().partner(config);
-      const std::string more = across_products() ? " and the products of --products/--generate" : "";
+      const std::string more = across_products() ? " and the products of --task/--products/--generate" : "";
       const std::string split = ranks ? fmt::format(" over {} ranks", ranks->world_size()) : "";
       if (speaks)
         std::cerr << fmt::format("training {} on '{}'{} for {} steps ({} games x {} steps per iteration{}) -> {}\n", who,
@@ -138,7 +155,7 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
   auto t = std::make_shared<Train>();
   t->task.takes_train_settings = true;
   CLI::App* cmd = app.add_subcommand("train", "train the robot with PPO; writes a run folder");
-  t->task.add_to(*cmd);
+  t->task.add_to(*cmd, false, true);
   cmd->add_option("--config", t->config_file, "training config (YAML with a train: mapping); default: built-in")
       ->type_name("FILE");
   cmd->add_option("--mode", t->mode,
@@ -177,11 +194,15 @@ void add_train_command(CLI::App& app, std::vector<Command>& commands) {
       "  rarl train --seed 3 --set train.total_steps=500000 --out runs/long\n"
       "  rarl train --task tasks/gearbox_assembly.yaml --mode adversarial --out runs/gearbox\n"
       "  rarl train --task tasks/gearbox_assembly.yaml --generate ops=6..30,order-strength=0.2..0.6 --out runs/generalist\n"
+      "  rarl train --task tasks/pump.yaml --task tasks/drive_unit.yaml    one graph policy for both (or --task FOLDER)\n"
       "  rarl train --task tasks/pump.yaml --init runs/generalist --set train.total_steps=50000\n"
       "  rarl train --nproc 2 --out runs/two-ranks    two ranks on this machine\n"
       "  MASTER_ADDR=host0 MASTER_PORT=29500 WORLD_SIZE=2 RANK=0 rarl train --out runs/big   (RANK=1 on host1)\n"
       "  rarl train --resume runs/long");
-  commands.push_back({cmd, [t] { return t->run(); }});
+  commands.push_back({cmd, [t] {
+    t->resolve_tasks();
+    return t->run();
+  }});
 }
 
 }  // namespace rarl::cli
