@@ -1,7 +1,6 @@
 // `rarl train`: PPO training of the robot; a run folder per run; --resume continues one.
 #include <unistd.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "core/kind.hpp"
 #include "rl/trainer.hpp"
 #include "util/input_error.hpp"
+#include "util/text_file.hpp"
 
 namespace rarl::cli {
 namespace {
@@ -39,11 +39,7 @@ struct Train {
   void resolve_tasks() {
     std::vector<std::string> others = task.more;
     if (!task.file.empty() && fs::is_directory(task.file)) {
-      std::vector<std::string> files;
-      for (const auto& e : fs::directory_iterator(task.file))
-        if (e.path().extension() == ".yaml") files.push_back(e.path().string());
-      std::sort(files.begin(), files.end());
-      if (files.empty()) throw InputError({task.file, 0, 0}, "holds no .yaml task files", "expected a task file, or a folder of assembly task files");
+      const std::vector<std::string> files = yaml_files_in(task.file);
       others.insert(others.begin(), files.begin() + 1, files.end());
       task.file = files.front();
     }

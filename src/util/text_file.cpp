@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 
 #include "util/input_error.hpp"
@@ -54,6 +55,15 @@ void check_text(std::string_view text, const std::string& source) {
     }
     i += n;
   }
+}
+
+std::vector<std::string> yaml_files_in(const std::string& folder) {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(folder))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError({folder, 0, 0}, "holds no .yaml task files", "expected a task file, or a folder of assembly task files");
+  return files;
 }
 
 }  // namespace rarl

@@ -3,6 +3,7 @@
 // that goes wrong: a missing file, a directory, a huge or endless file, an empty or binary one.
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rarl {
 
@@ -13,5 +14,9 @@ std::string read_text_file(const std::string& path, std::string_view kind);
 
 // Throws InputError when `text` is empty, holds a NUL byte or is not UTF-8.
 void check_text(std::string_view text, const std::string& source);
+
+// The .yaml files of a folder of task files, in name order; an InputError naming the folder
+// when it holds none.
+std::vector<std::string> yaml_files_in(const std::string& folder);
 
 }  // namespace rarl

@@ -9,6 +9,7 @@
 #include "core/task_file.hpp"
 #include "kinds/assembly/product_import.hpp"
 #include "util/input_error.hpp"
+#include "util/text_file.hpp"
 #include "util/random.hpp"
 
 namespace rarl {
@@ -97,15 +98,7 @@ std::vector<AssemblyTask> training_products(const AssemblyTask& task, const Trai
   while (!list.empty()) {
     const std::string entry(next_item(list));
     if (entry.empty()) continue;
-    std::vector<std::string> files;
-    if (fs::is_directory(entry)) {
-      for (const auto& e : fs::directory_iterator(entry))
-        if (e.path().extension() == ".yaml") files.push_back(e.path().string());
-      std::sort(files.begin(), files.end());
-      if (files.empty()) throw InputError({entry, 0, 0}, "holds no .yaml task files", "expected a folder of assembly task files");
-    } else {
-      files.push_back(entry);
-    }
+    const std::vector<std::string> files = fs::is_directory(entry) ? yaml_files_in(entry) : std::vector<std::string>{entry};
     for (const auto& f : files) {
       out.push_back(expect_kind(load_task_file(f), "assembly", f).as<AssemblyTask>());
     }
