@@ -627,10 +627,10 @@ TEST(AssemblySolver, WhatTheShieldCosts) {
 // the programme gathers the states it will meet first and asks the robot's decisions a wave
 // at a time, so that the one-state policy is never asked; the worst case and the worst human's
 // moves are those of the one-state search, on hundreds of random tasks of every rule setting.
-// A policy that reads its observation (the first open operation, or holds when it may) tells
+// A policy that reads its observation (the last open operation, or holds when it may) tells
 // apart states that a wrong observation would confuse.
 TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
-  int compared = 0, past_limit = 0;
+  int past_limit = 0;
   int64_t batched_states = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     std::mt19937_64 rng(seed * 2741);
@@ -681,16 +681,14 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
     // The worst human's first move, asked of a live game as the oracle asks it.
     if (plain.exact && plain.value < kUnbounded && r.max_states > 40) {
       AssemblyGame g(t);
-      r.policy = &one;
-      r.policies = nullptr;
-      ExactSolver alone(t, r);
-      const AssemblyAction a = alone.best_human(g), b = ExactSolver(t, [&] { SolveRequest q = r; q.policy = &counted; q.policies = &batched; return q; }()).best_human(g);
+      SolveRequest single = r;
+      single.policy = &one;
+      single.policies = nullptr;
+      const AssemblyAction a = ExactSolver(t, single).best_human(g), b = ExactSolver(t, r).best_human(g);
       EXPECT_EQ(action_index(a, n), action_index(b, n)) << "seed " << seed;
     }
     batched_states += gathered.states;
-    ++compared;
   }
-  EXPECT_EQ(compared, 300);
   EXPECT_GT(batched_states, 30000);
   EXPECT_GT(past_limit, 30);
 }

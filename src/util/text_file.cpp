@@ -1,10 +1,10 @@
 #include "util/text_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 
 #include "util/input_error.hpp"

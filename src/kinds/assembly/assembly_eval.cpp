@@ -25,18 +25,6 @@ Chooser learned_chooser(Policy& learner, Agent agent, bool greedy) {
   };
 }
 
-ObservedPolicy learned_policy(Policy& learner) {
-  return [&learner](std::span<const float> observation, std::span<const uint8_t> mask) {
-    return decide(learner, observation, mask, true);
-  };
-}
-
-ObservedPolicies learned_policies(Policy& learner) {
-  return [&learner](std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) {
-    learner.act(observations, masks, n, true, actions, {}, {});
-  };
-}
-
 static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
   task.human = budget;
   return task;

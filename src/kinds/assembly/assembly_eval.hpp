@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/run_folder.hpp"
+#include "kinds/assembly/learned_robot.hpp"
 #include "kinds/assembly/solve/plan.hpp"
 #include "kinds/assembly/solve/values.hpp"
 
@@ -20,12 +21,6 @@ inline const AssemblyTask& assembly_task(const TrainedRun& run) { return run.tas
 
 // A learner deciding in a live game: the most probable legal action when greedy, else sampled.
 Chooser learned_chooser(Policy& learner, Agent agent, bool greedy);
-// The same, greedy, as the exact solver asks it: from the observation and mask alone.
-ObservedPolicy learned_policy(Policy& learner);
-// The same for many states in one forward pass (the solver gathers them: SolveRequest::policies),
-// for the worst-case human of training; a row of a batch may round apart from the one-state
-// answer at a near tie, so certificates ask one state at a time.
-ObservedPolicies learned_policies(Policy& learner);
 
 // T_worst of the run's greedy robot: the exact best response of a human within `budget`.
 // Empty past the solver's state limit (`why_not` says why).

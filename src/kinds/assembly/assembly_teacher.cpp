@@ -38,12 +38,7 @@ AssemblyAction AssemblyTeacher::move_of(const AssemblyVecGame& batch, int game) 
   const AssemblyEpisode& ep = batch.episode(game);
   const int product = batch.product(game);
   if (solvers_[product]) return solvers_[product]->best_robot(ep, batch.view(game), ExactSolver::RobustTies::fastest);
-  // The rule reads the robot's mask as the product lays it out; the batch's may be padded.
-  const AssemblyLayout& L = batch.layout(game);
-  const uint8_t* padded = batch.action_masks().data() + static_cast<size_t>(game) * batch.num_agents() * batch.num_actions();
-  mask_.assign(static_cast<size_t>(L.num_actions), 0);
-  for (int i = 0; i < L.num_actions; ++i) mask_[i] = padded[batch.batch_action(action_at(i, L.n))];
-  return priority_action({L, ep, batch.view(game), mask_, {}}, ranks_[product]);
+  return priority_action({batch.layout(game), ep, batch.view(game), batch.robot_mask(game), {}}, ranks_[product]);
 }
 
 void AssemblyTeacher::label(const AssemblyVecGame& batch, std::span<int32_t> expert) {

@@ -38,7 +38,6 @@ class AssemblyTeacher {
   // Per product: its exact robot (null: none, or past the limit), else its rule's ranks (empty: none).
   std::vector<std::unique_ptr<ExactSolver>> solvers_;
   std::vector<std::vector<int>> ranks_;
-  std::vector<uint8_t> mask_;                          // the robot's mask as its product lays it out
 };
 
 }  // namespace rarl

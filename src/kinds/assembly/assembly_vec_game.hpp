@@ -66,6 +66,11 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   AssemblyView view(int i) const {
     return {status_.data() + static_cast<size_t>(i) * width_, missing_.data() + static_cast<size_t>(i) * width_};
   }
+  // The robot's mask of game i as its product lays it out (the batch's row may be padded).
+  std::span<const uint8_t> robot_mask(int i) const {
+    const size_t n = static_cast<size_t>(layout(i).num_actions);
+    return {padded() ? own_mask(i, 0) : masks_.data() + row(i) * num_actions(), n};
+  }
   // An action of a game's product as an index into the batch's action space.
   int32_t batch_action(AssemblyAction a) const {
     return a.verb == Verb::wait ? 0 : 1 + (static_cast<int>(a.verb) - 1) * width_ + a.op;
@@ -107,6 +112,7 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
   uint8_t* own_mask(int game, int slot) {
     return scratch_masks_.data() + (static_cast<size_t>(game) * kNumAgents + slot) * num_actions();
   }
+  const uint8_t* own_mask(int game, int slot) const { return const_cast<AssemblyVecGame*>(this)->own_mask(game, slot); }
   std::vector<int32_t> episode_times_, episode_entries_;
   AssemblyStepOutcome outcome_;
 };

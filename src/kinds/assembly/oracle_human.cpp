@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "kinds/assembly/learned_robot.hpp"
+
 namespace rarl {
 
 OracleHuman::OracleHuman(const AssemblyTask& task, const TrainConfig& config, std::unique_ptr<Policy> robot_copy)
@@ -12,12 +14,8 @@ OracleHuman::OracleHuman(const AssemblyTask& task, const TrainConfig& config, st
       fallback_(make_scripted_human("cooperative", task)),
       random_(make_scripted_human("random", task)),
       noise_(config.oracle_noise) {
-  policy_ = [this](std::span<const float> observation, std::span<const uint8_t> mask) {
-    return robot_->greedy_action(observation, mask);
-  };
-  policies_ = [this](std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) {
-    robot_->act(observations, masks, n, true, actions, {}, {});
-  };
+  policy_ = learned_policy(*robot_);
+  policies_ = learned_policies(*robot_);
 }
 
 OracleHuman::~OracleHuman() = default;

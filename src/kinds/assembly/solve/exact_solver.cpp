@@ -458,10 +458,7 @@ class Core {
     Observer& o = *observer_;
     observe(s, o.observation.data(), o.mask.data());
     const int32_t i = policy_(o.observation, o.mask);
-    return legal_choice(i, o.mask.data());
-  }
-  AssemblyAction legal_choice(int32_t i, const uint8_t* mask) const {
-    check_legal(i, mask);
+    check_legal(i, o.mask.data());
     return action_at(i, n_);
   }
   void check_legal(int32_t i, const uint8_t* mask) const {
@@ -512,8 +509,9 @@ class Core {
         });
       }
       ask_in_batches(deciding);
-      for (const State<W>& s : deciding) {
-        const State<W> child = robot_applied(s, action_at(static_cast<int32_t>(gathered_.find(pack(s)).value), n_), instant(s));
+      for (size_t k = 0; k < deciding.size(); ++k) {
+        const State<W>& s = deciding[k];
+        const State<W> child = robot_applied(s, action_at(batch_actions_[k], n_), instant(s));
         if (!alternating_ && s.h.kind == kFree) meet(child);
         else after(child);
       }
@@ -522,21 +520,23 @@ class Core {
     if (gathering_full_ && !bound_past_limit_)
       throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
   }
+  // The robot's answers at `states`, in batch_actions_ (one per state) and in gathered_.
   void ask_in_batches(const std::vector<State<W>>& states) {
     const AssemblyLayout& L = observer_->layout;
     constexpr size_t kBatch = 512;
+    batch_actions_.resize(states.size());
     for (size_t first = 0; first < states.size(); first += kBatch) {
       const int n = static_cast<int>(std::min(kBatch, states.size() - first));
       batch_observations_.resize(static_cast<size_t>(n) * L.obs_size);
       batch_masks_.resize(static_cast<size_t>(n) * L.num_actions);
-      batch_actions_.resize(static_cast<size_t>(n));
       for (int i = 0; i < n; ++i)
         observe(states[first + i], batch_observations_.data() + static_cast<size_t>(i) * L.obs_size,
                 batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
-      policies_(batch_observations_, batch_masks_, n, batch_actions_);
+      const std::span<int32_t> answers(batch_actions_.data() + first, static_cast<size_t>(n));
+      policies_(batch_observations_, batch_masks_, n, answers);
       for (int i = 0; i < n; ++i) {
-        check_legal(batch_actions_[i], batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
-        gathered_.find(pack(states[first + i])).value = batch_actions_[i];
+        check_legal(answers[i], batch_masks_.data() + static_cast<size_t>(i) * L.num_actions);
+        gathered_.find(pack(states[first + i])).value = answers[i];
       }
     }
   }
