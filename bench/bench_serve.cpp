@@ -3,6 +3,9 @@
 //   1. latency of GET /v1/sessions/ID/next at a fixed rate (open loop: every request has its
 //      scheduled send time, and its latency counts from then, so a stall delays the requests
 //      behind it as it would a cell controller's, rather than hiding them), p50 / p99 / max;
+//      beside it the generator's own lateness (a thread woken after its send time by the
+//      scheduler, not held by the server) and the latency without it: from the send time,
+//      unless the previous reply came after the scheduled time (then the wait was the server's);
 //   2. decisions per second through POST /v1/decide, batches of states sent back to back.
 // Usage: bench_serve URL POLICY [--rate 2000] [--seconds 10] [--connections 4] [--batch 1024]
 //        [--path /healthz]   (another GET for the latency phase, to compare with next)
@@ -15,6 +18,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sys/prctl.h>
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
@@ -107,37 +112,57 @@ void next_latency(const Options& o, const std::string& id) {
   const auto period = std::chrono::duration<double>(o.connections / o.rate);
   const Clock::time_point start = Clock::now() + std::chrono::milliseconds(100);
   const Clock::time_point end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
-  std::vector<std::vector<double>> latencies(o.connections);
+  using Series = std::vector<std::vector<double>>;
+  Series latencies(o.connections), woke_late(o.connections), without_late_wake(o.connections);
   std::vector<int> failures(o.connections, 0);
   std::vector<std::thread> threads;
   for (int t = 0; t < o.connections; ++t)
     threads.emplace_back([&, t] {
+      // The kernel's default timer slack (50 us) would add itself to every request's latency.
+      ::prctl(PR_SET_TIMERSLACK, 1UL);
       httplib::Client c(o.url);
       c.set_keep_alive(true);
       c.set_tcp_nodelay(true);
       (void)c.Get("/healthz");  // the connection opened before the clock starts
       // Connections take turns, evenly spaced: together they send at `rate`.
       const auto offset = std::chrono::duration<double>(period.count() * t / o.connections);
+      const auto us = [](Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); };
+      Clock::time_point replied = start;
       for (int64_t k = 0;; ++k) {
         const Clock::time_point due =
             start + std::chrono::duration_cast<Clock::duration>(offset + period * static_cast<double>(k));
         if (due >= end) break;
+        const bool held_by_server = replied > due;
         std::this_thread::sleep_until(due);
+        const Clock::time_point sent = Clock::now();
         const auto r = c.Get(path);
+        replied = Clock::now();
         if (!r || r->status != 200) ++failures[t];
-        latencies[t].push_back(std::chrono::duration<double, std::micro>(Clock::now() - due).count());
+        latencies[t].push_back(us(replied - due));
+        woke_late[t].push_back(held_by_server ? 0.0 : us(sent - due));
+        without_late_wake[t].push_back(us(replied - (held_by_server ? due : sent)));
       }
     });
   for (auto& t : threads) t.join();
-  std::vector<double> all;
+  const auto merged = [&](const Series& s) {
+    std::vector<double> all;
+    for (const auto& one : s) all.insert(all.end(), one.begin(), one.end());
+    return all;
+  };
+  std::vector<double> all = merged(latencies), late = merged(woke_late), served = merged(without_late_wake);
   int failed = 0;
-  for (int t = 0; t < o.connections; ++t) all.insert(all.end(), latencies[t].begin(), latencies[t].end()), failed += failures[t];
+  for (int f : failures) failed += f;
   const double sent = static_cast<double>(all.size());
   std::printf("GET %s at %.0f requests/s over %d connections, %.0f s: %zu requests, %d failed\n",
               o.path.empty() ? "/v1/sessions/ID/next" : o.path.c_str(), o.rate, o.connections, o.seconds, all.size(), failed);
-  std::printf("  latency p50 %.0f us, p90 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us (achieved %.0f requests/s)\n",
-              percentile(all, 0.5), percentile(all, 0.9), percentile(all, 0.99), percentile(all, 0.999),
-              *std::max_element(all.begin(), all.end()), sent / o.seconds);
+  const auto line = [&](const char* what, std::vector<double>& v) {
+    std::printf("  %s p50 %.0f us, p90 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us\n", what, percentile(v, 0.5),
+                percentile(v, 0.9), percentile(v, 0.99), percentile(v, 0.999), *std::max_element(v.begin(), v.end()));
+  };
+  line("latency", all);
+  line("  the generator's own lateness (woken after the send time)", late);
+  line("  latency less that lateness", served);
+  std::printf("  (achieved %.0f requests/s)\n", sent / o.seconds);
 }
 
 void decide_throughput(const Options& o) {

@@ -3,6 +3,7 @@
 # given, starts `rarl serve` on a free loopback port, runs bench_serve against it (with --abuse:
 # bench_serve_abuse, misbehaving clients), stops it.
 #   scripts/bench_serve.sh BUILD_DIR [RUN] [--abuse] [bench_serve options...]
+# RARL_SERVE_PREFIX, when set, is put before the server's command (e.g. "nice -n -10", "taskset -c 1").
 set -euo pipefail
 build=${1:?usage: scripts/bench_serve.sh BUILD_DIR [RUN] [options]}
 shift
@@ -25,7 +26,7 @@ if [ "${1:-}" = --abuse ]; then
   abuse=1
   shift
 fi
-"$rarl" serve "$run" --port 0 >"$work/url" 2>"$work/serve.log" &
+${RARL_SERVE_PREFIX:-} "$rarl" serve "$run" --port 0 >"$work/url" 2>"$work/serve.log" &
 server=$!
 for _ in $(seq 100); do [ -s "$work/url" ] && break; sleep 0.1; done
 url=$(head -1 "$work/url")
