@@ -28,7 +28,8 @@ gtest_discover_tests(rarl_cli_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(rarl_rl_tests test_gae.cpp test_train_config.cpp test_training.cpp test_human_models.cpp test_adversarial.cpp
                              test_pictures.cpp test_reproduce.cpp test_assembly_learning.cpp test_serve.cpp
-                             test_journal.cpp test_http_server.cpp test_graph_policy.cpp test_distributed.cpp)
+                             test_journal.cpp test_http_server.cpp test_graph_policy.cpp test_distributed.cpp
+                             test_input_moments.cpp)
 target_link_libraries(rarl_rl_tests PRIVATE rarl_kinds rarl_serve rarl_test_support PkgConfig::HTTPLIB GTest::gtest_main
                       nlohmann_json::nlohmann_json fmt::fmt PkgConfig::CAIRO GIF::GIF)
 target_compile_definitions(rarl_rl_tests PRIVATE RARL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

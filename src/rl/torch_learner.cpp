@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rl/input_moments.hpp"
 #include "rl/ppo_loss.hpp"
 
 namespace rarl {
@@ -95,11 +96,10 @@ struct PolicyNet : torch::nn::Module {
   virtual std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& flat) = 0;
   virtual torch::Tensor logits(const torch::Tensor& flat) { return forward(flat).first; }
   virtual torch::Tensor values(const torch::Tensor& flat) { return forward(flat).second; }
-  virtual void observe(const torch::Tensor&) {}
-  // Whether it keeps running input statistics (observe does something).
+  // The running input statistics updated with n observations of these means and variances.
+  virtual void merge_moments(double, std::span<const double>, std::span<const double>) {}
+  // Whether it keeps running input statistics (merge_moments does something).
   virtual bool normalises() const { return false; }
-  // The running input statistics updated with a batch of n observations of these moments.
-  virtual void merge_moments(double, const torch::Tensor&, const torch::Tensor&) {}
 };
 
 // Actor and critic. The MLP keeps them apart, as CleanRL's ppo.py; the CNN shares its
@@ -124,22 +124,12 @@ struct ActorCriticImpl : PolicyNet {
   }
 
   // Running observation normalisation: constant inputs (the obstacle and terminal channels)
-  // fall to zero and the few cells that tell states apart stand out.
-  void observe(const torch::Tensor& flat) override {
-    torch::NoGradGuard no_grad;
-    merge_moments(static_cast<double>(flat.size(0)), flat.mean(0), flat.var(0, /*unbiased=*/false));
-  }
-
+  // fall to zero and the few cells that tell states apart stand out (rl/input_moments.hpp).
   bool normalises() const override { return norm_obs; }
 
-  void merge_moments(double n, const torch::Tensor& batch_mean, const torch::Tensor& batch_var) override {
-    torch::NoGradGuard no_grad;
-    const double m = obs_count.item<double>();
-    const torch::Tensor delta = batch_mean - obs_mean;
-    const double total = m + n;
-    obs_mean.add_(delta * (n / total));
-    obs_var.copy_((obs_var * m + batch_var * n + delta.pow(2) * (m * n / total)) / total);
-    obs_count.fill_(total);
+  void merge_moments(double n, std::span<const double> batch_mean, std::span<const double> batch_var) override {
+    rarl::merge_moments(*obs_count.data_ptr<double>(), {obs_mean.data_ptr<float>(), static_cast<size_t>(obs_mean.numel())},
+                        {obs_var.data_ptr<float>(), static_cast<size_t>(obs_var.numel())}, n, batch_mean, batch_var);
   }
 
   torch::Tensor shaped(const torch::Tensor& flat) const {
@@ -442,39 +432,42 @@ struct TorchLearner::Impl {
   // Data-parallel training (join): the other ranks, this rank's observations since the last
   // update (their count, sums and sums of squares), and the buffer gradients are reduced in.
   Collective* ranks = nullptr;
-  double pooled_count = 0;
-  torch::Tensor pooled_sum, pooled_squares;
+  std::vector<double> pooled;  // count, sums, sums of squares: what merge_pooled reduces
   std::vector<float> reduced;
 
-  void pool(const torch::Tensor& flat) {
-    const torch::Tensor d = flat.to(torch::kDouble);
-    if (!pooled_sum.defined()) pooled_sum = torch::zeros({shape.size()}, torch::kDouble), pooled_squares = torch::zeros_like(pooled_sum);
-    pooled_sum.add_(d.sum(0));
-    pooled_squares.add_(d.pow(2).sum(0));
-    pooled_count += static_cast<double>(flat.size(0));
+  void pool(std::span<const float> observations, int n) {
+    const size_t size = static_cast<size_t>(shape.size());
+    if (pooled.empty()) pooled.assign(1 + 2 * size, 0.0);
+    pooled[0] += n;
+    add_moments(observations, n, std::span(pooled).subspan(1, size), std::span(pooled).subspan(1 + size));
   }
+
+  // The input statistics updated with one batch of observations (one rank, every rollout step).
+  void observe(std::span<const float> observations, int n) {
+    const size_t size = static_cast<size_t>(shape.size());
+    batch_moments.assign(2 * size, 0.0);
+    const std::span<double> sums = std::span(batch_moments).first(size), squares = std::span(batch_moments).subspan(size);
+    add_moments(observations, n, sums, squares);
+    moments_of(n, sums, squares);
+    net->merge_moments(n, sums, squares);
+  }
+  std::vector<double> batch_moments;
 
   // Every rank's observations since the last update into the input statistics, as one batch.
   void merge_pooled() {
     // (A network without statistics pools nothing: across products the ranks' observations are
     // not even of one size, each laid out as its own largest product.)
     if (!net->normalises()) return;
-    const int64_t size = shape.size();
+    const size_t size = static_cast<size_t>(shape.size());
     std::vector<double> moments(1 + 2 * size, 0.0);
-    moments[0] = pooled_count;
-    if (pooled_sum.defined()) {
-      std::copy_n(pooled_sum.data_ptr<double>(), size, moments.begin() + 1);
-      std::copy_n(pooled_squares.data_ptr<double>(), size, moments.begin() + 1 + size);
-      pooled_sum.zero_(), pooled_squares.zero_();
-    }
-    pooled_count = 0;
+    if (!pooled.empty()) moments.swap(pooled);
+    pooled.clear();
     ranks->sum(moments, "pooling the input statistics");
     const double n = moments[0];
     if (n == 0) return;
-    const torch::Tensor all = torch::from_blob(moments.data(), {1 + 2 * size}, torch::kDouble);
-    const torch::Tensor mean = all.slice(0, 1, 1 + size) / n;
-    const torch::Tensor var = (all.slice(0, 1 + size) / n - mean.pow(2)).clamp_min(0);
-    net->merge_moments(n, mean.to(torch::kFloat), var.to(torch::kFloat));
+    const std::span<double> sums = std::span(moments).subspan(1, size), squares = std::span(moments).subspan(1 + size);
+    moments_of(n, sums, squares);
+    net->merge_moments(n, sums, squares);
   }
 
   // One optimiser step from this minibatch's gradients (`has_samples`: it had any; `finite`: its
@@ -599,9 +592,8 @@ void TorchLearner::act(std::span<const float> observations, std::span<const uint
 
 void TorchLearner::observe(std::span<const float> observations, int n) {
   if (!impl_->net->normalises()) return;
-  const torch::Tensor flat = copy_floats(observations, {n, impl_->shape.size()});
-  if (impl_->ranks) impl_->pool(flat);  // merged with the other ranks' at the next update
-  else impl_->net->observe(flat);
+  if (impl_->ranks) impl_->pool(observations, n);  // merged with the other ranks' at the next update
+  else impl_->observe(observations, n);
 }
 
 void TorchLearner::join(Collective& ranks, uint64_t stream) {
