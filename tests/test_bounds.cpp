@@ -3,6 +3,7 @@
 // exact value where the bounds leave a gap.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <random>
 
 #include "assembly_tasks.hpp"
@@ -111,6 +112,28 @@ TEST(Bounds, TheMilpProvesTheOptimumWhereTheBoundsLeaveAGap) {
     ++proved;
   }
   EXPECT_GT(proved, 0) << "no task with a gap was found to test the MILP on";
+}
+
+// CBC keeps its time limit between branch-and-bound nodes only (its root LP on a 297-operation
+// product ran 4-8 s past a 3 s limit): the programme's wall time is bounded all the same, and what
+// it reports when stopped is still a sound interval around the schedule it returns.
+TEST(Bounds, TheMilpKeepsItsTimeLimitOnAProductOfHundredsOfOperations) {
+  GeneratorSettings g{297, 0.6, 100, 3000, 3};
+  AgentAssignment who;
+  who.robot_factor = 1.5, who.human_only = 0.1, who.robot_only = 0.1, who.seed = 3;
+  const AssemblyTask t = to_assembly(generate_product(g), who);
+  const NominalBounds b = nominal_bounds(t);
+  const auto start = std::chrono::steady_clock::now();
+  const MilpResult m = solve_nominal_milp(t, b.best, b.lower, 1.0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 2.5) << m.status;  // the limit, the half second CBC is given to stop in, a margin
+  // (in the process itself CBC took 8.8 s here)
+  EXPECT_FALSE(m.optimal);
+  EXPECT_GE(m.lower, b.lower);
+  EXPECT_LE(m.lower, m.upper);
+  EXPECT_LE(m.upper, b.best.makespan);
+  EXPECT_EQ(m.upper, m.plan.makespan);
+  expect_valid(t, m.plan);
 }
 
 // The branch and bound is exact: from the critical-path list schedule and no useful lower bound

@@ -1,10 +1,16 @@
 #include "kinds/assembly/solve/milp.hpp"
 
 #include <Cbc_C_Interface.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -85,6 +91,98 @@ class MatrixBuilder {
   std::vector<bool> integer_;
   std::vector<Entry> entries_;
 };
+
+// What CBC's solve left, as the parent process reads it from the child that ran it.
+struct CbcOutcome {
+  bool ran = false;  // false: the child did not answer by the deadline (killed) or could not start
+  bool optimal = false, time_limit = false, has_solution = false;
+  double objective = 0, bound = -std::numeric_limits<double>::infinity();
+  std::vector<double> solution;
+};
+
+CbcOutcome read_outcome(const Cbc& cbc, Cbc_Model* m, int columns) {
+  CbcOutcome o;
+  o.ran = true;
+  o.optimal = cbc.isProvenOptimal(m) != 0;
+  o.time_limit = cbc.isSecondsLimitReached(m) != 0;
+  o.bound = cbc.getBestPossibleObjValue(m);
+  if (const double* sol = cbc.getColSolution(m)) {
+    o.has_solution = true;
+    o.objective = cbc.getObjValue(m);
+    o.solution.assign(sol, sol + columns);
+  }
+  return o;
+}
+
+bool write_all(int fd, const void* data, size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n, size -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// CBC keeps its time limit between branch-and-bound nodes only: on a 297-operation product its
+// root LP alone ran 4-8 s past a 3 s limit. So it solves in a child process, which is killed if
+// it has not answered by the deadline; the parent then knows only what it knew before (the
+// starting schedule and the lower bound given), and the limit bounds the command.
+CbcOutcome solve_before(const Cbc& cbc, Cbc_Model* m, int columns, std::chrono::steady_clock::time_point deadline) {
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) {  // no child: solved here, the limit as CBC keeps it
+    cbc.solve(m);
+    return read_outcome(cbc, m, columns);
+  }
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(out[0]), ::close(out[1]);
+    cbc.solve(m);
+    return read_outcome(cbc, m, columns);
+  }
+  if (child == 0) {
+    ::close(out[0]);
+    cbc.solve(m);
+    const CbcOutcome o = read_outcome(cbc, m, columns);
+    const char flags[3] = {o.optimal, o.time_limit, o.has_solution};
+    const double values[2] = {o.objective, o.bound};
+    const bool sent = write_all(out[1], flags, sizeof flags) && write_all(out[1], values, sizeof values) &&
+                      write_all(out[1], o.solution.data(), o.solution.size() * sizeof(double));
+    ::_exit(sent ? 0 : 1);
+  }
+  ::close(out[1]);
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    pollfd p{out[0], POLLIN, 0};
+    const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) break;  // the deadline
+    const ssize_t n = ::read(out[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // the child's answer is complete (or it died)
+    bytes.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(out[0]);
+  ::kill(child, SIGKILL);  // (gone already when it answered)
+  while (::waitpid(child, nullptr, 0) < 0 && errno == EINTR) {
+  }
+  CbcOutcome o;
+  const size_t head = 3 + 2 * sizeof(double);
+  if (bytes.size() < head) return o;
+  o.ran = true;
+  o.optimal = bytes[0] != 0, o.time_limit = bytes[1] != 0, o.has_solution = bytes[2] != 0;
+  std::memcpy(&o.objective, bytes.data() + 3, sizeof(double));
+  std::memcpy(&o.bound, bytes.data() + 3 + sizeof(double), sizeof(double));
+  if (o.has_solution) {
+    if (bytes.size() != head + static_cast<size_t>(columns) * sizeof(double)) return CbcOutcome{};
+    o.solution.resize(static_cast<size_t>(columns));
+    std::memcpy(o.solution.data(), bytes.data() + head, o.solution.size() * sizeof(double));
+  }
+  return o;
+}
 
 }  // namespace
 
@@ -170,14 +268,17 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
   for (const auto& p : pairs) value[p.col] = s_of[p.x] <= s_of[p.z] ? 1 : 0;
   cbc.setMIPStartI(m, col, index.data(), value.data());
 
-  cbc.solve(m);
+  // A moment past CBC's own limit for it to stop there and say what it proved.
+  const auto deadline = begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(time_limit + 0.5));
+  const CbcOutcome solved = solve_before(cbc, m, col, deadline);
   MilpResult out;
   out.binaries = static_cast<int>(pairs.size()) + n;
   out.rows = rows;
-  out.optimal = cbc.isProvenOptimal(m) != 0;
+  out.optimal = solved.optimal;
   out.plan = start;
-  const double* sol = cbc.getColSolution(m);
-  if (sol && cbc.getObjValue(m) < start.makespan - 0.5) {
+  const double* sol = solved.has_solution ? solved.solution.data() : nullptr;
+  if (sol && solved.objective < start.makespan - 0.5) {
     // The programme's starts may be fractional: keep its assignment and order, left-shifted.
     std::vector<double> priority(n);
     std::vector<Agent> agents(n);
@@ -189,13 +290,14 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
     if (shifted.makespan < out.plan.makespan) out.plan = std::move(shifted);
   }
   out.upper = out.plan.makespan;
-  const double bound = cbc.getBestPossibleObjValue(m);
-  out.lower = std::max(lower, static_cast<int>(std::ceil(bound - 1e-6)));
+  const double bound = solved.bound;
+  out.lower = std::max(lower, std::isfinite(bound) ? static_cast<int>(std::ceil(bound - 1e-6)) : lower);
   if (out.optimal) out.lower = std::max(out.lower, out.upper);
   out.lower = std::min(out.lower, out.upper);
-  out.status = out.optimal                          ? "optimal"
-               : cbc.isSecondsLimitReached(m) != 0 ? fmt::format("time limit of {:g} s reached", time_limit)
-                                                    : "stopped";
+  out.status = out.optimal            ? "optimal"
+               : !solved.ran         ? fmt::format("stopped at the time limit of {:g} s (CBC, which keeps it between branch-and-bound nodes only, had not stopped)", time_limit)
+               : solved.time_limit   ? fmt::format("time limit of {:g} s reached", time_limit)
+                                     : "stopped";
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return out;
 }
