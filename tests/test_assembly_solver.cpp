@@ -8,11 +8,13 @@
 #include <random>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 #include "assembly_reference.hpp"
 #include "assembly_tasks.hpp"
 #include "assembly_values.hpp"
 #include "kinds/assembly/assembly_eval.hpp"
+#include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/bounds.hpp"
@@ -419,6 +421,58 @@ AssemblyTask random_rules_task(std::mt19937_64& rng, uint64_t seed) {
   t.rules.robot_hold = rng() % 3 != 0;
   t.operations[rng() % t.size()].rework = 1 + static_cast<int>(rng() % 3);
   return t;
+}
+
+// The rest of an episode from `g`: each side's choices from its chooser.
+int finished_at(AssemblyGame g, const Chooser& robot, const Chooser& human) {
+  while (!g.over()) {
+    const AssemblyAction r = g.decides(Agent::robot) ? robot(g, {}) : AssemblyAction{};
+    g.step(r, g.decides(Agent::human) ? human(g, r) : AssemblyAction{});
+  }
+  return g.state().t;
+}
+
+// The guided teacher's move: the critical-path rule's, replaced by the exact robot's only where
+// the rule's would lose the worst case from that state. Against the worst-case human it ends at
+// exactly T_rob on random tasks (both turn rules, holds, reworks), many of them tasks where the
+// rule alone does worse; and where it departs from the rule, the rule's move (then the robust
+// robot) against the worst-case human ends later than the state's value: it departs only there.
+TEST(AssemblySolver, TheRuleCorrectedWhereItWouldLoseTheGuaranteeStillGuaranteesTRob) {
+  std::mt19937_64 rng(5);
+  int rule_worse = 0, tasks = 0, corrections = 0;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
+    AssemblyTask t = random_rules_task(rng, seed);
+    t.human = {static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 2)};
+    SolveRequest r;
+    r.budget = t.human;
+    ExactSolver solver(t, r);
+    const SolveResult v = solver.solve();
+    if (!v.exact) continue;
+    const PriorityRule rule = critical_path_rule(t);
+    const Chooser worst_human = solver_human(solver);
+    const Chooser guided = [&](const AssemblyGame& g, AssemblyAction) {
+      const AssemblyAction mine = priority_action({g.layout(), g.state(), g.view(), g.mask(Agent::robot), {}}, rule.rank);
+      const AssemblyAction a = solver.robust_or(g.state(), g.view(), mine);
+      if (a != mine) {
+        ++corrections;
+        bool first = true;
+        const Chooser rule_first = [&](const AssemblyGame& h, AssemblyAction) {
+          if (!std::exchange(first, false)) return solver.best_robot(h);
+          return mine;
+        };
+        EXPECT_GT(finished_at(g, rule_first, worst_human), solver.value_of(g)) << seed;
+      }
+      return a;
+    };
+    const PlayedEpisode e = play(t, guided, worst_human);
+    ASSERT_TRUE(e.end.terminated) << seed;
+    EXPECT_EQ(e.end.t, v.value) << seed;
+    rule_worse += worst(t, rule, t.human.mistakes, t.human.delay) > v.value;
+    ++tasks;
+  }
+  EXPECT_GT(tasks, 100);
+  EXPECT_GT(rule_worse, 10) << "too few tasks where the rule needs correcting";
+  EXPECT_GT(corrections, 10);
 }
 
 // Under simultaneous turns both agents choose at once. The nominal search orders the two choices

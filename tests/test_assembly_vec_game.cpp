@@ -248,6 +248,7 @@ TEST(AssemblyTeacher, TheRuleTeachesWhereTheExactProgrammeDoesNot) {
     EXPECT_EQ(played.size(), 3u) << kind;
   }
   EXPECT_EQ(AssemblyTeacher(tasks, "exact", 20000).products_taught(), 1);
+  EXPECT_EQ(AssemblyTeacher(tasks, "guided", 20000).products_taught(), 3);
 }
 
 // Humans mixed per game: entries that share a product's layout are one product (no padding, no

@@ -8,7 +8,9 @@
 namespace rarl {
 
 AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, const std::string& kind, int64_t max_states) {
-  if (kind != "exact" && kind != "critical-path" && kind != "mixed") throw std::invalid_argument("no teacher named " + kind);
+  if (kind != "exact" && kind != "critical-path" && kind != "mixed" && kind != "guided")
+    throw std::invalid_argument("no teacher named " + kind);
+  guided_ = kind == "guided";
   for (const AssemblyTask& t : products) {
     std::unique_ptr<ExactSolver> solver;
     if (kind != "critical-path") {
@@ -18,8 +20,9 @@ AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, cons
       solver = std::make_unique<ExactSolver>(t, r);
       if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
     }
-    // The rule teaches where no search does (mixed), or everywhere (critical-path).
-    ranks_.push_back(!solver && kind != "exact" ? critical_path_rule(t).rank : std::vector<int>{});
+    // The rule teaches where no search does (mixed), everywhere (critical-path, guided).
+    const bool rule = kind == "critical-path" || guided_ || (kind == "mixed" && !solver);
+    ranks_.push_back(rule ? critical_path_rule(t).rank : std::vector<int>{});
     solvers_.push_back(std::move(solver));
   }
 }
@@ -37,8 +40,9 @@ int AssemblyTeacher::products_taught() const {
 AssemblyAction AssemblyTeacher::move_of(const AssemblyVecGame& batch, int game) {
   const AssemblyEpisode& ep = batch.episode(game);
   const int product = batch.product(game);
-  if (solvers_[product]) return solvers_[product]->best_robot(ep, batch.view(game), ExactSolver::RobustTies::fastest);
-  return priority_action({batch.layout(game), ep, batch.view(game), batch.robot_mask(game), {}}, ranks_[product]);
+  if (solvers_[product] && !guided_) return solvers_[product]->best_robot(ep, batch.view(game), ExactSolver::RobustTies::fastest);
+  const AssemblyAction rule = priority_action({batch.layout(game), ep, batch.view(game), batch.robot_mask(game), {}}, ranks_[product]);
+  return solvers_[product] ? solvers_[product]->robust_or(ep, batch.view(game), rule) : rule;
 }
 
 void AssemblyTeacher::label(const AssemblyVecGame& batch, std::span<int32_t> expert) {

@@ -7,6 +7,10 @@
 //   critical-path  the critical-path rule (baselines.hpp), on every product of any size: a
 //                  start a generalist can hold to where no exact programme runs
 //   mixed          the exact robot on the products within train.teach_states, the rule on the others
+//   guided         the rule's move on every product, except, on those within train.teach_states,
+//                  where the rule's move would lose the exact robot's worst case from that state:
+//                  there the exact robot's (the exact robot is indifferent among many moves, and
+//                  what it picks among them does not carry over to other products; the rule does)
 #include <memory>
 #include <span>
 #include <string>
@@ -22,7 +26,7 @@ class ExactSolver;
 class AssemblyTeacher {
  public:
   // One teacher per product (the batch's product order); each exact one searched once, here.
-  // `kind`: exact, critical-path or mixed.
+  // `kind`: exact, critical-path, mixed or guided.
   AssemblyTeacher(const std::vector<AssemblyTask>& products, const std::string& kind, int64_t max_states);
   ~AssemblyTeacher();
 
@@ -35,9 +39,10 @@ class AssemblyTeacher {
  private:
   AssemblyAction move_of(const AssemblyVecGame& batch, int game);
 
-  // Per product: its exact robot (null: none, or past the limit), else its rule's ranks (empty: none).
+  // Per product: its exact robot (null: none, or past the limit); its rule's ranks (empty: none).
   std::vector<std::unique_ptr<ExactSolver>> solvers_;
   std::vector<std::vector<int>> ranks_;
+  bool guided_ = false;
 };
 
 }  // namespace rarl

@@ -352,16 +352,18 @@ class Core {
 
   // The best action of the deciding side at a game state. The robust robot's ties: the first
   // move tried, or (fastest) the one soonest done with the cooperative human.
-  AssemblyAction best_robot(const State<W>& s, bool fastest) {
+  // `preferred`, when given, is taken wherever its worst case is the best move's.
+  AssemblyAction best_robot(const State<W>& s, bool fastest, const AssemblyAction* preferred = nullptr) {
     AssemblyAction best;
-    int64_t best_v = kInf + 1;
+    int64_t best_v = kInf + 1, best_worst = kInf + 1, preferred_worst = kInf + 1;
     int low = INT_MAX;
     for_robot_moves(s, [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
       const int64_t v = to_pending ? value(child, 1, low) : advance(child, 1, low);
       const int64_t key = fastest ? v : worst_of(v);
-      if (key < best_v) best_v = key, best = a;
+      if (key < best_v) best_v = key, best = a, best_worst = worst_of(v);
+      if (preferred && a == *preferred) preferred_worst = worst_of(v);
     });
-    return best;
+    return preferred && preferred_worst <= best_worst ? *preferred : best;
   }
 
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
@@ -920,7 +922,7 @@ struct AnyCore {
   // robust-then-fast robot (else kInf); each kInf when unbounded.
   virtual std::pair<int64_t, int64_t> value_from_start() = 0;
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
-  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) = 0;
+  virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual int64_t threshold_value(int64_t lower, int64_t upper) = 0;
   virtual int64_t threshold_states() const = 0;
@@ -943,8 +945,8 @@ struct CoreOf final : AnyCore {
     core.gather(core.from_state(ep, view));
     return core.worst_of(core.value(core.from_state(ep, view), 0, low));
   }
-  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest) override {
-    return core.best_robot(core.from_state(ep, view), fastest);
+  AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) override {
+    return core.best_robot(core.from_state(ep, view), fastest, preferred);
   }
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
@@ -1042,7 +1044,11 @@ AssemblyAction ExactSolver::best_robot(const AssemblyGame& game, RobustTies ties
 }
 
 AssemblyAction ExactSolver::best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties) {
-  return impl_->guarded([&] { return impl_->core->best_robot(ep, view, ties == RobustTies::fastest); });
+  return impl_->guarded([&] { return impl_->core->best_robot(ep, view, ties == RobustTies::fastest, nullptr); });
+}
+
+AssemblyAction ExactSolver::robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred) {
+  return impl_->guarded([&] { return impl_->core->best_robot(ep, view, true, &preferred); });
 }
 
 AssemblyAction ExactSolver::best_human(const AssemblyGame& game, AssemblyAction robot_now) {

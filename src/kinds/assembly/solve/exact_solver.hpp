@@ -106,6 +106,9 @@ class ExactSolver {
   // The same at a state held in other buffers (a batched game's).
   AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties = RobustTies::first);
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
+  // `preferred` where it keeps the robust robot's worst case from this state, else the
+  // robust-then-fast move (a rule corrected only where it would lose the guarantee).
+  AssemblyAction robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred);
 
   // T_rob alone (robust objective), by threshold search between a lower bound and a value
   // some robot is known to guarantee (a rule's exact worst case): often far fewer states than
