@@ -133,6 +133,40 @@ TEST(AssemblyTrainCli, HumansMixedPerGame) {
   }
 }
 
+// The teacher's weight decays linearly to 0 at train.teach_until, or to train.teach_floor x
+// train.teach and stays there; the metrics say it at every update where it teaches.
+TEST(AssemblyTrainCli, TheTeachersWeightDecaysToItsFloor) {
+  const fs::path dir = fresh_dir("floor");
+  const std::string task = (dir / "pair.yaml").string();
+  std::ofstream(task) << testing::kRobotThenHuman;
+  for (const double floor : {0.0, 0.25}) {
+    const std::string run = (dir / ("floor" + std::to_string(floor))).string();
+    const auto t = run_rarl({"train", "--task", task, "--out", run, "--set", "train.total_steps=2048", "--set",
+                             "train.num_games=8", "--set", "train.rollout_steps=32", "--set", "train.teach=2", "--set",
+                             "train.teacher=critical-path", "--set", "train.teach_until=0.5", "--set",
+                             "train.teach_floor=" + std::to_string(floor)});
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    std::vector<double> weights;  // per update; -1: not teaching
+    std::ifstream in(fs::path(run) / "metrics.jsonl");
+    for (std::string line; std::getline(in, line);) {
+      const auto j = nlohmann::json::parse(line);
+      if (j.value("type", "") == "update") weights.push_back(j.value("charts/teach_weight", -1.0));
+    }
+    ASSERT_EQ(weights.size(), 8u);  // 2,048 steps of 8 x 32
+    EXPECT_DOUBLE_EQ(weights[0], 2.0);
+    EXPECT_DOUBLE_EQ(weights[2], 2.0 * (1 - 0.25 / 0.5));  // iteration 2 of 8 begins at a quarter of the run
+    if (floor == 0) {
+      EXPECT_EQ(weights.back(), -1.0);  // past teach_until nothing is taught
+    } else {
+      EXPECT_DOUBLE_EQ(weights[3], 2.0 * std::max(0.25, 1 - 0.375 / 0.5));
+      EXPECT_DOUBLE_EQ(weights.back(), 0.5);
+    }
+  }
+  const auto e = run_rarl({"train", "--task", task, "--out", (dir / "bad").string(), "--set", "train.teach_floor=1.5"});
+  EXPECT_EQ(e.exit_code, 2) << e.err;
+  EXPECT_NE(e.err.find("teach_floor"), std::string::npos) << e.err;
+}
+
 // train.curriculum: the run's first episodes play the smallest quarter of its products, its
 // last ones all of them; on one product it is a located error.
 TEST(AssemblyTrainCli, ACurriculumOverSize) {

@@ -39,7 +39,7 @@ TEST(TrainConfig, ErrorsAreLocated) {
   };
   EXPECT_EQ(error("train:\n  lerning_rate: 0.1\n"),
             "c.yaml:2:3: unknown key 'lerning_rate' in train; did you mean 'learning_rate'? (expected one of "
-            "mode, human, products, generate, teach, teacher, teach_until, teach_states, curriculum, oracle_every, oracle_states, oracle_noise, schedule, robot_iterations, human_iterations, robot_init, human_init, seed, threads, num_games, rollout_steps, total_steps, network, hidden, learning_rate, anneal_lr, "
+            "mode, human, products, generate, teach, teacher, teach_until, teach_floor, teach_states, curriculum, oracle_every, oracle_states, oracle_noise, schedule, robot_iterations, human_iterations, robot_init, human_init, seed, threads, num_games, rollout_steps, total_steps, network, hidden, learning_rate, anneal_lr, "
             "gamma, gae_lambda, epochs, minibatches, norm_adv, norm_obs, clip_coef, clip_vloss, vf_coef, ent_coef, "
             "max_grad_norm, reward_scale, exploring_starts or checkpoint_every)");
   EXPECT_NE(error("train:\n  gamma: 1.5\n").find("c.yaml:2:10: train.gamma is 1.5, out of range"), std::string::npos);

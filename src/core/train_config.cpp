@@ -31,6 +31,7 @@ const std::vector<Field>& fields() {
       {"teach", &TrainConfig::teach, 0, 1000},
       {"teacher", &TrainConfig::teacher, 0, 0, {"exact", "critical-path", "mixed", "guided"}},
       {"teach_until", &TrainConfig::teach_until, 0, 1},
+      {"teach_floor", &TrainConfig::teach_floor, 0, 1},
       {"teach_states", &TrainConfig::teach_states, 1, 1e10},
       {"curriculum", &TrainConfig::curriculum, 0, 1},
       {"oracle_every", &TrainConfig::oracle_every, 1, 1e9},

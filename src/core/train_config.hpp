@@ -21,10 +21,13 @@ struct TrainConfig {
   // linearly to 0 at teach_until (a share of the run). 0: no teacher. `teacher`: exact (the
   // robust-then-fast robot of the exact programme; products past teach_states states are not
   // taught), critical-path (the rule, on every product of any size) or mixed (exact where the
-  // programme runs within teach_states, the rule on the other products).
+  // programme runs within teach_states, the rule on the other products) or guided (the rule,
+  // corrected by the exact robot where it would lose the worst case). teach_floor: the share of
+  // `teach` the decay stops at (0: to nothing), to keep PPO near the teacher for the whole run.
   double teach = 0.0;
   std::string teacher = "exact";
   double teach_until = 0.5;
+  double teach_floor = 0.0;
   int64_t teach_states = 200000;
   // Assembly across products: a curriculum over size. The products drawn grow from the smallest
   // quarter (by operations) to all of them, linearly over this share of the run. 0: all from

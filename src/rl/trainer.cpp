@@ -174,10 +174,11 @@ struct Trainer::State {
 
   // The share of the run done at the start of this iteration.
   double progress() const { return static_cast<double>(iteration) / static_cast<double>(iterations); }
-  // The teacher's weight in this iteration: train.teach, decayed linearly to 0 at teach_until.
+  // The teacher's weight in this iteration: train.teach, decayed linearly to teach_floor x teach
+  // at teach_until.
   double teach_weight() const {
     if (config.teach <= 0 || config.teach_until <= 0) return 0;
-    return config.teach * std::max(0.0, 1.0 - progress() / config.teach_until);
+    return config.teach * std::max(config.teach_floor, 1.0 - progress() / config.teach_until);
   }
 
   // Counters that a checkpoint carries.
@@ -406,11 +407,12 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
     s.episodes += s.episodes_of_all_ranks(s.episodes_now);
     s.episodes_now = 0;
     const auto t1 = Clock::now();
+    const double teach = s.teach_weight();
     std::vector<std::pair<const AgentLearner*, UpdateStats>> updates;
     for (auto& a : s.agents) {
       if (!s.updates(*a, s.iteration)) continue;  // frozen in this phase: acts, does not learn
       compute_gae(a->buffer, c.gamma, c.gae_lambda);
-      updates.emplace_back(a.get(), a->learner->update(a->buffer, lr, a->agent == Agent::robot ? s.teach_weight() : 0.0));
+      updates.emplace_back(a.get(), a->learner->update(a->buffer, lr, a->agent == Agent::robot ? teach : 0.0));
       if (!updates.back().second.finite) outcome.diverged = true;
     }
     const auto t2 = Clock::now();
@@ -437,6 +439,7 @@ TrainOutcome Trainer::run(const std::function<bool(const TrainProgress&)>& on_pr
       if (u.expert_agreement >= 0) {
         j["losses/imitation"] = u.imitation;
         j["charts/expert_agreement"] = u.expert_agreement;
+        j["charts/teach_weight"] = teach;
       }
       j["charts/learning_rate"] = lr;
       j["charts/steps_per_second"] = sps;
