@@ -20,7 +20,7 @@ struct TrainConfig {
   // Assembly: a teacher (DAgger): the weight of the cross-entropy to the teacher's move, decayed
   // linearly to 0 at teach_until (a share of the run). 0: no teacher. `teacher`: exact (the
   // robust-then-fast robot of the exact programme; products past teach_states states are not
-  // taught), critical-path (the rule, on every product of any size) or mixed (exact where the
+  // taught), critical-path (the rule, on every product of any size), mixed (exact where the
   // programme runs within teach_states, the rule on the other products) or guided (the rule,
   // corrected by the exact robot where it would lose the worst case). teach_floor: the share of
   // `teach` the decay stops at (0: to nothing), to keep PPO near the teacher for the whole run.
