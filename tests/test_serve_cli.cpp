@@ -208,15 +208,18 @@ struct Told {
 // the service answers, deleting each at its episode's end, until it is killed with SIGKILL at a
 // random moment; started again on its journal (which snapshots often here), every session has
 // every acknowledged change — at most one more, the one in flight — and is in the state last
-// acknowledged unless it has that one more; every acknowledged delete holds. RARL_SERVE_KILLS
-// and RARL_SERVE_LOAD_MS make it the README's long run (20 kills, a journal past 50 MB).
+// acknowledged unless it has that one more; every acknowledged delete holds. RARL_SERVE_KILLS,
+// RARL_SERVE_LOAD_MS and RARL_SERVE_COMPACT make it the README's long run (20 kills, a journal
+// past 50 MB, snapshots every 256 kB). Here a snapshot every 32 kB, so that the sanitizers'
+// build (a hundredth of the changes a second) also restarts from snapshots.
 TEST(ServeCli, KilledAtRandomMomentsOfALoadItLosesNothingAcknowledged) {
   const fs::path dir = testing::fresh_dir("rarl_servecli_kills");
   const std::string run = (dir / "workcell").string(), journal = (dir / "journal").string();
   ASSERT_EQ(run_rarl({"train", "--out", run, "--set", "train.total_steps=2048", "--set", "train.num_games=16", "--set",
                       "train.rollout_steps=32"}).exit_code, 0);
   const int kills = env_or("RARL_SERVE_KILLS", 4), load_ms = env_or("RARL_SERVE_LOAD_MS", 1500);
-  const std::vector<std::string> args = {run, "--port", "0", "--journal", journal, "--journal-compact", "262144"};
+  const std::string compact = std::to_string(env_or("RARL_SERVE_COMPACT", 32768));
+  const std::vector<std::string> args = {run, "--port", "0", "--journal", journal, "--journal-compact", compact};
   std::map<std::string, Told> told;
   std::mutex told_mutex;
   SplitMix64 rng(static_cast<uint64_t>(::testing::UnitTest::GetInstance()->random_seed()) + 7);
