@@ -728,8 +728,12 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
     EXPECT_EQ(gathered.upper, plain.upper) << "seed " << seed;
     EXPECT_EQ(gathered.why_not, plain.why_not) << "seed " << seed;
     // (a search that would stop is stopped before it starts: no states memoised)
-    if (plain.exact || r.bound_past_limit) EXPECT_EQ(gathered.states, plain.states) << "seed " << seed;
-    if (plain.exact) EXPECT_EQ(single_calls, 0) << "seed " << seed;
+    if (plain.exact || r.bound_past_limit) {
+      EXPECT_EQ(gathered.states, plain.states) << "seed " << seed;
+    }
+    if (plain.exact) {
+      EXPECT_EQ(single_calls, 0) << "seed " << seed;
+    }
     past_limit += !plain.exact;
     EXPECT_GE(batch_calls, 1) << "seed " << seed;
     // The worst human's first move, asked of a live game as the oracle asks it.

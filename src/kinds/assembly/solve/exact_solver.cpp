@@ -522,6 +522,8 @@ class Core {
     if (gathering_full_ && !bound_past_limit_)
       throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
   }
+
+ private:
   // The robot's answers at `states`, in batch_actions_ (one per state) and in gathered_.
   void ask_in_batches(const std::vector<State<W>>& states) {
     const AssemblyLayout& L = observer_->layout;
@@ -543,7 +545,6 @@ class Core {
     }
   }
 
- private:
   // A robot decision state as the game would show it to the robot: its observation and mask.
   void observe(const State<W>& s, float* observation, uint8_t* mask) {
     Observer& o = *observer_;

@@ -92,23 +92,28 @@ class MatrixBuilder {
   std::vector<Entry> entries_;
 };
 
-// What CBC's solve left, as the parent process reads it from the child that ran it.
-struct CbcOutcome {
-  bool ran = false;  // false: the child did not answer by the deadline (killed) or could not start
+// What CBC's solve left, as the parent process reads it from the child that ran it: a fixed
+// header, then the columns' values when there is a solution.
+struct CbcHeader {
   bool optimal = false, time_limit = false, has_solution = false;
   double objective = 0, bound = -std::numeric_limits<double>::infinity();
+};
+struct CbcOutcome {
+  bool answered = false;  // false: no answer from the child (killed at the deadline, or died)
+  bool killed = false;    // the deadline came first
+  CbcHeader head;
   std::vector<double> solution;
 };
 
 CbcOutcome read_outcome(const Cbc& cbc, Cbc_Model* m, int columns) {
   CbcOutcome o;
-  o.ran = true;
-  o.optimal = cbc.isProvenOptimal(m) != 0;
-  o.time_limit = cbc.isSecondsLimitReached(m) != 0;
-  o.bound = cbc.getBestPossibleObjValue(m);
+  o.answered = true;
+  o.head.optimal = cbc.isProvenOptimal(m) != 0;
+  o.head.time_limit = cbc.isSecondsLimitReached(m) != 0;
+  o.head.bound = cbc.getBestPossibleObjValue(m);
   if (const double* sol = cbc.getColSolution(m)) {
-    o.has_solution = true;
-    o.objective = cbc.getObjValue(m);
+    o.head.has_solution = true;
+    o.head.objective = cbc.getObjValue(m);
     o.solution.assign(sol, sol + columns);
   }
   return o;
@@ -130,28 +135,26 @@ bool write_all(int fd, const void* data, size_t size) {
 // it has not answered by the deadline; the parent then knows only what it knew before (the
 // starting schedule and the lower bound given), and the limit bounds the command.
 CbcOutcome solve_before(const Cbc& cbc, Cbc_Model* m, int columns, std::chrono::steady_clock::time_point deadline) {
-  int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) {  // no child: solved here, the limit as CBC keeps it
+  const auto in_this_process = [&] {  // no child to be had: the limit as CBC keeps it
     cbc.solve(m);
     return read_outcome(cbc, m, columns);
-  }
+  };
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) return in_this_process();
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(out[0]), ::close(out[1]);
-    cbc.solve(m);
-    return read_outcome(cbc, m, columns);
+    return in_this_process();
   }
   if (child == 0) {
     ::close(out[0]);
-    cbc.solve(m);
-    const CbcOutcome o = read_outcome(cbc, m, columns);
-    const char flags[3] = {o.optimal, o.time_limit, o.has_solution};
-    const double values[2] = {o.objective, o.bound};
-    const bool sent = write_all(out[1], flags, sizeof flags) && write_all(out[1], values, sizeof values) &&
+    const CbcOutcome o = in_this_process();
+    const bool sent = write_all(out[1], &o.head, sizeof o.head) &&
                       write_all(out[1], o.solution.data(), o.solution.size() * sizeof(double));
     ::_exit(sent ? 0 : 1);
   }
   ::close(out[1]);
+  CbcOutcome o;
   std::string bytes;
   char buffer[1 << 16];
   for (;;) {
@@ -159,7 +162,8 @@ CbcOutcome solve_before(const Cbc& cbc, Cbc_Model* m, int columns, std::chrono::
     pollfd p{out[0], POLLIN, 0};
     const int ready = left > 0 ? ::poll(&p, 1, static_cast<int>(left)) : 0;
     if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) break;  // the deadline
+    if (ready == 0) o.killed = true;
+    if (ready <= 0) break;
     const ssize_t n = ::read(out[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;  // the child's answer is complete (or it died)
@@ -169,18 +173,16 @@ CbcOutcome solve_before(const Cbc& cbc, Cbc_Model* m, int columns, std::chrono::
   ::kill(child, SIGKILL);  // (gone already when it answered)
   while (::waitpid(child, nullptr, 0) < 0 && errno == EINTR) {
   }
-  CbcOutcome o;
-  const size_t head = 3 + 2 * sizeof(double);
-  if (bytes.size() < head) return o;
-  o.ran = true;
-  o.optimal = bytes[0] != 0, o.time_limit = bytes[1] != 0, o.has_solution = bytes[2] != 0;
-  std::memcpy(&o.objective, bytes.data() + 3, sizeof(double));
-  std::memcpy(&o.bound, bytes.data() + 3 + sizeof(double), sizeof(double));
-  if (o.has_solution) {
-    if (bytes.size() != head + static_cast<size_t>(columns) * sizeof(double)) return CbcOutcome{};
-    o.solution.resize(static_cast<size_t>(columns));
-    std::memcpy(o.solution.data(), bytes.data() + head, o.solution.size() * sizeof(double));
+  if (bytes.size() < sizeof o.head) return o;
+  std::memcpy(&o.head, bytes.data(), sizeof o.head);
+  const size_t values = o.head.has_solution ? static_cast<size_t>(columns) : 0;
+  if (bytes.size() != sizeof o.head + values * sizeof(double)) {
+    o.head = CbcHeader{};  // a torn answer: none
+    return o;
   }
+  o.solution.resize(values);
+  std::memcpy(o.solution.data(), bytes.data() + sizeof o.head, values * sizeof(double));
+  o.answered = true;
   return o;
 }
 
@@ -275,10 +277,10 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
   MilpResult out;
   out.binaries = static_cast<int>(pairs.size()) + n;
   out.rows = rows;
-  out.optimal = solved.optimal;
+  out.optimal = solved.head.optimal;
   out.plan = start;
-  const double* sol = solved.has_solution ? solved.solution.data() : nullptr;
-  if (sol && solved.objective < start.makespan - 0.5) {
+  const double* sol = solved.head.has_solution ? solved.solution.data() : nullptr;
+  if (sol && solved.head.objective < start.makespan - 0.5) {
     // The programme's starts may be fractional: keep its assignment and order, left-shifted.
     std::vector<double> priority(n);
     std::vector<Agent> agents(n);
@@ -290,13 +292,14 @@ MilpResult solve_nominal_milp(const AssemblyTask& t, const TimedPlan& start, int
     if (shifted.makespan < out.plan.makespan) out.plan = std::move(shifted);
   }
   out.upper = out.plan.makespan;
-  const double bound = solved.bound;
+  const double bound = solved.head.bound;
   out.lower = std::max(lower, std::isfinite(bound) ? static_cast<int>(std::ceil(bound - 1e-6)) : lower);
   if (out.optimal) out.lower = std::max(out.lower, out.upper);
   out.lower = std::min(out.lower, out.upper);
   out.status = out.optimal            ? "optimal"
-               : !solved.ran         ? fmt::format("stopped at the time limit of {:g} s (CBC, which keeps it between branch-and-bound nodes only, had not stopped)", time_limit)
-               : solved.time_limit   ? fmt::format("time limit of {:g} s reached", time_limit)
+               : solved.killed       ? fmt::format("stopped at the time limit of {:g} s (CBC, which keeps it between branch-and-bound nodes only, had not stopped)", time_limit)
+               : !solved.answered    ? std::string("stopped: CBC ended without an answer")
+               : solved.head.time_limit ? fmt::format("time limit of {:g} s reached", time_limit)
                                      : "stopped";
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return out;
