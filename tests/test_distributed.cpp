@@ -247,6 +247,24 @@ TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) {
   for (int r = 0; r < 2; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
 }
 
+// Three ranks all-gather rather than exchange: one whose sum is longer than the others' (where
+// Gloo would abort a receiving process) stops every rank at the timeout with RanksLost.
+TEST(RankedLearners, ThreeRanksWhoseSumsDifferInLengthAllStopCleanly) {
+  std::string lost[3];
+  on_ranks(
+      3,
+      [&](int rank, Collective& ranks) {
+        std::vector<float> values(rank == 2 ? 4 : 3, 1.0f);
+        try {
+          ranks.sum(values, "a test sum");
+        } catch (const RanksLost& e) {
+          lost[rank] = e.what();
+        }
+      },
+      /*timeout_seconds=*/2);
+  for (int r = 0; r < 3; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
+}
+
 TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
   Rendezvous r;
   r.master_port = testing::free_port(), r.world_size = 2, r.rank = 0, r.timeout_seconds = 1;

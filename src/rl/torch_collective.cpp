@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <functional>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -145,6 +146,7 @@ class GlooRanks final : public Collective {
         received->wait(timeout_);
       });
     } else {
+      agree_on_length(n, what);
       std::vector<std::vector<at::Tensor>> gathered(1);
       for (int r = 0; r < world_; ++r) gathered[0].push_back(at::from_blob(landed + r * n, {n}, options));
       guarded(what, [&] { group_->allgather(gathered, mine)->wait(timeout_); });
@@ -155,6 +157,25 @@ class GlooRanks final : public Collective {
       for (int r = 1; r < world_; ++r) v = combine(v, all[r][i]);
       values[i] = v;
     }
+  }
+
+  // Gloo aborts the process when a rank's part of an all-gather is longer than the others expect
+  // (an exchange between two ranks is tagged with its length instead), so the first time a
+  // collective, named by `what`, has a length, the ranks check in the store that theirs agree:
+  // lengths that differ (a bug) time out as a located error on every rank.
+  void agree_on_length(int64_t n, const char* what) {
+    const std::string prefix = std::string("rarl/length/") + what + "/" + std::to_string(n) + "/";
+    if (!agreed_.insert(prefix).second) return;
+    guarded(what, [&] {
+      store_->set(prefix + std::to_string(rank_), std::vector<uint8_t>{1});
+      std::vector<std::string> keys;
+      for (int r = 0; r < world_; ++r) keys.push_back(prefix + std::to_string(r));
+      try {
+        store_->wait(keys, timeout_);
+      } catch (const std::exception&) {
+        throw std::runtime_error("no other rank has this collective " + std::to_string(n) + " values long");
+      }
+    });
   }
 
   void broadcast_blob(void* data, int64_t n, at::ScalarType type, const char* what) {
@@ -180,6 +201,7 @@ class GlooRanks final : public Collective {
   double seconds_ = 0;
   int64_t generation_ = 0;  // of wait_for_all
   std::vector<unsigned char> scratch_;  // where reduce() receives the other ranks' values
+  std::set<std::string> agreed_;        // the all-gathers' lengths the ranks agreed on
   c10::intrusive_ptr<c10d::TCPStore> store_;
   std::thread heartbeat_;
   std::mutex beating_;
