@@ -229,14 +229,14 @@ TEST(RankedLearners, WaitingForAllTellsASlowRankFromADeadOne) {
   EXPECT_NE(lost.find("rank 1's heartbeat stopped"), std::string::npos) << lost;
 }
 
-// Two ranks whose exchange differs in length (a bug) both stop with RanksLost at the timeout,
-// rather than the receiving process aborting inside Gloo.
-TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) {
-  std::string lost[2];
+// Ranks whose sum differs in length (a bug): the last rank's is longer. Every rank stops with
+// RanksLost at the timeout, rather than a receiving process aborting inside Gloo.
+void expect_sums_of_different_lengths_to_stop_every_rank(int world) {
+  std::vector<std::string> lost(world);
   on_ranks(
-      2,
+      world,
       [&](int rank, Collective& ranks) {
-        std::vector<float> values(rank == 0 ? 3 : 4, 1.0f);
+        std::vector<float> values(rank == world - 1 ? 4 : 3, 1.0f);
         try {
           ranks.sum(values, "a test sum");
         } catch (const RanksLost& e) {
@@ -244,26 +244,14 @@ TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) {
         }
       },
       /*timeout_seconds=*/2);
-  for (int r = 0; r < 2; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
+  for (int r = 0; r < world; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
 }
 
-// Three ranks all-gather rather than exchange: one whose sum is longer than the others' (where
-// Gloo would abort a receiving process) stops every rank at the timeout with RanksLost.
-TEST(RankedLearners, ThreeRanksWhoseSumsDifferInLengthAllStopCleanly) {
-  std::string lost[3];
-  on_ranks(
-      3,
-      [&](int rank, Collective& ranks) {
-        std::vector<float> values(rank == 2 ? 4 : 3, 1.0f);
-        try {
-          ranks.sum(values, "a test sum");
-        } catch (const RanksLost& e) {
-          lost[rank] = e.what();
-        }
-      },
-      /*timeout_seconds=*/2);
-  for (int r = 0; r < 3; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
-}
+// Two ranks exchange, tagged with the length.
+TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) { expect_sums_of_different_lengths_to_stop_every_rank(2); }
+
+// Three all-gather, after agreeing on the length in the store.
+TEST(RankedLearners, ThreeRanksWhoseSumsDifferInLengthAllStopCleanly) { expect_sums_of_different_lengths_to_stop_every_rank(3); }
 
 TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
   Rendezvous r;
