@@ -12,6 +12,7 @@
 #include "free_port.hpp"
 #include "rl/collective.hpp"
 #include "rl/learner.hpp"
+#include "util/await_listener.hpp"
 #include "util/input_error.hpp"
 
 namespace rarl {
@@ -252,6 +253,27 @@ TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) { expect_s
 
 // Three all-gather, after agreeing on the length in the store.
 TEST(RankedLearners, ThreeRanksWhoseSumsDifferInLengthAllStopCleanly) { expect_sums_of_different_lengths_to_stop_every_rank(3); }
+
+// The other ranks wait for rank 0's store to listen (c10d's own client retries only every
+// second): false at the deadline while nothing listens, true once something does.
+TEST(RankedLearners, TheOtherRanksSeeRankZerosStoreListenOnceItDoes) {
+  const int port = testing::free_port();
+  using Clock = std::chrono::steady_clock;
+  EXPECT_FALSE(await_listener("127.0.0.1", port, Clock::now() + std::chrono::milliseconds(100)));
+  const int server = socket(AF_INET, SOCK_STREAM, 0);
+  std::thread later([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    ASSERT_EQ(bind(server, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ASSERT_EQ(listen(server, 4), 0);
+  });
+  EXPECT_TRUE(await_listener("localhost", port, Clock::now() + std::chrono::seconds(20)));
+  later.join();
+  close(server);
+}
 
 TEST(RankedLearners, NoRankToMeetIsALocatedErrorWithinTheTimeout) {
   Rendezvous r;

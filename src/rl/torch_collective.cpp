@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "rl/collective.hpp"
+#include "util/await_listener.hpp"
 
 namespace rarl {
 namespace {
@@ -29,6 +30,10 @@ class GlooRanks final : public Collective {
   explicit GlooRanks(const Rendezvous& r) : rank_(r.rank), world_(r.world_size) {
     timeout_ = std::chrono::milliseconds(static_cast<int64_t>(r.timeout_seconds * 1000));
     guarded("joining the other ranks", [&] {
+      // c10d's TCPStore client, refused because rank 0's store is not listening yet (rank 0 loads
+      // libtorch at the same time), retries only after a second: measured, every run of `rarl
+      // train --nproc 2` started a second late.
+      if (r.rank != 0) await_listener(r.master_addr, r.master_port, std::chrono::steady_clock::now() + timeout_);
       c10d::TCPStoreOptions o;
       o.port = static_cast<uint16_t>(r.master_port);
       o.isServer = r.rank == 0;
