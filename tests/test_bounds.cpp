@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <climits>
 #include <random>
 
 #include "assembly_tasks.hpp"
@@ -83,6 +84,39 @@ TEST(Bounds, HandComputedBounds) {
   const AssemblyTask alone = testing::assembly_from("kind: assembly\nname: a\noperations: [{id: a, robot: 10}, {id: b, robot: 4, human: 4}]\n");
   EXPECT_EQ(load_bound(alone), 10);
   EXPECT_EQ(energetic_bound(four, 1, 100), 6);
+}
+
+// The best whole load split, against every assignment of up to 12 operations; its agents can do
+// their operations and carry exactly that load; it is never below the fractional load bound, and
+// above it on some tasks (where the fractional assignment splits an operation).
+TEST(Bounds, TheBestLoadSplitIsTheBestOfEveryAssignment) {
+  int above_fractional = 0;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    const AssemblyTask t = random_task(3 + static_cast<int>(seed % 10), 0.3, seed);
+    const int n = t.size();
+    int best = INT_MAX;
+    for (uint32_t robot = 0; robot < (1u << n); ++robot) {
+      int load[2] = {0, 0};
+      bool ok = true;
+      for (int x = 0; x < n && ok; ++x) {
+        const Agent a = (robot >> x & 1) ? Agent::robot : Agent::human;
+        ok = t.op(x).can(a);
+        load[index_of(a)] += t.op(x).duration[a];
+      }
+      if (ok) best = std::min(best, std::max(load[0], load[1]));
+    }
+    const LoadSplit split = best_load_split(t, list_schedule(t).makespan);
+    ASSERT_EQ(split.makespan, best) << seed;
+    int load[2] = {0, 0};
+    for (int x = 0; x < n; ++x) {
+      ASSERT_TRUE(t.op(x).can(split.agents[x])) << seed;
+      load[index_of(split.agents[x])] += t.op(x).duration[split.agents[x]];
+    }
+    EXPECT_EQ(std::max(load[0], load[1]), best) << seed;
+    EXPECT_GE(best, load_bound(t)) << seed;
+    above_fractional += best > load_bound(t);
+  }
+  EXPECT_GT(above_fractional, 0);
 }
 
 // Energetic reasoning is stronger than the critical path and the load: on Jackson's graph it

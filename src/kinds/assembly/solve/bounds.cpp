@@ -54,6 +54,7 @@ bool load_fits(const AssemblyTask& t, long long T) {
 // latest end, the parts of operations that cannot lie outside it must fit in the agents' time
 // (both agents for all work, one agent for the work only it can do).
 constexpr int kMoreOrders = 20000;  // tried only while a gap between the bounds is open
+constexpr int kSplitOrders = 2000;  // with the best load split's agents, while it is still open
 
 bool energy_fits(const AssemblyTask& t, const std::vector<int>& p, const std::vector<int>& r, const std::vector<int>& tail,
                  int T) {
@@ -171,6 +172,51 @@ int load_bound(const AssemblyTask& t) {
   return static_cast<int>(lo);
 }
 
+LoadSplit best_load_split(const AssemblyTask& t, int cap) {
+  // A 0/1 knapsack over the operations either agent can do: least_human[L] is the least human
+  // load of an assignment that gives the robot exactly L of them, and took_robot one bit per
+  // operation and L, to read the assignment back.
+  int robot_only = 0, human_only = 0;
+  std::vector<int> flexible;
+  for (int x = 0; x < t.size(); ++x) {
+    const auto& op = t.op(x);
+    if (!op.can(Agent::human)) robot_only += op.duration.robot;
+    else if (!op.can(Agent::robot)) human_only += op.duration.human;
+    else flexible.push_back(x);
+  }
+  LoadSplit split;
+  const int room = cap - robot_only;  // for the robot's flexible work
+  if (room < 0 || static_cast<double>(flexible.size()) * (room + 1) > kLoadSplitCells) return split;
+  constexpr int kNone = INT_MAX / 2;
+  std::vector<int> least_human(room + 1, kNone);
+  least_human[0] = 0;
+  std::vector<std::vector<bool>> took_robot(flexible.size(), std::vector<bool>(room + 1, false));
+  for (size_t i = 0; i < flexible.size(); ++i) {
+    const int r = t.op(flexible[i]).duration.robot, h = t.op(flexible[i]).duration.human;
+    for (int L = room; L >= 0; --L) {  // downwards: least_human[L - r] is still the row before
+      const int by_human = least_human[L] == kNone ? kNone : least_human[L] + h;
+      const int by_robot = L >= r ? least_human[L - r] : kNone;
+      took_robot[i][L] = by_robot < by_human;
+      least_human[L] = std::min(by_human, by_robot);
+    }
+  }
+  int best_L = -1;
+  for (int L = 0; L <= room; ++L)
+    if (least_human[L] != kNone) {
+      const int makespan = std::max(robot_only + L, human_only + least_human[L]);
+      if (best_L < 0 || makespan < split.makespan) best_L = L, split.makespan = makespan;
+    }
+  if (best_L < 0) return LoadSplit{};
+  split.agents.resize(t.size());
+  for (int x = 0; x < t.size(); ++x) split.agents[x] = t.op(x).can(Agent::robot) ? Agent::robot : Agent::human;
+  for (size_t i = flexible.size(); i-- > 0;) {
+    const bool robot = took_robot[i][best_L];
+    split.agents[flexible[i]] = robot ? Agent::robot : Agent::human;
+    if (robot) best_L -= t.op(flexible[i]).duration.robot;
+  }
+  return split;
+}
+
 int energetic_bound(const AssemblyTask& t, int from, int up_to) {
   const std::vector<int> p = min_durations(t), r = heads(t, p), tail = tail_lengths(t);
   int lo = from, hi = std::max(from, up_to);
@@ -182,12 +228,12 @@ int energetic_bound(const AssemblyTask& t, int from, int up_to) {
   return lo;
 }
 
-TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int target) {
+TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int target, const std::vector<Agent>* agents) {
   const std::vector<int> tail = tail_lengths(t);
   std::vector<double> best_priority(tail.begin(), tail.end()), priority(best_priority);
   SerialScheduler scheduler(t);
   TimedPlan best, trial;
-  scheduler.run(priority, nullptr, best);
+  scheduler.run(priority, agents, best);
   int longest = 1;
   for (const auto& op : t.operations) longest = std::max(longest, op.min_duration());
   SplitMix64 rng(seed);
@@ -196,7 +242,7 @@ TimedPlan list_schedule(const AssemblyTask& t, int orders, uint64_t seed, int ta
     const bool explore = k % 2 == 1;
     const double noise = (explore ? 2.0 : 0.5) * longest * (0.25 + rng.unit());
     for (int x = 0; x < t.size(); ++x) priority[x] = (explore ? tail[x] : best_priority[x]) + (rng.unit() - 0.5) * noise;
-    scheduler.run(priority, nullptr, trial);
+    scheduler.run(priority, agents, trial);
     if (trial.makespan < best.makespan) {
       std::swap(best, trial);
       best_priority = priority;
@@ -210,6 +256,10 @@ NominalBounds nominal_bounds(const AssemblyTask& t) {
   b.critical_path = critical_path_bound(t);
   b.load = load_bound(t);
   b.best = list_schedule(t);
+  // The whole assignment's load is at least the fractional one's, often a few units more on
+  // products whose times run to thousands, where the fractional bound leaves such gaps open.
+  const LoadSplit split = b.closed() ? LoadSplit{} : best_load_split(t, b.upper());
+  b.load = std::max(b.load, split.makespan);
   const int simple = std::max(b.critical_path, b.load);
   b.energetic = simple >= b.upper() ? simple : energetic_bound(t, simple, b.upper());
   b.lower = std::max(simple, b.energetic);
@@ -217,6 +267,11 @@ NominalBounds nominal_bounds(const AssemblyTask& t) {
   if (!b.closed()) {
     TimedPlan more = list_schedule(t, kMoreOrders, 2, b.lower);
     if (more.makespan < b.upper()) b.best = std::move(more);
+  }
+  // Where the load decides, a schedule of the best split's agents often reaches it.
+  if (!b.closed() && !split.agents.empty()) {
+    TimedPlan assigned = list_schedule(t, kSplitOrders, 3, b.lower, &split.agents);
+    if (assigned.makespan < b.upper()) b.best = std::move(assigned);
   }
   return b;
 }

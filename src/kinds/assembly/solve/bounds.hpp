@@ -1,8 +1,8 @@
 #pragma once
 // Bounds on the nominal makespan for tasks beyond the exact programme (and as a quick first
 // answer for every task). Below: the critical path, the load bound (the work of both agents
-// under the best fractional assignment: "half the total work" when both are as fast) and
-// energetic reasoning (the work that must fit between operations' earliest starts and latest
+// under the best fractional assignment: "half the total work" when both are as fast; then the
+// best whole assignment, best_load_split) and energetic reasoning (the work that must fit between operations' earliest starts and latest
 // ends). Above: list schedules (serial schedule generation with insertion, several priority
 // orders), which are also plans that can be played through the game. Since T_rob >= T_nom, the
 // lower bounds hold for the robust makespan too.
@@ -16,6 +16,16 @@ namespace rarl {
 
 int critical_path_bound(const AssemblyTask& task);
 int load_bound(const AssemblyTask& task);
+// The best whole assignment of the operations to agents, ignoring precedence: the least
+// makespan of its heavier agent's work (a lower bound on T_nom at least load_bound's), and each
+// operation's agent. Found by a 0/1 knapsack over the robot's load up to `cap` (an upper bound
+// on T_nom): not tried (makespan -1, no agents) when its table would pass kLoadSplitCells.
+struct LoadSplit {
+  int makespan = -1;
+  std::vector<Agent> agents;
+};
+constexpr double kLoadSplitCells = 2.5e8;  // bits, about 31 MB and a fraction of a second
+LoadSplit best_load_split(const AssemblyTask& task, int cap);
 // The least T >= from that energetic reasoning does not rule out (at most `up_to`).
 int energetic_bound(const AssemblyTask& task, int from, int up_to);
 
@@ -37,7 +47,9 @@ TimedPlan serial_schedule(const AssemblyTask& task, const std::vector<double>& p
 // The best of up to `orders` serial list schedules: the critical-path order first, then orders
 // perturbed by a seeded random generator, around the critical path and around the best order so
 // far; it stops early once a schedule reaches `target` (a known lower bound).
-TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1, int target = 0);
+// With `agents`, each operation goes to its given agent.
+TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1, int target = 0,
+                        const std::vector<Agent>* agents = nullptr);
 
 struct NominalBounds {
   int critical_path = 0, load = 0, energetic = 0;
