@@ -98,37 +98,55 @@ class SerialScheduler {
     missing_.resize(n);
     finish_.assign(n, 0);
     ready_.clear();
-    for (auto& lane : busy_) lane.clear();
+    for (auto& lane : free_) lane.assign(1, {0, INT_MAX});
     plan.schedule.work.clear();
     plan.makespan = 0;
     for (int x = 0; x < n; ++x)
       if ((missing_[x] = static_cast<int>(t_.op(x).after.size())) == 0) ready_.push_back(x);
+    // The ready operations as a heap, the highest priority on top (ties: the lowest index).
+    const auto lower = [&](int a, int b) { return priority[a] < priority[b] || (priority[a] == priority[b] && a > b); };
+    std::make_heap(ready_.begin(), ready_.end(), lower);
     while (!ready_.empty()) {
-      const auto pick = std::max_element(ready_.begin(), ready_.end(), [&](int a, int b) {
-        return priority[a] < priority[b] || (priority[a] == priority[b] && a > b);
-      });
-      const int x = *pick;
-      ready_.erase(pick);
+      std::pop_heap(ready_.begin(), ready_.end(), lower);
+      const int x = ready_.back();
+      ready_.pop_back();
       int earliest = 0;
       for (OpIndex q : t_.op(x).after) earliest = std::max(earliest, finish_[q]);
       int best_agent = -1, best_start = 0, best_end = INT_MAX;
       for (Agent agent : kAgents) {
         if (!t_.op(x).can(agent) || (agents && (*agents)[x] != agent)) continue;
         const int len = t_.op(x).duration[agent];
-        int s = earliest;
-        for (const auto& [b0, b1] : busy_[index_of(agent)]) {
-          if (s + len <= b0) break;
-          s = std::max(s, b1);
+        // The first gap that holds `len` from `earliest` on. A lane's gaps are few where its
+        // intervals are many (a schedule is mostly packed), so they are what is searched.
+        const auto& gaps = free_[index_of(agent)];
+        for (auto g = std::partition_point(gaps.begin(), gaps.end(), [&](const auto& gap) { return gap.second <= earliest; });
+             g != gaps.end(); ++g) {
+          const int s = std::max(earliest, g->first);
+          if (s + len > g->second) continue;
+          if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
+          break;
         }
-        if (s + len < best_end) best_agent = index_of(agent), best_start = s, best_end = s + len;
       }
-      auto& lane = busy_[best_agent];
-      lane.insert(std::upper_bound(lane.begin(), lane.end(), std::pair{best_start, best_end}), {best_start, best_end});
+      // Split the gap the work goes into.
+      auto& gaps = free_[best_agent];
+      const auto g = std::partition_point(gaps.begin(), gaps.end(), [&](const auto& gap) { return gap.second <= best_start; });
+      const auto [from, to] = *g;
+      if (to > best_end) {
+        *g = {best_end, to};
+        if (best_start > from) gaps.insert(g, {from, best_start});
+      } else if (best_start > from) {
+        *g = {from, best_start};
+      } else {
+        gaps.erase(g);
+      }
       finish_[x] = best_end;
       plan.schedule.work.push_back({kAgents[best_agent], Work::start, x, best_start, best_end});
       plan.makespan = std::max(plan.makespan, best_end);
       for (OpIndex s : succ_[x])
-        if (--missing_[s] == 0) ready_.push_back(s);
+        if (--missing_[s] == 0) {
+          ready_.push_back(s);
+          std::push_heap(ready_.begin(), ready_.end(), lower);
+        }
     }
     finish_plan(plan);
   }
@@ -137,7 +155,7 @@ class SerialScheduler {
   const AssemblyTask& t_;
   std::vector<std::vector<OpIndex>> succ_;
   std::vector<int> missing_, finish_, ready_;
-  std::vector<std::pair<int, int>> busy_[kNumAgents];  // sorted intervals [start, end)
+  std::vector<std::pair<int, int>> free_[kNumAgents];  // each agent's free time, sorted gaps [start, end)
 };
 
 }  // namespace
