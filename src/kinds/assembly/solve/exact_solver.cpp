@@ -252,7 +252,10 @@ class Core {
       if (op.can(Agent::human)) longest_mistake_ = std::max<int64_t>(longest_mistake_, op.duration.human);
       longest_rework_ = std::max<int64_t>(longest_rework_, slow_rework);
       tail_after_.push_back(tail[x] - op.min_duration());
+      by_both_.push_back(op.can(Agent::robot) && op.can(Agent::human));
+      after_.push_back(op.after);
     }
+    chain_end_.assign(n_, 0);
     end_.assign(n_, 0);
     pred_.resize(n_);
     for (int x = 0; x < n_; ++x) {
@@ -727,9 +730,45 @@ class Core {
   // only while a hold ending now protects the human's one open part: the hold before it was not
   // (i) (the robot had no work), and the next unit the part is open and the human must take it,
   // err or spend delay. So at most one idle unit per working one, plus one: 2 x work + 1.
+  //
+  // A rule's bound is halved, near enough, where every operation left is open to both agents:
+  // count each unit's working agents (the human's delay as work), 2 or 1. The sum is at most the
+  // work left W, so the time left T is at most (W + S) / 2, S the units with one. In such a unit
+  // the idle agent has nothing open to it (the rule robot never idles with work open; a human
+  // who does spends delay, and so counts): since every operation is open to both, nothing is
+  // open at all, so every operation left other than the one job under way, on X, is a
+  // descendant of X waiting for it (follow a waiting operation's undone predecessors back: they
+  // end at X). The next such unit's job is on X or on a descendant, so those units lie on one
+  // chain of the precedence graph: S is at most the longest chain of work left (chain_left).
+  // Under simultaneous turns a human whose start is lost to the robot's waits a unit for free,
+  // at most once per start or rework of the robot's: that many more.
   int64_t work_bound(const State<W>& s) const {
     const int64_t work = work_left(s);
-    return policy_ ? 2 * work + 1 : work;
+    if (policy_) return 2 * work + 1;
+    const int64_t chain = chain_left(s);
+    return chain < 0 ? work : std::min(work, (work + chain) / 2);
+  }
+  // The longest chain of work left (every start at its slower agent's time, a rework for each
+  // defective operation or mistake under way, the mistakes left and their reworks anywhere on
+  // it), plus the conflicts' free waits under simultaneous turns; -1 when some operation left
+  // is open to only one agent.
+  int64_t chain_left(const State<W>& s) const {
+    int64_t longest = 0, left = 0;
+    for (int x : topological_) {
+      if (s.done.test(x)) continue;
+      if (!by_both_[x]) return -1;
+      int64_t from = 0;
+      for (OpIndex p : after_[x])
+        if (!s.done.test(p)) from = std::max(from, chain_end_[p]);
+      const bool erring = s.h.kind == kMistake && s.h.op == x;
+      chain_end_[x] = from + slowest_[x] + (erring || s.bad.test(x) ? slowest_rework_[x] : 0);
+      longest = std::max(longest, chain_end_[x]);
+      ++left;
+    }
+    longest += s.k * (longest_mistake_ + longest_rework_);
+    if (s.h.kind == kMistake) longest += s.h.rem;
+    if (simultaneous_) longest += left + s.k + static_cast<int64_t>(s.bad.count());
+    return longest;
   }
   int64_t work_left(const State<W>& s) const {
     int64_t work = s.d + s.k * (longest_mistake_ + longest_rework_);
@@ -880,6 +919,9 @@ class Core {
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
   std::vector<int64_t> slowest_, slowest_rework_;
+  std::vector<bool> by_both_;                // the operation is open to both agents
+  std::vector<std::vector<OpIndex>> after_;  // each operation's predecessors
+  mutable std::vector<int64_t> chain_end_;   // chain_left's longest chain ending at each operation
   int64_t longest_mistake_ = 0, longest_rework_ = 0, leaf_bounds_ = 0;
   int64_t proven_[2] = {0, 0};
   int64_t unit_ = 1;            // one time unit as a value
