@@ -569,6 +569,42 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
 }
 
+// Past the state limit T_rob's interval holds the exact value, with its lower end raised above
+// T_nom's by the games with the human restricted to one of its budgets (exact, or the threshold
+// search's lower end), on random tasks whose programme is stopped at a third of its states.
+TEST(AssemblySolver, TheHumanRestrictedToOneBudgetBoundsTRobFromBelow) {
+  int stopped = 0, raised = 0;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
+    std::mt19937_64 rng(seed * 6007);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const HumanBudget budget{1 + static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 3)};
+    SolveRequest r;
+    r.budget = budget;
+    const SolveResult exact = ExactSolver(t, r).solve();
+    ASSERT_TRUE(exact.exact) << exact.why_not;
+    ValueOptions o;
+    o.budget = budget;
+    o.max_states = std::max<int64_t>(2, exact.states / 3);
+    const AssemblyValues v = compute_values(t, o);
+    if (v.robust.states == exact.states) continue;  // (solved within the limit after all)
+    EXPECT_LE(v.robust.lower, exact.value) << "seed " << seed;
+    if (v.robust.upper) {
+      EXPECT_GE(*v.robust.upper, exact.value) << "seed " << seed;
+    }
+    if (v.robust.exact()) {
+      EXPECT_EQ(*v.robust.value, exact.value) << "seed " << seed;
+    }
+    ++stopped;
+    // Raised: above T_nom's lower bound and the threshold search's proven lower end.
+    int before = v.nominal.lower;
+    if (const size_t at = v.robust.method.find("the threshold search proved ["); at != std::string::npos)
+      before = std::max(before, std::stoi(v.robust.method.substr(at + 29)));
+    raised += v.robust.method.rfind("threshold search", 0) != 0 && v.robust.lower > before;
+  }
+  EXPECT_GT(stopped, 50);
+  EXPECT_GT(raised, 5) << "the restricted games never raised the lower end";
+}
+
 // Solved past a state limit of one state, a quarter and half of those needed, a worst case that
 // bounds what it does not search is never below the exact one, nor unbounded; counts the
 // bounded searches, and those within twice the exact value.

@@ -1,11 +1,11 @@
 #pragma once
 // Bounds on the nominal makespan for tasks beyond the exact programme (and as a quick first
 // answer for every task). Below: the critical path, the load bound (the work of both agents
-// under the best fractional assignment: "half the total work" when both are as fast; then the
-// best whole assignment, best_load_split) and energetic reasoning (the work that must fit between operations' earliest starts and latest
-// ends). Above: list schedules (serial schedule generation with insertion, several priority
-// orders), which are also plans that can be played through the game. Since T_rob >= T_nom, the
-// lower bounds hold for the robust makespan too.
+// under the best fractional assignment: "half the total work" when both are as fast; then
+// under the best whole one, best_load_split) and energetic reasoning (the work that must fit
+// between operations' earliest starts and latest ends). Above: list schedules (serial schedule
+// generation with insertion, several priority orders), which are also plans that can be played
+// through the game. Since T_rob >= T_nom, the lower bounds hold for the robust makespan too.
 #include <cstdint>
 #include <vector>
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -111,6 +112,24 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
   return b;
 }
 
+// A proven lower bound on T_rob for the human's budgets in `o`, past the state limit: the exact
+// value or the threshold search's proven lower end (0 when neither). The threshold search needs
+// an upper end some rule is proven to achieve: the rules' exact worst cases for those budgets.
+int robust_lower_bound(const AssemblyTask& task, const Schedule& nominal_plan, int nominal_lower, const ValueOptions& o) {
+  SolveRequest request;
+  request.budget = o.budget;
+  request.max_states = o.max_states;
+  const SolveResult whole = ExactSolver(task, request).solve();
+  if (whole.exact) return static_cast<int>(whole.value);
+  std::optional<int> upper;
+  for (const BaselineValues& b : {baseline("critical-path", task, critical_path_rule(task), o),
+                                  baseline("nominal-plan", task, plan_rule(task, nominal_plan), o)})
+    if (b.worst && (!upper || *b.worst < *upper)) upper = b.worst;
+  if (!upper) return 0;
+  const SolveResult root = ExactSolver(task, request).robust_value_between(nominal_lower, *upper);
+  return static_cast<int>(root.exact ? root.value : root.lower);
+}
+
 }  // namespace
 
 AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOptions& o) {
@@ -164,9 +183,28 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
         out.robust.upper = root.upper;
       }
     }
+    // A human with less budget can do less (T_rob(K', D') <= T_rob(K, D) for K' <= K, D' <= D),
+    // and the game with only one budget is often within the programme's reach where the whole
+    // is not.
+    std::string restricted;
+    for (const HumanBudget less : {HumanBudget{0, o.budget.delay}, HumanBudget{o.budget.mistakes, 0}}) {
+      if (out.robust.exact() || less == o.budget) continue;
+      ValueOptions lesser = o;
+      lesser.budget = less;
+      AssemblyTask with_less = task;
+      with_less.human = less;
+      const int lower = robust_lower_bound(with_less, out.nominal_plan, out.nominal.lower, lesser);
+      if (lower <= 0) continue;
+      restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, lower);
+      if (lower > out.robust.lower) out.robust.lower = lower;
+      if (out.robust.upper && out.robust.lower == *out.robust.upper) out.robust.value = out.robust.lower;
+    }
+    if (!restricted.empty()) why += "; the human restricted: " + restricted;
     if (!out.robust.exact())
-      out.robust.method = "bounds: below, T_nom's lower bound (or the threshold search's); above, the best baseline's worst case "
-                          "(or the threshold search's); " + why;
+      out.robust.method = "bounds: below, T_nom's lower bound (or the threshold search's, or the value with the human restricted); "
+                          "above, the best baseline's worst case (or the threshold search's); " + why;
+    else if (!restricted.empty())
+      out.robust.method = "bounds meet: the value with the human restricted reaches the best baseline's worst case; " + why;
   }
   out.robust.seconds = since(robust_begin);
   out.seconds = since(begin);
