@@ -44,9 +44,21 @@ class Search {
     children_.resize(n_);
   }
 
-  bool run() {
+  bool run(bool probe) {
     if (best_.makespan <= lower_) return true;
     try {
+      // First the schedules that leave the children's order (earliest start first) at few
+      // places (limited discrepancy search): where the lower bound is the optimum, one of them
+      // often reaches it long before the full search would. Only schedules come of it, and its
+      // nodes are capped (the more operations, the dearer a probe); the full search then
+      // proves what it does not.
+      lds_nodes_left_ = probe ? kDiscrepancyNodes / std::max(1, n_) : 0;
+      for (discrepancies_ = 0; discrepancies_ <= kMostDiscrepancies && lds_nodes_left_ > 0; ++discrepancies_) {
+        seen_.clear();
+        dfs(0, -1);
+      }
+      discrepancies_ = kNoDiscrepancyLimit;
+      seen_.clear();
       dfs(0, -1);
     } catch (const Proven&) {
     } catch (const Stop&) {
@@ -128,6 +140,8 @@ class Search {
 
   void dfs(int t_last, int last_agent) {
     if (++nodes_ > max_nodes_ || ((nodes_ & 1023) == 0 && Clock::now() > deadline_)) throw Stop{};
+    const bool limited = discrepancies_ != kNoDiscrepancyLimit;
+    if (limited && --lds_nodes_left_ < 0) return;  // (every caller unwinds as the probe ends)
     if (placed_ == n_) {
       const int makespan = std::max(free_[0], free_[1]);  // each agent's last operation ends last
       if (makespan < best_.makespan) record(makespan);
@@ -169,11 +183,16 @@ class Search {
       if (tail_[p.x] != tail_[q.x]) return tail_[p.x] > tail_[q.x];
       return dur_[p.a][p.x] < dur_[q.a][q.x];
     });
-    for (const Child& c : children) {
+    for (size_t i = 0; i < children.size(); ++i) {
+      const Child c = children[i];  // (the buffer of this depth is refilled by the children's)
       if (c.s + dur_[c.a][c.x] + tail_[c.x] - minp_[c.x] >= best_.makespan) continue;  // best may have improved
+      const bool departs = limited && i > 0;  // from the children's order
+      if (departs && discrepancies_ == 0) break;
+      discrepancies_ -= departs;
       place(c.x, c.a, c.s);
       dfs(c.s, c.a);
       unplace(c.x, c.a);
+      discrepancies_ += departs;
     }
   }
 
@@ -211,6 +230,11 @@ class Search {
   }
 
   static constexpr size_t kMaxSeen = 4'000'000;  // about 200 MB of remembered nodes at most
+  static constexpr int kMostDiscrepancies = 2;
+  static constexpr int kNoDiscrepancyLimit = 1 << 30;
+  static constexpr int64_t kDiscrepancyNodes = 20'000'000;  // over the operations: its node cap
+  int discrepancies_ = kNoDiscrepancyLimit;  // departures from the children's order still allowed
+  int64_t lds_nodes_left_ = 0;
 
   struct Child {
     int x, a, s;  // start x on agent a at s
@@ -236,11 +260,11 @@ class Search {
 }  // namespace
 
 NominalSearch nominal_branch_and_bound(const AssemblyTask& task, const TimedPlan& start, int lower, int64_t max_nodes,
-                                       double max_seconds) {
+                                       double max_seconds, bool probe) {
   const auto begin = Clock::now();
   NominalSearch out;
   Search search(task, start, lower, max_nodes, max_seconds);
-  out.proven = search.run();
+  out.proven = search.run(probe);
   out.best = search.best();
   out.lower = out.proven ? out.best.makespan : std::min(lower, out.best.makespan);
   out.nodes = search.nodes();

@@ -23,8 +23,11 @@ struct NominalSearch {
 };
 
 // `start`: a schedule to beat (a list schedule); `lower`: a known lower bound. Stops unproven
-// after `max_nodes` nodes or `max_seconds`.
+// after `max_nodes` nodes or `max_seconds`. With `probe`, the search first tries the schedules
+// that leave its order at up to two places (a limited discrepancy search, capped in nodes),
+// which often reach a tight lower bound at once; a search continued after another is given
+// false (the same probes again would find nothing new).
 NominalSearch nominal_branch_and_bound(const AssemblyTask& task, const TimedPlan& start, int lower, int64_t max_nodes,
-                                       double max_seconds);
+                                       double max_seconds, bool probe = true);
 
 }  // namespace rarl

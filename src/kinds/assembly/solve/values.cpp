@@ -72,7 +72,8 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     return v;
   }
   const NominalSearch search = o.search_seconds > first_seconds
-                                   ? nominal_branch_and_bound(task, first.best, b.lower, o.search_nodes, o.search_seconds - first_seconds)
+                                   ? nominal_branch_and_bound(task, first.best, b.lower, o.search_nodes, o.search_seconds - first_seconds,
+                                                              /*probe=*/false)
                                    : first;
   if (proven(search, " (continued)")) return v;
   const std::string stopped = fmt::format("the branch and bound stopped after {:.1f} s", first.seconds + search.seconds);
