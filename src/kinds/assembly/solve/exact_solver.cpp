@@ -252,8 +252,6 @@ class Core {
       if (op.can(Agent::human)) longest_mistake_ = std::max<int64_t>(longest_mistake_, op.duration.human);
       longest_rework_ = std::max<int64_t>(longest_rework_, slow_rework);
       tail_after_.push_back(tail[x] - op.min_duration());
-      by_both_.push_back(op.can(Agent::robot) && op.can(Agent::human));
-      after_.push_back(op.after);
     }
     chain_end_.assign(n_, 0);
     end_.assign(n_, 0);
@@ -753,13 +751,12 @@ class Core {
   // it), plus the conflicts' free waits under simultaneous turns; -1 when some operation left
   // is open to only one agent.
   int64_t chain_left(const State<W>& s) const {
+    if (all_.minus(s.done).minus(robot_can_ & human_can_).any()) return -1;
     int64_t longest = 0, left = 0;
     for (int x : topological_) {
       if (s.done.test(x)) continue;
-      if (!by_both_[x]) return -1;
       int64_t from = 0;
-      for (OpIndex p : after_[x])
-        if (!s.done.test(p)) from = std::max(from, chain_end_[p]);
+      pred_[x].minus(s.done).each([&](int p) { from = std::max(from, chain_end_[p]); });
       const bool erring = s.h.kind == kMistake && s.h.op == x;
       chain_end_[x] = from + slowest_[x] + (erring || s.bad.test(x) ? slowest_rework_[x] : 0);
       longest = std::max(longest, chain_end_[x]);
@@ -919,9 +916,7 @@ class Core {
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
   std::vector<int64_t> slowest_, slowest_rework_;
-  std::vector<bool> by_both_;                // the operation is open to both agents
-  std::vector<std::vector<OpIndex>> after_;  // each operation's predecessors
-  mutable std::vector<int64_t> chain_end_;   // chain_left's longest chain ending at each operation
+  mutable std::vector<int64_t> chain_end_;  // chain_left's longest chain ending at each operation
   int64_t longest_mistake_ = 0, longest_rework_ = 0, leaf_bounds_ = 0;
   int64_t proven_[2] = {0, 0};
   int64_t unit_ = 1;            // one time unit as a value

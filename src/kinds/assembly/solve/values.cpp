@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
-#include <optional>
 
 #include <fmt/format.h>
 
@@ -113,22 +112,58 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
   return b;
 }
 
-// A proven lower bound on T_rob for the human's budgets in `o`, past the state limit: the exact
-// value or the threshold search's proven lower end (0 when neither). The threshold search needs
-// an upper end some rule is proven to achieve: the rules' exact worst cases for those budgets.
-int robust_lower_bound(const AssemblyTask& task, const Schedule& nominal_plan, int nominal_lower, const ValueOptions& o) {
+// T_rob for the human's budgets in `o`: the programme; past its state limit, the interval from
+// T_nom's lower bound to the best rule's worst case, narrowed by the threshold search for the
+// root value alone when that worst case is exact (the search starts from a value some robot is
+// proven to guarantee), its proven interval if it stops too. `why` says what stopped.
+struct RobustSearch {
+  ValueBounds bounds;
+  std::string why;
+  std::unique_ptr<ExactSolver> programme;  // its table, when the programme was exact
+  SolveResult whole;                       // the programme's result
+};
+
+RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineValues>& baselines, int nominal_lower,
+                           const ValueOptions& o) {
+  RobustSearch r;
   SolveRequest request;
   request.budget = o.budget;
   request.max_states = o.max_states;
-  const SolveResult whole = ExactSolver(task, request).solve();
-  if (whole.exact) return static_cast<int>(whole.value);
-  std::optional<int> upper;
-  for (const BaselineValues& b : {baseline("critical-path", task, critical_path_rule(task), o),
-                                  baseline("nominal-plan", task, plan_rule(task, nominal_plan), o)})
-    if (b.worst && (!upper || *b.worst < *upper)) upper = b.worst;
-  if (!upper) return 0;
-  const SolveResult root = ExactSolver(task, request).robust_value_between(nominal_lower, *upper);
-  return static_cast<int>(root.exact ? root.value : root.lower);
+  r.programme = std::make_unique<ExactSolver>(task, request);
+  r.whole = r.programme->solve();
+  ValueBounds& v = r.bounds;
+  v.states = r.whole.states;
+  if (r.whole.exact) {
+    v.value = v.lower = static_cast<int>(r.whole.value);
+    v.upper = v.value;
+    v.method = "dynamic programme";
+    return r;
+  }
+  r.programme.reset();  // its memory goes, as the threshold search needs its own
+  // T_rob >= T_nom, and no worse than what any robot rule guarantees.
+  v.lower = nominal_lower;
+  for (const auto& b : baselines)
+    if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!v.upper || *w < *v.upper)) v.upper = w;
+  r.why = "the dynamic programme stopped: " + r.whole.why_not;
+  const bool exact_upper =
+      v.upper && std::any_of(baselines.begin(), baselines.end(), [&](const BaselineValues& b) { return b.worst == v.upper; });
+  if (!exact_upper) return r;
+  const SolveResult root = ExactSolver(task, request).robust_value_between(v.lower, *v.upper);
+  v.states += root.states;
+  if (root.exact) {
+    v.value = v.lower = *v.upper = static_cast<int>(root.value);
+    v.method = fmt::format("threshold search, {} states; {}", root.states, r.why);
+  } else {
+    r.why += fmt::format("; the threshold search proved [{}, {}], then stopped: {}", root.lower, root.upper, root.why_not);
+    v.lower = root.lower;
+    v.upper = root.upper;
+  }
+  return r;
+}
+
+std::vector<BaselineValues> baselines_of(const AssemblyTask& task, const Schedule& nominal_plan, const ValueOptions& o) {
+  return {baseline("critical-path", task, critical_path_rule(task), o),
+          baseline("nominal-plan", task, plan_rule(task, nominal_plan), o)};
 }
 
 }  // namespace
@@ -142,48 +177,18 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   out.budget = o.budget;
   out.nominal = nominal_makespan(task, o, out.nominal_plan);
 
-  out.baselines.push_back(baseline("critical-path", task, critical_path_rule(task), o));
-  out.baselines.push_back(baseline("nominal-plan", task, plan_rule(task, out.nominal_plan), o));
+  out.baselines = baselines_of(task, out.nominal_plan, o);
 
   const auto robust_begin = Clock::now();
-  SolveRequest request;
-  request.budget = o.budget;
-  request.max_states = o.max_states;
-  auto solver = std::make_unique<ExactSolver>(task, request);
-  const SolveResult robust = solver->solve();
-  out.robust.states = robust.states;
-  if (robust.exact) {
-    out.robust.value = out.robust.lower = robust.value;
-    out.robust.upper = robust.value;
-    out.robust.method = "dynamic programme";
-    out.robust_line = play(task, solver_robot(*solver), solver_human(*solver)).schedule;
+  RobustSearch robust = search_robust(task, out.baselines, out.nominal.lower, o);
+  out.robust = robust.bounds;
+  if (robust.programme) {
+    ExactSolver& solver = *robust.programme;
+    out.robust_line = play(task, solver_robot(solver), solver_human(solver)).schedule;
     // The cooperative human never dawdles nor errs, so the task's own budgets do not bind it.
-    out.robust_cooperative = play(task, solver_robot(*solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
-    out.fastest_cooperative = robust.fastest_cooperative;
-  } else {
-    // T_rob >= T_nom, and no worse than what any robot rule guarantees.
-    out.robust.lower = out.nominal.lower;
-    for (const auto& b : out.baselines)
-      if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!out.robust.upper || *w < *out.robust.upper)) out.robust.upper = w;
-    std::string why = "the dynamic programme stopped: " + robust.why_not;
-    // The root value alone, between those bounds, by threshold search: its upper end must be a
-    // worst case some rule is proven to achieve (not only bounded).
-    const bool exact_upper = out.robust.upper && std::any_of(out.baselines.begin(), out.baselines.end(), [&](const BaselineValues& b) {
-                               return b.worst == out.robust.upper;
-                             });
-    if (exact_upper) {
-      solver = std::make_unique<ExactSolver>(task, request);
-      const SolveResult root = solver->robust_value_between(out.robust.lower, *out.robust.upper);
-      out.robust.states += root.states;
-      if (root.exact) {
-        out.robust.value = out.robust.lower = *out.robust.upper = root.value;
-        out.robust.method = fmt::format("threshold search, {} states; {}", root.states, why);
-      } else {
-        why += fmt::format("; the threshold search proved [{}, {}], then stopped: {}", root.lower, root.upper, root.why_not);
-        out.robust.lower = root.lower;
-        out.robust.upper = root.upper;
-      }
-    }
+    out.robust_cooperative = play(task, solver_robot(solver), rule_chooser(cooperative_human_rule(task), Agent::human)).end.t;
+    out.fastest_cooperative = robust.whole.fastest_cooperative;
+  } else if (!out.robust.exact()) {
     // A human with less budget can do less (T_rob(K', D') <= T_rob(K, D) for K' <= K, D' <= D),
     // and the game with only one budget is often within the programme's reach where the whole
     // is not.
@@ -194,18 +199,18 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
       lesser.budget = less;
       AssemblyTask with_less = task;
       with_less.human = less;
-      const int lower = robust_lower_bound(with_less, out.nominal_plan, out.nominal.lower, lesser);
-      if (lower <= 0) continue;
-      restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, lower);
-      if (lower > out.robust.lower) out.robust.lower = lower;
+      const ValueBounds r = search_robust(with_less, baselines_of(with_less, out.nominal_plan, lesser), out.nominal.lower, lesser).bounds;
+      if (!r.exact() && r.lower <= out.nominal.lower) continue;  // it learnt nothing
+      restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, r.lower);
+      if (r.lower > out.robust.lower) out.robust.lower = r.lower;
       if (out.robust.upper && out.robust.lower == *out.robust.upper) out.robust.value = out.robust.lower;
     }
-    if (!restricted.empty()) why += "; the human restricted: " + restricted;
+    if (!restricted.empty()) robust.why += "; the human restricted: " + restricted;
     if (!out.robust.exact())
       out.robust.method = "bounds: below, T_nom's lower bound (or the threshold search's, or the value with the human restricted); "
-                          "above, the best baseline's worst case (or the threshold search's); " + why;
-    else if (!restricted.empty())
-      out.robust.method = "bounds meet: the value with the human restricted reaches the best baseline's worst case; " + why;
+                          "above, the best baseline's worst case (or the threshold search's); " + robust.why;
+    else
+      out.robust.method = "bounds meet: the value with the human restricted reaches the best baseline's worst case; " + robust.why;
   }
   out.robust.seconds = since(robust_begin);
   out.seconds = since(begin);
