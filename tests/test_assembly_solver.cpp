@@ -666,7 +666,8 @@ ObservedPolicy idler(int n, bool last_part_first) {
 }
 
 // The same for a policy under the shield, which may hold and wait: bounded past the limit by
-// twice the work left plus one (work_bound).
+// the work, the starts and the delay left plus one (work_bound; with half the starts' term it
+// fails, as with the rule's bound).
 TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
   BoundsPastLimits count;
   for (uint64_t seed = 1; seed <= 300; ++seed) {

@@ -718,16 +718,18 @@ class Core {
   // human spends no delay. A rule never holds and never waits while an operation is open to it,
   // so no unit is idle (were both idle with nothing under way, the first operation not done in
   // precedence order would be open to an agent that can do it): the time left is at most the
-  // work left, every job at its slower agent's time: the jobs under way (and the human's wait),
-  // a start of every operation not done, a rework of every defective one, a mistake and its
-  // rework for each mistake left; plus the delay left. Each other unit takes one from that sum.
+  // work left (left_of), since each unit that is not idle takes at least one from that sum.
   // A shielded policy (robot_stalls) may idle, but never two units in a row: an idle unit is
   // (i) a once-in-a-row hold answered by a free human wait, after which the robot still has
   // work, the part is protected and every move left to it makes the next unit work or delay; or
   // (ii) a wait with no work for the robot nor the human, which the precedence graph allows
   // only while a hold ending now protects the human's one open part: the hold before it was not
   // (i) (the robot had no work), and the next unit the part is open and the human must take it,
-  // err or spend delay. So at most one idle unit per working one, plus one: 2 x work + 1.
+  // err or spend delay. No job is under way in an idle unit, so the working unit after it begins
+  // with a job's start or a unit of delay: the idle units are at most the jobs left to start
+  // (left_of) plus the delay left, plus one. So work + jobs + delay + 1, never more than
+  // 2 x work + 1 (every job and unit of delay is at least one unit of the work), and far less
+  // where the task times run to thousands.
   //
   // A rule's bound is halved, near enough, where every operation left is open to both agents:
   // count each unit's working agents (the human's delay as work), 2 or 1. The sum is at most the
@@ -741,8 +743,8 @@ class Core {
   // Under simultaneous turns a human whose start is lost to the robot's waits a unit for free,
   // at most once per start or rework of the robot's: that many more.
   int64_t work_bound(const State<W>& s) const {
-    const int64_t work = work_left(s);
-    if (policy_) return 2 * work + 1;
+    const auto [work, jobs] = left_of(s);
+    if (policy_) return work + jobs + s.d + 1;
     const int64_t chain = chain_left(s);
     return chain < 0 ? work : std::min(work, (work + chain) / 2);
   }
@@ -767,20 +769,27 @@ class Core {
     if (simultaneous_) longest += left + s.k + static_cast<int64_t>(s.bad.count());
     return longest;
   }
-  int64_t work_left(const State<W>& s) const {
-    int64_t work = s.d + s.k * (longest_mistake_ + longest_rework_);
+  // What is left to do: the work (every job at its slower agent's time: the jobs under way and
+  // the human's wait, a start of every operation not done, a rework of every defective one, a
+  // mistake and its rework for each mistake left, plus the delay left) and the jobs still to
+  // start among them.
+  struct Left {
+    int64_t work = 0, jobs = 0;
+  };
+  Left left_of(const State<W>& s) const {
+    Left left{s.d + s.k * (longest_mistake_ + longest_rework_), 2 * s.k};
     for (const Job* j : {&s.r, &s.h})
-      if (j->kind == kStart || j->kind == kMistake || j->kind == kRework) work += j->rem;
-    if (s.h.kind == kWait) work += s.h.rem;  // a unit of delay already spent but still running
+      if (j->kind == kStart || j->kind == kMistake || j->kind == kRework) left.work += j->rem;
+    if (s.h.kind == kWait) left.work += s.h.rem;  // a unit of delay already spent but still running
     for (int x = 0; x < n_; ++x) {
       if (s.done.test(x)) continue;
       const bool starting = (s.r.kind == kStart && s.r.op == x) || (s.h.kind == kStart && s.h.op == x);
       const bool erring = s.h.kind == kMistake && s.h.op == x;
       const bool reworking = (s.r.kind == kRework && s.r.op == x) || (s.h.kind == kRework && s.h.op == x);
-      if (!starting) work += slowest_[x];
-      if (erring || (s.bad.test(x) && !reworking)) work += slowest_rework_[x];
+      if (!starting) left.work += slowest_[x], ++left.jobs;
+      if (erring || (s.bad.test(x) && !reworking)) left.work += slowest_rework_[x], ++left.jobs;
     }
-    return work;
+    return left;
   }
 
   // Whether the human decides at s: first, under alternating turns; knowing the robot's choice,
