@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "assembly_tasks.hpp"
 #include "assembly_values.hpp"
 #include "kinds/assembly/assembly_eval.hpp"
+#include "kinds/assembly/learned_robot.hpp"
 #include "kinds/assembly/assembly_humans.hpp"
 #include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
@@ -788,6 +790,50 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
   EXPECT_GT(past_limit, 30);
 }
 
+// A policy whose batched answer departs from its one-state answer at a near tie, as a network's
+// may by rounding: the first observation float is its greedy action's probability in a batch;
+// asked alone it takes action 1 only above one half, else action 2.
+class RoundingPolicy final : public Policy {
+ public:
+  int alone = 0;
+  void act(std::span<const float> observations, std::span<const uint8_t>, int n, bool, std::span<int32_t> actions,
+           std::span<float> log_probs, std::span<float>) override {
+    for (int i = 0; i < n; ++i) {
+      actions[i] = 1;
+      if (!log_probs.empty()) log_probs[i] = std::log(observations[static_cast<size_t>(i) * kObs]);
+    }
+  }
+  int32_t greedy_action(std::span<const float> observation, std::span<const uint8_t>) override {
+    ++alone;
+    return observation[0] > 0.5f ? 1 : 2;
+  }
+  Decision decide(std::span<const float>, std::span<const uint8_t>) override { return {}; }
+  int num_actions() const override { return 3; }
+  int observation_size() const override { return kObs; }
+  std::string save_policy() const override { return {}; }
+  void load_policy(std::string_view) override {}
+  static constexpr size_t kObs = 2;
+};
+
+// A certificate's batched asks answer as the robot plays, one state at a time: every row equals
+// its one-state answer, and only the rows near a tie are asked again alone.
+TEST(AssemblySolver, ACertificatesBatchedAsksAnswerAsTheRobotPlays) {
+  RoundingPolicy policy;
+  const ObservedPolicies as_played = learned_policies_as_played(policy);
+  const std::vector<float> p = {0.2f, 0.49f, 0.5f, 0.505f, 0.52f, 0.7f, 0.99f, 1.0f};
+  const int n = static_cast<int>(p.size());
+  std::vector<float> observations;
+  for (float x : p) observations.insert(observations.end(), {x, 0.0f});
+  const std::vector<uint8_t> masks(static_cast<size_t>(n) * 3, 1);
+  std::vector<int32_t> actions(static_cast<size_t>(n), -1);
+  as_played(observations, masks, n, actions);
+  EXPECT_EQ(policy.alone, 4);  // 0.2, 0.49, 0.5 and 0.505: within the margin of one half
+  for (int i = 0; i < n; ++i) {
+    const std::span<const float> row(&observations[static_cast<size_t>(i) * RoundingPolicy::kObs], RoundingPolicy::kObs);
+    EXPECT_EQ(actions[i], policy.greedy_action(row, {})) << "probability " << p[i];
+  }
+}
+
 // Under the shield no robot policy can keep the assembly from finishing: a policy that holds
 // whenever its mask lets it, else waits, else takes the last legal move, has a finite worst
 // case on every random task (without the shield it is stalled for ever by a human who waits).
@@ -837,4 +883,32 @@ TEST(AssemblySolver, TaskTimesInTheThousandsDoNotOverflowTheStack) {
 }
 
 }  // namespace
+// Past the limit the states bounded are those a breadth-first gathering of half the limit did
+// not reach, so no leaf stays next to the root: on hundreds of random tasks, what the bound adds
+// to the exact worst case is far less than what the root's own bound adds (measured 0.71 of it;
+// bounding whatever a depth-first search meets once its table is full, with all the states,
+// 0.95).
+TEST(AssemblySolver, PastTheLimitTheBoundedStatesAreABreadthFirstFrontier) {
+  int64_t slack = 0, root_slack = 0;
+  int cases = 0;
+  for (uint64_t seed = 1; seed <= 400; ++seed) {
+    std::mt19937_64 rng(seed * 104729);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const PriorityRule rule = critical_path_rule(t);
+    SolveRequest r = worst_case_of(rule, rng);
+    r.bound_past_limit = true;
+    const SolveResult exact = ExactSolver(t, r).solve();
+    ASSERT_TRUE(exact.exact) << "seed " << seed;
+    if (exact.value >= kUnbounded || exact.states < 8) continue;
+    r.max_states = 1;  // nothing gathered: the root itself is bounded
+    const int64_t at_root = ExactSolver(t, r).solve().upper;
+    r.max_states = exact.states / 2;
+    const int64_t bounded = ExactSolver(t, r).solve().upper;
+    ASSERT_GE(bounded, exact.value) << "seed " << seed;
+    slack += bounded - exact.value, root_slack += at_root - exact.value, ++cases;
+  }
+  EXPECT_GT(cases, 300);
+  EXPECT_LT(static_cast<double>(slack), 0.8 * static_cast<double>(root_slack)) << slack << " against " << root_slack;
+}
+
 }  // namespace rarl

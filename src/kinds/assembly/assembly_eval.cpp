@@ -32,13 +32,15 @@ static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
 
 WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states) {
   WorstCase w;
-  // One state at a time, as the robot decides when it plays (a batch's rows may round apart
-  // from it at a near tie): the certificate is of the policy that is deployed.
+  // The robot as it decides when it plays (one state at a time; batches only where a row's
+  // answer cannot differ): the certificate is of the policy that is deployed.
   const ObservedPolicy policy = learned_policy(*run.robot);
+  const ObservedPolicies batched = learned_policies_as_played(*run.robot);
   SolveRequest request;
   request.objective = Objective::worst_case;
   request.budget = budget;
   request.policy = &policy;
+  request.policies = &batched;
   request.max_states = max_states;
   request.bound_past_limit = true;
   const AssemblyTask task = with_budget(assembly_task(run), budget);

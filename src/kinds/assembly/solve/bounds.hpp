@@ -50,6 +50,9 @@ TimedPlan serial_schedule(const AssemblyTask& task, const std::vector<double>& p
 // With `agents`, each operation goes to its given agent.
 TimedPlan list_schedule(const AssemblyTask& task, int orders = 64, uint64_t seed = 1, int target = 0,
                         const std::vector<Agent>* agents = nullptr);
+// How many the nominal search tries when the bounds and a first second of branch and bound leave
+// a gap open (nominal_bounds itself tries fewer).
+constexpr int kMoreOrders = 20000;
 
 struct NominalBounds {
   int critical_path = 0, load = 0, energetic = 0;

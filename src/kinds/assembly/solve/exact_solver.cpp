@@ -225,6 +225,13 @@ class Core {
       if (req.policy) {
         policy_ = *req.policy;
         if (req.policies) policies_ = *req.policies;
+        // Bounded past the limit, the search first gathers its states (gather()): a policy given
+        // one state at a time is asked there, a state at a time, and its answers kept.
+        if (!policies_ && req.bound_past_limit)
+          policies_ = [one = policy_](std::span<const float> obs, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) {
+            const size_t o = obs.size() / static_cast<size_t>(n), m = masks.size() / static_cast<size_t>(n);
+            for (int i = 0; i < n; ++i) actions[static_cast<size_t>(i)] = one(obs.subspan(i * o, o), masks.subspan(i * m, m));
+          };
         max_states_ = req.max_states;
         observer_.emplace(t);
         bound_past_limit_ = req.bound_past_limit;
@@ -232,6 +239,7 @@ class Core {
         throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
       } else {
         rank_ = req.robot->rank;
+        max_states_ = req.max_states;
         bound_past_limit_ = req.bound_past_limit;
       }
     }
@@ -323,7 +331,10 @@ class Core {
     if (depth > kMaxDepth)
       throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
     const Key<W> key = pack(s);
-    if (bound_past_limit_ && table_.full() && !table_.lookup(key)) {
+    // Past the limit: the states the gathering did not reach (gather()), or, with no gathering,
+    // those that find the table full.
+    const auto outside = [&] { return gathering_full_ ? !gathered_.lookup(key) : table_.full() && !table_.lookup(key); };
+    if (bound_past_limit_ && outside()) {
       ++leaf_bounds_;  // past the limit: a bound instead of a search
       return work_bound(s);
     }
@@ -469,18 +480,23 @@ class Core {
   }
 
  public:
-  // Before a search from `root` (worst_case with a batched policy): the states reachable from
-  // it, gathered breadth first through the same moves as expand(), the robot's decisions of
-  // each wave asked in one batch and kept for policy_choice. Every state gathered but the roots
-  // is one the search will put in its table (it meets every reachable state), so past
-  // max_states gathered the search would stop: without bounds past the limit it stops now; with
-  // them it goes on, asking one state at a time what the gathering did not reach.
+  // Before a search from `root` (worst_case with a batched policy, or bounded past the limit):
+  // the states reachable from it, gathered breadth first through the same moves as expand(),
+  // a policy's decisions of each wave asked in one batch and kept for policy_choice. Every state
+  // gathered but the roots is one the search will put in its table (it meets every reachable
+  // state), so past max_states gathered the search would stop: without bounds past the limit it
+  // stops now. With them, the search bounds every state the gathering did not reach (value()),
+  // so its leaves are a breadth-first frontier: a depth-first search that bounds what it meets
+  // once its table is full leaves states next to the root unsearched, whose bound is nearly
+  // the root's own (the rules' on the study's 50-operation product: 197 with 4 M states or with
+  // 20 M; 192 with these leaves). Both tables then hold the same states: half the limit each.
   void gather(const State<W>& root) {
-    if (!policies_ || gathering_full_) return;
+    if ((!policies_ && !bound_past_limit_) || gathering_full_) return;
+    const int64_t limit = bound_past_limit_ ? max_states_ / 2 : max_states_;
     std::vector<State<W>> todo, deciding;
     const auto meet = [&](const State<W>& c) {  // each state once, as value() meets it
       if (gathering_full_) return false;
-      if (gathered_.used() >= max_states_ + roots_) {
+      if (gathered_.used() >= limit + roots_) {
         gathering_full_ = true;
         return false;
       }
@@ -511,10 +527,12 @@ class Core {
           else after(child);
         });
       }
-      ask_in_batches(deciding);
+      if (policies_) ask_in_batches(deciding);
       for (size_t k = 0; k < deciding.size(); ++k) {
         const State<W>& s = deciding[k];
-        const State<W> child = robot_applied(s, action_at(batch_actions_[k], n_), instant(s));
+        const Instant now = instant(s);
+        const AssemblyAction a = policies_ ? action_at(batch_actions_[k], n_) : rule_choice(s, now.ready);
+        const State<W> child = robot_applied(s, a, now);
         if (!alternating_ && s.h.kind == kFree) meet(child);
         else after(child);
       }

@@ -50,8 +50,15 @@ ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Sc
     return true;
   };
   const double first_seconds = std::min(1.0, o.search_seconds);
-  const NominalSearch first = nominal_branch_and_bound(task, b.best, b.lower, o.search_nodes, first_seconds);
+  NominalSearch first = nominal_branch_and_bound(task, b.best, b.lower, o.search_nodes, first_seconds);
   if (proven(first, "")) return v;
+  // What is left open is worth the many list schedules nominal_bounds leaves out: a better start
+  // for the rest of the search, and the upper end if nothing closes the gap.
+  if (TimedPlan more = list_schedule(task, kMoreOrders, 4, b.lower); more.makespan < first.best.makespan) {
+    first.best = std::move(more);
+    plan = first.best.schedule;
+    v.upper = first.best.makespan;
+  }
   // The programme walks time one unit at a time: with makespans of thousands of units it only
   // fills its table (tens of seconds) before it stops, and is not tried.
   SolveRequest request;
