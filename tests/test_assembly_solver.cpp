@@ -530,9 +530,10 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
 // The threshold search's T_rob equals the full programme's on hundreds of random tasks of
 // 4 to 7 operations, every rule setting, searched between T_nom and the critical-path rule's
 // worst case, with fewer states; and stopped by the state limit half-way, the interval it
-// proved holds T_rob.
+// proved holds T_rob. With half the states its questions need in all, some searches still end
+// exact, each question that finds the table full asked again on an empty one.
 TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
-  int checked = 0, stopped = 0, stronger = 0;
+  int checked = 0, stopped = 0, stronger = 0, asked_again = 0;
   int64_t full_states = 0, threshold_states = 0;
   for (uint64_t seed = 1; seed <= 240; ++seed) {
     std::mt19937_64 rng(seed * 7919);
@@ -550,16 +551,21 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     ASSERT_TRUE(root.exact) << root.why_not;
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
     // Stopped part-way by the state limit, it still proves an interval around T_rob.
-    SolveRequest small = r;
-    small.max_states = std::max<int64_t>(2, root.states / 2);
-    const SolveResult part = ExactSolver(t, small).robust_value_between(nominal(t), upper);
-    if (!part.exact) {
-      EXPECT_LE(part.lower, exact.value) << "seed " << seed;
-      EXPECT_GE(part.upper, exact.value) << "seed " << seed;
-      EXPECT_GE(part.lower, nominal(t));
-      EXPECT_LE(part.upper, upper);
-      ++stopped;
-      stronger += part.lower > nominal(t);
+    for (const int64_t limit : {root.states / 2, root.states * 3 / 4}) {
+      SolveRequest small = r;
+      small.max_states = std::max<int64_t>(2, limit);
+      const SolveResult part = ExactSolver(t, small).robust_value_between(nominal(t), upper);
+      if (!part.exact) {
+        EXPECT_LE(part.lower, exact.value) << "seed " << seed;
+        EXPECT_GE(part.upper, exact.value) << "seed " << seed;
+        EXPECT_GE(part.lower, nominal(t));
+        EXPECT_LE(part.upper, upper);
+        stopped += limit == root.states / 2;
+        stronger += limit == root.states / 2 && part.lower > nominal(t);
+      } else {
+        EXPECT_EQ(part.value, exact.value) << "seed " << seed;
+        ++asked_again;
+      }
     }
     full_states += exact.states;
     threshold_states += root.states;
@@ -569,6 +575,7 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   EXPECT_LT(threshold_states, full_states);
   EXPECT_GT(stopped, 100);
   EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
+  EXPECT_GT(asked_again, 40);  // measured 89 of the 480 searches
 }
 
 // Past the state limit T_rob's interval holds the exact value, with its lower end raised above

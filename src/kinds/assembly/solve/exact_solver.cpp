@@ -208,6 +208,7 @@ class Core {
  public:
   Core(const AssemblyTask& t, const SolveRequest& req)
       : n_(t.size()), objective_(req.objective), budget_(req.budget), known_(req.max_states), table_(req.max_states) {
+    max_states_limit_ = req.max_states;
     // The nominal problem is one controller for both agents: the order of their choices within
     // an instant changes nothing, so it uses the alternating structure whatever the turns.
     simultaneous_ = t.rules.turns == Turns::simultaneous;
@@ -410,16 +411,33 @@ class Core {
     int64_t& lo = proven_[0];
     int64_t& hi = proven_[1];
     lo = std::max(lower, lower_bound(s0)), hi = upper;
-    if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
+    if (!within_at_root(s0, hi)) throw std::logic_error("the upper bound given is not guaranteed");
     while (lo < hi) {
       const int64_t mid = lo + (hi - lo) / 2;
-      if (within(s0, mid, 0)) hi = mid;
+      if (within_at_root(s0, mid)) hi = mid;
       else lo = mid + 1;
     }
     return lo;
   }
   std::pair<int64_t, int64_t> threshold_interval() const { return {proven_[0], proven_[1]}; }
-  int64_t threshold_states() const { return known_.used(); }
+  int64_t threshold_states() const { return earlier_threshold_states_ + known_.used(); }
+
+  // One question of the threshold search. Its table keeps what every earlier question proved,
+  // which speeds the later ones but also fills the table: a question that finds it full is asked
+  // once more on an empty one (what is in the table is only a cache of proven intervals), where
+  // it may fit (on a 35-operation product the search needed 4.33 M states in all, one more than
+  // the default limit, and no question alone as many).
+  bool within_at_root(const State<W>& s0, int64_t budget) {
+    const int64_t before = known_.used();
+    try {
+      return within(s0, budget, 0);
+    } catch (const StateLimit&) {
+      if (before == 0) throw;
+      earlier_threshold_states_ += known_.used();
+      known_ = Table<W>(max_states_limit_);
+      return within(s0, budget, 0);
+    }
+  }
 
  private:
   Bits<W> worked(const State<W>& s) const {
@@ -939,6 +957,8 @@ class Core {
   std::vector<OpIndex> topological_;
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   Table<W> known_;
+  int64_t max_states_limit_ = 0;          // known_'s limit, to start it again empty
+  int64_t earlier_threshold_states_ = 0;  // in tables that within_at_root started again
   // worst_case past the state limit: each operation's slower time and rework, the longest
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
