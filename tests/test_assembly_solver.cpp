@@ -560,8 +560,7 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
         EXPECT_GE(part.upper, exact.value) << "seed " << seed;
         EXPECT_GE(part.lower, nominal(t));
         EXPECT_LE(part.upper, upper);
-        stopped += limit == root.states / 2;
-        stronger += limit == root.states / 2 && part.lower > nominal(t);
+        if (limit == root.states / 2) ++stopped, stronger += part.lower > nominal(t);  // counted at half the states
       } else {
         EXPECT_EQ(part.value, exact.value) << "seed " << seed;
         ++asked_again;
@@ -889,7 +888,6 @@ TEST(AssemblySolver, TaskTimesInTheThousandsDoNotOverflowTheStack) {
   EXPECT_GT(robust_result.value, 20'000);  // an episode of tens of thousands of time units
 }
 
-}  // namespace
 // Past the limit the states bounded are those a breadth-first gathering of half the limit did
 // not reach, so no leaf stays next to the root: on hundreds of random tasks, what the bound adds
 // to the exact worst case is far less than what the root's own bound adds (measured 0.71 of it;
@@ -917,5 +915,7 @@ TEST(AssemblySolver, PastTheLimitTheBoundedStatesAreABreadthFirstFrontier) {
   EXPECT_GT(cases, 300);
   EXPECT_LT(static_cast<double>(slack), 0.8 * static_cast<double>(root_slack)) << slack << " against " << root_slack;
 }
+
+}  // namespace
 
 }  // namespace rarl

@@ -151,6 +151,12 @@ class Table {
   }
   int64_t used() const { return used_; }
   bool full() const { return used_ >= max_states_; }
+  // Empty again, its memory given back; the limit stays.
+  void clear() {
+    slots_ = {};
+    mask_ = 0;
+    used_ = 0;
+  }
   // The entry of a state already in the table, else null (nothing is inserted).
   const Entry* lookup(const Key<W>& k) const {
     if (slots_.empty()) return nullptr;
@@ -207,8 +213,7 @@ template <int W>
 class Core {
  public:
   Core(const AssemblyTask& t, const SolveRequest& req)
-      : n_(t.size()), objective_(req.objective), budget_(req.budget), known_(req.max_states), table_(req.max_states) {
-    max_states_limit_ = req.max_states;
+      : n_(t.size()), objective_(req.objective), budget_(req.budget), max_states_(req.max_states), known_(req.max_states), table_(req.max_states) {
     // The nominal problem is one controller for both agents: the order of their choices within
     // an instant changes nothing, so it uses the alternating structure whatever the turns.
     simultaneous_ = t.rules.turns == Turns::simultaneous;
@@ -233,14 +238,12 @@ class Core {
             const size_t o = obs.size() / static_cast<size_t>(n), m = masks.size() / static_cast<size_t>(n);
             for (int i = 0; i < n; ++i) actions[static_cast<size_t>(i)] = one(obs.subspan(i * o, o), masks.subspan(i * m, m));
           };
-        max_states_ = req.max_states;
         observer_.emplace(t);
         bound_past_limit_ = req.bound_past_limit;
       } else if (!req.robot || static_cast<int>(req.robot->rank.size()) != n_) {
         throw std::invalid_argument("worst_case needs a robot rule with a rank per operation, or a policy");
       } else {
         rank_ = req.robot->rank;
-        max_states_ = req.max_states;
         bound_past_limit_ = req.bound_past_limit;
       }
     }
@@ -434,7 +437,7 @@ class Core {
     } catch (const StateLimit&) {
       if (before == 0) throw;
       earlier_threshold_states_ += known_.used();
-      known_ = Table<W>(max_states_limit_);
+      known_.clear();
       return within(s0, budget, 0);
     }
   }
@@ -956,9 +959,9 @@ class Core {
   // fastest rework, the longest path after it; scratch for the ends; the known intervals.
   std::vector<OpIndex> topological_;
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
+  int64_t max_states_;  // the state limit of each table (gather() takes up to it, or half)
   Table<W> known_;
-  int64_t max_states_limit_ = 0;          // known_'s limit, to start it again empty
-  int64_t earlier_threshold_states_ = 0;  // in tables that within_at_root started again
+  int64_t earlier_threshold_states_ = 0;  // held by known_ before within_at_root emptied it
   // worst_case past the state limit: each operation's slower time and rework, the longest
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
@@ -986,7 +989,6 @@ class Core {
   std::optional<Observer> observer_;
   // The batched policy, the states gathered for it and the robot's answers (gather()).
   ObservedPolicies policies_;
-  int64_t max_states_ = 0;
   // Every state gathered, with the robot's answer where it decides (value: the action index,
   // else -1). A flat table, not nodes: small allocations between the network's large buffers
   // kept the freed buffers from being reused (measured 8.5 KB of heap per state gathered).
