@@ -99,7 +99,7 @@ void BM_RobustThreshold(benchmark::State& state) {
   for (auto _ : state) {
     SolveRequest r;
     r.budget = {1, 2};
-    const SolveResult res = ExactSolver(task, r).robust_value_between(t_nom, upper);
+    const SolveResult res = ExactSolver(task, r).root_value_between(t_nom, upper);
     states = res.states;
     value = res.value;
   }

@@ -250,7 +250,7 @@ TEST_P(AssemblyBruteForce, SolverEqualsTheReference) {
     SolveRequest r;
     r.budget = {c.k, c.d};
     if (t_worst < kUnbounded) {
-      EXPECT_EQ(ExactSolver(c.task, r).robust_value_between(t_nom, t_worst).value, t_rob);
+      EXPECT_EQ(ExactSolver(c.task, r).root_value_between(t_nom, t_worst).value, t_rob);
     }
   }
 
@@ -547,14 +547,14 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     const PriorityRule rule = critical_path_rule(t);
     const int upper = worst(t, rule, budget.mistakes, budget.delay);
     if (upper == kUnbounded) continue;
-    const SolveResult root = ExactSolver(t, r).robust_value_between(nominal(t), upper);
+    const SolveResult root = ExactSolver(t, r).root_value_between(nominal(t), upper);
     ASSERT_TRUE(root.exact) << root.why_not;
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
     // Stopped part-way by the state limit, it still proves an interval around T_rob.
     for (const int64_t limit : {root.states / 2, root.states * 3 / 4}) {
       SolveRequest small = r;
       small.max_states = std::max<int64_t>(2, limit);
-      const SolveResult part = ExactSolver(t, small).robust_value_between(nominal(t), upper);
+      const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper);
       if (!part.exact) {
         EXPECT_LE(part.lower, exact.value) << "seed " << seed;
         EXPECT_GE(part.upper, exact.value) << "seed " << seed;
@@ -686,6 +686,43 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
   }
   EXPECT_GT(count.bounded, 200);
   EXPECT_GT(count.tight, 0);
+}
+
+// The worst case of a fixed robot by threshold search (the root value alone, each state's work
+// bound cutting the questions it already answers) equals the full programme's, for the
+// critical-path rule and for a policy under the shield that idles wherever it may, on hundreds
+// of random tasks of every rule setting, with fewer states for the rule; stopped by the state
+// limit half-way, the interval it proved holds the value.
+TEST(AssemblySolver, TheWorstCaseByThresholdSearchEqualsTheFullProgramme) {
+  int checked = 0, stopped = 0;
+  int64_t full_states = 0, threshold_states = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 3571);
+    const AssemblyTask t = random_rules_task(rng, seed);
+    const PriorityRule rule = critical_path_rule(t);
+    const ObservedPolicy policy = idler(t.size(), seed % 2 == 1);
+    for (const bool of_rule : {true, false}) {
+      const SolveRequest r = of_rule ? worst_case_of(rule, rng) : worst_case_of(policy, rng);
+      const SolveResult exact = ExactSolver(t, r).solve();
+      ASSERT_TRUE(exact.exact) << exact.why_not;
+      const std::string where = "seed " + std::to_string(seed) + (of_rule ? " rule" : " policy");
+      const SolveResult root = ExactSolver(t, r).root_value_between(0, kUnbounded);
+      ASSERT_TRUE(root.exact) << root.why_not;
+      EXPECT_EQ(root.value, exact.value) << where;
+      SolveRequest small = r;
+      small.max_states = std::max<int64_t>(2, root.states / 2);
+      if (const SolveResult part = ExactSolver(t, small).root_value_between(0, kUnbounded); !part.exact) {
+        EXPECT_LE(part.lower, exact.value) << where;
+        EXPECT_GE(part.upper, exact.value) << where;
+        ++stopped;
+      }
+      if (of_rule) full_states += exact.states, threshold_states += root.states;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 600);
+  EXPECT_GT(stopped, 100);
+  EXPECT_LT(threshold_states, full_states);
 }
 
 // What the shield costs: nothing under alternating turns (T_nom, T_rob and the robust-then-fast

@@ -400,20 +400,21 @@ class Core {
     return best;
   }
 
-  // The root value by threshold search, for the robust objective: "can the robot guarantee
-  // to finish within B?" answered for B between the bounds given (bisected), each answer cut
-  // short as soon as it is known (one robot move that succeeds, one human move that defeats it),
-  // and cut at once where a lower bound on the time to go exceeds the budget. Each state keeps
-  // the interval its value is known to lie in, across the bisection's steps. Only the worst case
-  // is searched (not the cooperative makespan), and no table of values is left to play from.
-  // `upper` must be a value the robot is known to guarantee (a rule's exact worst case).
-  // What the bisection has proven is kept as it goes: stopped part-way (the state limit), the
-  // interval is still an exact statement about T_rob.
+  // The root value by threshold search: "can the robot guarantee to finish within B?" answered
+  // for B between the bounds given (bisected), each answer cut short as soon as it is known (one
+  // robot move that succeeds, one human move that defeats it), and cut at once where a lower
+  // bound on the time to go exceeds the budget or, for a fixed robot (worst_case), its work
+  // bound is within it. Each state keeps the interval its value is known to lie in, across the
+  // bisection's steps. Only the worst case is searched (not the cooperative makespan), and no
+  // table of values is left to play from. For the robust objective `upper` must be a value the
+  // robot is known to guarantee (a rule's exact worst case); for worst_case the work bound
+  // stands in for it where lower. What the bisection has proven is kept as it goes: stopped
+  // part-way (the state limit), the interval is still an exact statement about the value.
   int64_t threshold_value(int64_t lower, int64_t upper) {
     const State<W> s0 = start();
     int64_t& lo = proven_[0];
     int64_t& hi = proven_[1];
-    lo = std::max(lower, lower_bound(s0)), hi = upper;
+    lo = std::max(lower, lower_bound(s0)), hi = std::min(upper, first_upper(s0));
     if (!within_at_root(s0, hi)) throw std::logic_error("the upper bound given is not guaranteed");
     while (lo < hi) {
       const int64_t mid = lo + (hi - lo) / 2;
@@ -429,13 +430,16 @@ class Core {
   // which speeds the later ones but also fills the table: a question that finds it full is asked
   // once more on an empty one (what is in the table is only a cache of proven intervals), where
   // it may fit (on a 35-operation product the search needed 4.33 M states in all, one more than
-  // the default limit, and no question alone as many).
+  // the default limit, and no question alone as many). Not for a fixed robot's worst case: there
+  // one question (the one at the value) takes nearly all the states, and a search that stops
+  // is followed by the bounded programme (values.cpp), so a second try would double the time
+  // spent where it fails (the study's 50-operation product: 9.8 s in all against 4.7 s).
   bool within_at_root(const State<W>& s0, int64_t budget) {
     const int64_t before = known_.used();
     try {
       return within(s0, budget, 0);
     } catch (const StateLimit&) {
-      if (before == 0) throw;
+      if (before == 0 || objective_ == Objective::worst_case) throw;
       earlier_threshold_states_ += known_.used();
       known_.clear();
       return within(s0, budget, 0);
@@ -847,7 +851,7 @@ class Core {
       throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
     const Key<W> key = pack(s);
     auto* e = &known_.insert(key);
-    if (e->mark != Table<W>::kDone) e->mark = Table<W>::kDone, e->value = interval(lower_bound(s), kNoUpper);
+    if (e->mark != Table<W>::kDone) e->mark = Table<W>::kDone, e->value = interval(lower_bound(s), first_upper(s));
     if ((e->value & kNoUpper) <= budget) return true;
     if ((e->value >> 32) > budget) return false;
     const bool ok = with_stack_room([&] { return within_expand(s, budget, depth); });
@@ -857,6 +861,12 @@ class Core {
     else lower = std::max(lower, budget + 1);
     e->value = interval(lower, upper);
     return ok;
+  }
+
+  // What is known of a state's time to go before it is searched: for a fixed robot (a rule, or
+  // a policy under the shield) work_bound, else nothing.
+  int64_t first_upper(const State<W>& s) const {
+    return objective_ == Objective::worst_case ? std::min(work_bound(s), kNoUpper) : kNoUpper;
   }
 
   bool within_after(State<W> s, int64_t budget, int depth) {
@@ -1146,11 +1156,11 @@ AssemblyAction ExactSolver::best_human(const AssemblyEpisode& ep, AssemblyView v
   return impl_->guarded([&] { return impl_->core->best_human(ep, view, robot_now); });
 }
 
-SolveResult ExactSolver::robust_value_between(int lower, int upper) {
+SolveResult ExactSolver::root_value_between(int lower, int upper) {
   SolveResult r;
   const auto begin = std::chrono::steady_clock::now();
   try {
-    if (impl_->request.objective != Objective::robust) throw std::logic_error("the threshold search is for the robust objective");
+    if (impl_->request.objective == Objective::nominal) throw std::logic_error("the threshold search is for the robust and worst-case objectives");
     r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper); }));
     r.exact = true;
   } catch (const std::runtime_error& e) {

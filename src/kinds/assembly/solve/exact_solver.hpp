@@ -110,10 +110,13 @@ class ExactSolver {
   // robust-then-fast move (a rule corrected only where it would lose the guarantee).
   AssemblyAction robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred);
 
-  // T_rob alone (robust objective), by threshold search between a lower bound and a value
-  // some robot is known to guarantee (a rule's exact worst case): often far fewer states than
-  // solve(), which computes every state's value. The solver's other answers do not use it.
-  SolveResult robust_value_between(int lower, int upper);
+  // The root value alone, by threshold search between a lower bound and an upper one: often far
+  // fewer states than solve(), which computes every state's value. Robust objective (T_rob):
+  // `upper` must be a value some robot is known to guarantee (a rule's exact worst case).
+  // worst_case (T_worst of a rule, or of a policy under the shield): any upper bound, kUnbounded
+  // included, as the work bound (work_bound) prunes the states whose time to go it proves
+  // within the question's budget. The solver's other answers do not use it.
+  SolveResult root_value_between(int lower, int upper);
 
   int64_t states() const;
 

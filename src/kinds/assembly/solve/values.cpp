@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <memory>
 
 #include <fmt/format.h>
@@ -110,11 +111,20 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
   request.budget = o.budget;
   request.robot = &rule;
   request.max_states = o.max_states;
-  request.bound_past_limit = true;
-  const SolveResult worst = ExactSolver(task, request).solve();
-  if (worst.exact) b.worst = worst.value;
-  else if (worst.upper > 0 && worst.upper < kUnbounded) b.worst_upper = worst.upper;
-  b.states = worst.states;
+  // The root value alone first: the threshold search needs a half to a fifth of the programme's
+  // states (the study's 50-operation product: 22 M against 43 M). Stopped, the programme bounds
+  // the states past the limit for an upper bound.
+  const SolveResult root = ExactSolver(task, request).root_value_between(0, kUnbounded);
+  b.states = root.states;
+  if (root.exact) {
+    b.worst = root.value;
+  } else {
+    request.bound_past_limit = true;
+    const SolveResult worst = ExactSolver(task, request).solve();
+    b.states += worst.states;
+    if (worst.exact) b.worst = worst.value;
+    else if (const int upper = std::min(worst.upper, root.upper); upper > 0 && upper < kUnbounded) b.worst_upper = upper;
+  }
   b.seconds = since(begin);
   return b;
 }
@@ -130,8 +140,9 @@ struct RobustSearch {
   SolveResult whole;                       // the programme's result
 };
 
-RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineValues>& baselines, int nominal_lower,
-                           const ValueOptions& o) {
+// The baselines are asked for only when the programme stops (`baselines_of`, below).
+RobustSearch search_robust(const AssemblyTask& task, const std::function<std::vector<BaselineValues>()>& baselines_if_needed,
+                           int nominal_lower, const ValueOptions& o) {
   RobustSearch r;
   SolveRequest request;
   request.budget = o.budget;
@@ -147,6 +158,7 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
     return r;
   }
   r.programme.reset();  // its memory goes, as the threshold search needs its own
+  const std::vector<BaselineValues> baselines = baselines_if_needed();
   // T_rob >= T_nom, and no worse than what any robot rule guarantees.
   v.lower = nominal_lower;
   for (const auto& b : baselines)
@@ -155,7 +167,7 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
   const bool exact_upper =
       v.upper && std::any_of(baselines.begin(), baselines.end(), [&](const BaselineValues& b) { return b.worst == v.upper; });
   if (!exact_upper) return r;
-  const SolveResult root = ExactSolver(task, request).robust_value_between(v.lower, *v.upper);
+  const SolveResult root = ExactSolver(task, request).root_value_between(v.lower, *v.upper);
   v.states += root.states;
   if (root.exact) {
     v.value = v.lower = *v.upper = static_cast<int>(root.value);
@@ -187,7 +199,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   out.baselines = baselines_of(task, out.nominal_plan, o);
 
   const auto robust_begin = Clock::now();
-  RobustSearch robust = search_robust(task, out.baselines, out.nominal.lower, o);
+  RobustSearch robust = search_robust(task, [&] { return out.baselines; }, out.nominal.lower, o);
   out.robust = robust.bounds;
   if (robust.programme) {
     ExactSolver& solver = *robust.programme;
@@ -206,7 +218,8 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
       lesser.budget = less;
       AssemblyTask with_less = task;
       with_less.human = less;
-      const ValueBounds r = search_robust(with_less, baselines_of(with_less, out.nominal_plan, lesser), out.nominal.lower, lesser).bounds;
+      const ValueBounds r =
+          search_robust(with_less, [&] { return baselines_of(with_less, out.nominal_plan, lesser); }, out.nominal.lower, lesser).bounds;
       if (!r.exact() && r.lower <= out.nominal.lower) continue;  // it learnt nothing
       restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, r.lower);
       if (r.lower > out.robust.lower) out.robust.lower = r.lower;
