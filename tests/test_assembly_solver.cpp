@@ -529,11 +529,14 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
 
 // The threshold search's T_rob equals the full programme's on hundreds of random tasks of
 // 4 to 7 operations, every rule setting, searched between T_nom and the critical-path rule's
-// worst case, with fewer states; and stopped by the state limit half-way, the interval it
-// proved holds T_rob. With half the states its questions need in all, some searches still end
-// exact, each question that finds the table full asked again on an empty one.
+// worst case, with fewer states; and stopped by the state limit part-way, the interval it
+// proved holds T_rob. With half or three quarters of the states its questions need in all,
+// many searches still end exact (a question that finds the table full is asked again on an
+// empty one; one that does not fit even so is followed by easier ones), and those that stop
+// have narrowed the end their easier questions move toward.
 TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
-  int checked = 0, stopped = 0, stronger = 0, asked_again = 0;
+  int checked = 0, stopped = 0, exact_anyway = 0;
+  int raised[2] = {0, 0}, lowered[2] = {0, 0};  // at half the states, easier questions toward [upper, lower]
   int64_t full_states = 0, threshold_states = 0;
   for (uint64_t seed = 1; seed <= 240; ++seed) {
     std::mt19937_64 rng(seed * 7919);
@@ -550,22 +553,27 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     const SolveResult root = ExactSolver(t, r).root_value_between(nominal(t), upper);
     ASSERT_TRUE(root.exact) << root.why_not;
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
-    // Stopped part-way by the state limit, it still proves an interval around T_rob.
-    for (const int64_t limit : {root.states / 2, root.states * 3 / 4}) {
-      SolveRequest small = r;
-      small.max_states = std::max<int64_t>(2, limit);
-      const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper);
-      if (!part.exact) {
+    for (const int64_t limit : {root.states / 2, root.states * 3 / 4})
+      for (const auto narrow : {ExactSolver::Narrow::upper, ExactSolver::Narrow::lower}) {
+        if (limit != root.states / 2 && narrow == ExactSolver::Narrow::lower) continue;
+        SolveRequest small = r;
+        small.max_states = std::max<int64_t>(2, limit);
+        const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper, narrow);
+        if (part.exact) {
+          EXPECT_EQ(part.value, exact.value) << "seed " << seed;
+          exact_anyway += narrow == ExactSolver::Narrow::upper;
+          continue;
+        }
         EXPECT_LE(part.lower, exact.value) << "seed " << seed;
         EXPECT_GE(part.upper, exact.value) << "seed " << seed;
         EXPECT_GE(part.lower, nominal(t));
         EXPECT_LE(part.upper, upper);
-        if (limit == root.states / 2) ++stopped, stronger += part.lower > nominal(t);  // counted at half the states
-      } else {
-        EXPECT_EQ(part.value, exact.value) << "seed " << seed;
-        ++asked_again;
+        if (limit != root.states / 2) continue;
+        const int toward_lower = narrow == ExactSolver::Narrow::lower;
+        stopped += !toward_lower;
+        raised[toward_lower] += part.lower > nominal(t);
+        lowered[toward_lower] += part.upper < upper;
       }
-    }
     full_states += exact.states;
     threshold_states += root.states;
     ++checked;
@@ -573,8 +581,14 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
   EXPECT_GE(checked, 200);
   EXPECT_LT(threshold_states, full_states);
   EXPECT_GT(stopped, 100);
-  EXPECT_GT(stronger, 10) << "the stopped searches' lower bounds are no better than T_nom";
-  EXPECT_GT(asked_again, 40);  // measured 89 of the 480 searches
+  EXPECT_GT(exact_anyway, 100);  // measured 139 of the 480 searches (130 without easier questions)
+  // Measured: of 218 stopped searches 102 raise the lower end and 77 lower the upper one with
+  // easier questions toward the upper end; 140 and 39 of 219 toward the lower end; 78 and 23
+  // of 221 without easier questions.
+  EXPECT_GT(raised[0], 10) << "the stopped searches' lower bounds are no better than T_nom";
+  EXPECT_GT(lowered[0], 50);
+  EXPECT_GT(raised[1], raised[0]);
+  EXPECT_GT(lowered[0], lowered[1]);
 }
 
 // Past the state limit T_rob's interval holds the exact value, with its lower end raised above

@@ -406,19 +406,53 @@ class Core {
   // bound on the time to go exceeds the budget or, for a fixed robot (worst_case), its work
   // bound is within it. Each state keeps the interval its value is known to lie in, across the
   // bisection's steps. Only the worst case is searched (not the cooperative makespan), and no
-  // table of values is left to play from. For the robust objective `upper` must be a value the
-  // robot is known to guarantee (a rule's exact worst case); for worst_case the work bound
-  // stands in for it where lower. What the bisection has proven is kept as it goes: stopped
-  // part-way (the state limit), the interval is still an exact statement about the value.
-  int64_t threshold_value(int64_t lower, int64_t upper) {
+  // table of values is left to play from. `upper` must be proven (for the robust objective a
+  // value some robot is known to guarantee: a rule's worst case, exact or bounded); a state's
+  // first upper bound (first_upper) stands in for it where lower. What the bisection has proven
+  // is kept as it goes: stopped part-way (the state limit), the interval is still an exact
+  // statement about the value.
+  // A question that does not fit (asked again on an empty table, within_at_root) is followed, up
+  // to kEasierQuestions times in the whole search, by an easier one on an empty table, halfway
+  // from it to the upper end proven so far (a budget nearer one some robot keeps) or, where only
+  // the lower end matters, to the lower end: where the whole search stops, that end has still
+  // moved (random tasks with half the states the search needs: 77 of 218 stopped searches end
+  // below the rule's worst case, 23 of 221 without easier questions; toward the lower end, 140 of
+  // 219 above T_nom, 102 toward the upper end). Not for a fixed robot's worst case (see
+  // within_at_root).
+  static constexpr int kEasierQuestions = 3;
+  int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) {
     const State<W> s0 = start();
     int64_t& lo = proven_[0];
     int64_t& hi = proven_[1];
     lo = std::max(lower, lower_bound(s0)), hi = std::min(upper, first_upper(s0));
-    if (!within_at_root(s0, hi)) throw std::logic_error("the upper bound given is not guaranteed");
+    int easier_left = objective_ == Objective::robust ? kEasierQuestions : 0;
+    // The question at the upper end first: its answer is known (yes), but asking it records, at
+    // every robot move it rejects on the way, that the move cannot keep within it, which cuts
+    // those moves at once in every later question (random tasks with half or three quarters of
+    // the states needed: 100 of 480 searches exact with it, 78 without). Where it does not fit,
+    // the bisection goes on from an empty table (139 exact).
+    try {
+      if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
+    } catch (const StateLimit&) {
+      earlier_threshold_states_ += known_.used();
+      known_.clear();
+    }
     while (lo < hi) {
-      const int64_t mid = lo + (hi - lo) / 2;
-      if (within_at_root(s0, mid)) hi = mid;
+      int64_t mid = lo + (hi - lo) / 2;
+      bool within_mid = false;
+      for (;;) {
+        try {
+          within_mid = within_at_root(s0, mid);
+          break;
+        } catch (const StateLimit&) {
+          if (easier_left-- == 0 || (easier_toward_upper ? mid + 1 >= hi : mid <= lo)) throw;
+          if (easier_toward_upper) mid += (hi - mid) / 2;
+          else mid -= (mid - lo) / 2;
+          earlier_threshold_states_ += known_.used();
+          known_.clear();
+        }
+      }
+      if (within_mid) hi = mid;
       else lo = mid + 1;
     }
     return lo;
@@ -786,9 +820,14 @@ class Core {
   // Under simultaneous turns a human whose start is lost to the robot's waits a unit for free,
   // at most once per start or rework of the robot's: that many more.
   int64_t work_bound(const State<W>& s) const {
-    const auto [work, jobs] = left_of(s);
-    if (policy_) return work + jobs + s.d + 1;
-    const int64_t chain = chain_left(s);
+    if (policy_) {
+      const auto [work, jobs] = left_of(s);
+      return work + jobs + s.d + 1;
+    }
+    return rule_work_bound(s);
+  }
+  int64_t rule_work_bound(const State<W>& s) const {
+    const int64_t work = left_of(s).work, chain = chain_left(s);
     return chain < 0 ? work : std::min(work, (work + chain) / 2);
   }
   // The longest chain of work left (every start at its slower agent's time, a rework for each
@@ -864,9 +903,16 @@ class Core {
   }
 
   // What is known of a state's time to go before it is searched: for a fixed robot (a rule, or
-  // a policy under the shield) work_bound, else nothing.
+  // a policy under the shield) its work_bound. For the robust objective, a rule's: from any
+  // state the robot may play a rule for the rest of the episode (the shield allows it: a rule
+  // never holds, and waits only with no work), so T_rob from s is at most the rule's worst
+  // case, at most its work bound, plus a unit for a hold or wait of the robot's still under way
+  // and one for a part held from the human now (the human may wait that unit for free while
+  // the rule has no work; left_of counts neither).
   int64_t first_upper(const State<W>& s) const {
-    return objective_ == Objective::worst_case ? std::min(work_bound(s), kNoUpper) : kNoUpper;
+    if (objective_ == Objective::worst_case) return std::min(work_bound(s), kNoUpper);
+    if (objective_ == Objective::robust) return std::min(rule_work_bound(s) + 2, kNoUpper);
+    return kNoUpper;
   }
 
   bool within_after(State<W> s, int64_t budget, int depth) {
@@ -1021,7 +1067,7 @@ struct AnyCore {
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
-  virtual int64_t threshold_value(int64_t lower, int64_t upper) = 0;
+  virtual int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) = 0;
   virtual int64_t threshold_states() const = 0;
   virtual int64_t leaf_bounds() const = 0;
   virtual std::pair<int64_t, int64_t> threshold_interval() const = 0;
@@ -1048,7 +1094,9 @@ struct CoreOf final : AnyCore {
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
   }
-  int64_t threshold_value(int64_t lower, int64_t upper) override { return core.threshold_value(lower, upper); }
+  int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) override {
+    return core.threshold_value(lower, upper, easier_toward_upper);
+  }
   int64_t threshold_states() const override { return core.threshold_states(); }
   int64_t leaf_bounds() const override { return core.leaf_bounds(); }
   std::pair<int64_t, int64_t> threshold_interval() const override { return core.threshold_interval(); }
@@ -1156,12 +1204,12 @@ AssemblyAction ExactSolver::best_human(const AssemblyEpisode& ep, AssemblyView v
   return impl_->guarded([&] { return impl_->core->best_human(ep, view, robot_now); });
 }
 
-SolveResult ExactSolver::root_value_between(int lower, int upper) {
+SolveResult ExactSolver::root_value_between(int lower, int upper, Narrow narrow) {
   SolveResult r;
   const auto begin = std::chrono::steady_clock::now();
   try {
     if (impl_->request.objective == Objective::nominal) throw std::logic_error("the threshold search is for the robust and worst-case objectives");
-    r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper); }));
+    r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper, narrow == Narrow::upper); }));
     r.exact = true;
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();

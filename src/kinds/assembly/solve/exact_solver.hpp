@@ -111,12 +111,14 @@ class ExactSolver {
   AssemblyAction robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred);
 
   // The root value alone, by threshold search between a lower bound and an upper one: often far
-  // fewer states than solve(), which computes every state's value. Robust objective (T_rob):
-  // `upper` must be a value some robot is known to guarantee (a rule's exact worst case).
-  // worst_case (T_worst of a rule, or of a policy under the shield): any upper bound, kUnbounded
-  // included, as the work bound (work_bound) prunes the states whose time to go it proves
+  // fewer states than solve(), which computes every state's value. `upper` must be proven:
+  // for the robust objective (T_rob) a makespan some robot is known to guarantee (a rule's worst
+  // case, exact or bounded); for worst_case (T_worst of a rule, or of a policy under the shield)
+  // kUnbounded will do, as each state's work bound prunes the states whose time to go it proves
   // within the question's budget. The solver's other answers do not use it.
-  SolveResult root_value_between(int lower, int upper);
+  // Where the search stops short, `narrow` says which end its easier questions lower or raise.
+  enum class Narrow { upper, lower };
+  SolveResult root_value_between(int lower, int upper, Narrow narrow = Narrow::upper);
 
   int64_t states() const;
 

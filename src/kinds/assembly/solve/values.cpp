@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <memory>
 
 #include <fmt/format.h>
@@ -130,9 +129,9 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
 }
 
 // T_rob for the human's budgets in `o`: the programme; past its state limit, the interval from
-// T_nom's lower bound to the best rule's worst case, narrowed by the threshold search for the
-// root value alone when that worst case is exact (the search starts from a value some robot is
-// proven to guarantee), its proven interval if it stops too. `why` says what stopped.
+// T_nom's lower bound to the best rule's worst case (exact, or its proven bound: a makespan
+// some robot guarantees either way), narrowed by the threshold search for the root value
+// alone, its proven interval if it stops too. `why` says what stopped.
 struct RobustSearch {
   ValueBounds bounds;
   std::string why;
@@ -140,9 +139,8 @@ struct RobustSearch {
   SolveResult whole;                       // the programme's result
 };
 
-// The baselines are asked for only when the programme stops (`baselines_of`, below).
-RobustSearch search_robust(const AssemblyTask& task, const std::function<std::vector<BaselineValues>()>& baselines_if_needed,
-                           int nominal_lower, const ValueOptions& o) {
+RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineValues>& baselines, int nominal_lower,
+                           const ValueOptions& o, ExactSolver::Narrow narrow) {
   RobustSearch r;
   SolveRequest request;
   request.budget = o.budget;
@@ -158,16 +156,13 @@ RobustSearch search_robust(const AssemblyTask& task, const std::function<std::ve
     return r;
   }
   r.programme.reset();  // its memory goes, as the threshold search needs its own
-  const std::vector<BaselineValues> baselines = baselines_if_needed();
   // T_rob >= T_nom, and no worse than what any robot rule guarantees.
   v.lower = nominal_lower;
   for (const auto& b : baselines)
     if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!v.upper || *w < *v.upper)) v.upper = w;
   r.why = "the dynamic programme stopped: " + r.whole.why_not;
-  const bool exact_upper =
-      v.upper && std::any_of(baselines.begin(), baselines.end(), [&](const BaselineValues& b) { return b.worst == v.upper; });
-  if (!exact_upper) return r;
-  const SolveResult root = ExactSolver(task, request).root_value_between(v.lower, *v.upper);
+  if (!v.upper) return r;
+  const SolveResult root = ExactSolver(task, request).root_value_between(v.lower, *v.upper, narrow);
   v.states += root.states;
   if (root.exact) {
     v.value = v.lower = *v.upper = static_cast<int>(root.value);
@@ -199,7 +194,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   out.baselines = baselines_of(task, out.nominal_plan, o);
 
   const auto robust_begin = Clock::now();
-  RobustSearch robust = search_robust(task, [&] { return out.baselines; }, out.nominal.lower, o);
+  RobustSearch robust = search_robust(task, out.baselines, out.nominal.lower, o, ExactSolver::Narrow::upper);
   out.robust = robust.bounds;
   if (robust.programme) {
     ExactSolver& solver = *robust.programme;
@@ -218,8 +213,9 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
       lesser.budget = less;
       AssemblyTask with_less = task;
       with_less.human = less;
-      const ValueBounds r =
-          search_robust(with_less, [&] { return baselines_of(with_less, out.nominal_plan, lesser); }, out.nominal.lower, lesser).bounds;
+      // The rules' worst cases against the whole budget bound this game's from above too, and
+      // only its lower end is used: its own baselines would cost two searches each for nothing.
+      const ValueBounds r = search_robust(with_less, out.baselines, out.nominal.lower, lesser, ExactSolver::Narrow::lower).bounds;
       if (!r.exact() && r.lower <= out.nominal.lower) continue;  // it learnt nothing
       restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, r.lower);
       if (r.lower > out.robust.lower) out.robust.lower = r.lower;
