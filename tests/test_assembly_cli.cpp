@@ -191,7 +191,13 @@ TEST(AssemblyCli, PastTheStateLimitItPrintsBoundsAndSaysSo) {
   const json& b = j["bounds"]["robust"];
   EXPECT_FALSE(b["exact"].get<bool>());
   EXPECT_NE(b["method"].get<std::string>().find("bounds"), std::string::npos);
-  EXPECT_LE(b["lower"].get<int>(), j["bounds"]["nominal"]["upper"].get<int>());
+  // The interval holds T_rob, which the default limit computes exactly.
+  const auto whole = run_rarl({"assembly", "solve", kSource + "/tasks/pump.yaml", "--json"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const int t_rob = json::parse(whole.out)["robust"].get<int>();
+  EXPECT_GE(b["lower"].get<int>(), j["bounds"]["nominal"]["lower"].get<int>());
+  EXPECT_LE(b["lower"].get<int>(), t_rob);
+  EXPECT_GE(b["upper"].get<int>(), t_rob);
   const auto text = run_rarl({"assembly", "solve", kSource + "/tasks/pump.yaml", "--max-states", "50"});
   EXPECT_NE(text.out.find("BOUNDS"), std::string::npos) << text.out;
 }
