@@ -1208,8 +1208,11 @@ SolveResult ExactSolver::root_value_between(int lower, int upper, Narrow narrow)
   SolveResult r;
   const auto begin = std::chrono::steady_clock::now();
   try {
-    if (impl_->request.objective == Objective::nominal) throw std::logic_error("the threshold search is for the robust and worst-case objectives");
-    r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper, narrow == Narrow::upper); }));
+    if (impl_->request.objective == Objective::nominal)
+      throw std::logic_error("the threshold search is for the robust and worst-case objectives");
+    const bool toward_upper = narrow == Narrow::upper;
+    r.value = r.lower = r.upper =
+        static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper, toward_upper); }));
     r.exact = true;
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();
