@@ -420,12 +420,13 @@ class Core {
   // 219 above T_nom, 102 toward the upper end). Not for a fixed robot's worst case (see
   // within_at_root).
   static constexpr int kEasierQuestions = 3;
-  int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) {
+  int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) {
+    const bool toward_upper = narrow == ExactSolver::Narrow::upper;
     const State<W> s0 = start();
     int64_t& lo = proven_[0];
     int64_t& hi = proven_[1];
     lo = std::max(lower, lower_bound(s0)), hi = std::min(upper, first_upper(s0));
-    int easier_left = objective_ == Objective::robust ? kEasierQuestions : 0;
+    int easier_left = asks_again() ? kEasierQuestions : 0;
     // The question at the upper end first: its answer is known (yes), but asking it records, at
     // every robot move it rejects on the way, that the move cannot keep within it, which cuts
     // those moves at once in every later question (random tasks with half or three quarters of
@@ -434,8 +435,7 @@ class Core {
     try {
       if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
     } catch (const StateLimit&) {
-      earlier_threshold_states_ += known_.used();
-      known_.clear();
+      forget_known();
     }
     while (lo < hi) {
       int64_t mid = lo + (hi - lo) / 2;
@@ -445,11 +445,9 @@ class Core {
           within_mid = within_at_root(s0, mid);
           break;
         } catch (const StateLimit&) {
-          if (easier_left-- == 0 || (easier_toward_upper ? mid + 1 >= hi : mid <= lo)) throw;
-          if (easier_toward_upper) mid += (hi - mid) / 2;
-          else mid -= (mid - lo) / 2;
-          earlier_threshold_states_ += known_.used();
-          known_.clear();
+          if (easier_left-- == 0 || (toward_upper ? mid + 1 >= hi : mid <= lo)) throw;
+          mid = toward_upper ? mid + (hi - mid) / 2 : mid - (mid - lo) / 2;
+          forget_known();
         }
       }
       if (within_mid) hi = mid;
@@ -473,11 +471,17 @@ class Core {
     try {
       return within(s0, budget, 0);
     } catch (const StateLimit&) {
-      if (before == 0 || objective_ == Objective::worst_case) throw;
-      earlier_threshold_states_ += known_.used();
-      known_.clear();
+      if (before == 0 || !asks_again()) throw;
+      forget_known();
       return within(s0, budget, 0);
     }
+  }
+  // Whether a question that does not fit is asked again, or an easier one (robust objective only).
+  bool asks_again() const { return objective_ == Objective::robust; }
+  // The threshold search's table emptied (it only caches proven intervals), its states counted.
+  void forget_known() {
+    earlier_threshold_states_ += known_.used();
+    known_.clear();
   }
 
  private:
@@ -1017,7 +1021,7 @@ class Core {
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   int64_t max_states_;  // the state limit of each table (gather() takes up to it, or half)
   Table<W> known_;
-  int64_t earlier_threshold_states_ = 0;  // held by known_ before within_at_root emptied it
+  int64_t earlier_threshold_states_ = 0;  // held by known_ before forget_known emptied it
   // worst_case past the state limit: each operation's slower time and rework, the longest
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
@@ -1067,7 +1071,7 @@ struct AnyCore {
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
-  virtual int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) = 0;
+  virtual int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) = 0;
   virtual int64_t threshold_states() const = 0;
   virtual int64_t leaf_bounds() const = 0;
   virtual std::pair<int64_t, int64_t> threshold_interval() const = 0;
@@ -1094,8 +1098,8 @@ struct CoreOf final : AnyCore {
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
   }
-  int64_t threshold_value(int64_t lower, int64_t upper, bool easier_toward_upper) override {
-    return core.threshold_value(lower, upper, easier_toward_upper);
+  int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) override {
+    return core.threshold_value(lower, upper, narrow);
   }
   int64_t threshold_states() const override { return core.threshold_states(); }
   int64_t leaf_bounds() const override { return core.leaf_bounds(); }
@@ -1210,9 +1214,7 @@ SolveResult ExactSolver::root_value_between(int lower, int upper, Narrow narrow)
   try {
     if (impl_->request.objective == Objective::nominal)
       throw std::logic_error("the threshold search is for the robust and worst-case objectives");
-    const bool toward_upper = narrow == Narrow::upper;
-    r.value = r.lower = r.upper =
-        static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper, toward_upper); }));
+    r.value = r.lower = r.upper = static_cast<int>(impl_->guarded([&] { return impl_->core->threshold_value(lower, upper, narrow); }));
     r.exact = true;
   } catch (const std::runtime_error& e) {
     r.why_not = e.what();
