@@ -553,27 +553,28 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     const SolveResult root = ExactSolver(t, r).root_value_between(nominal(t), upper);
     ASSERT_TRUE(root.exact) << root.why_not;
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
-    for (const int64_t limit : {root.states / 2, root.states * 3 / 4})
-      for (const auto narrow : {ExactSolver::Narrow::upper, ExactSolver::Narrow::lower}) {
-        if (limit != root.states / 2 && narrow == ExactSolver::Narrow::lower) continue;
-        SolveRequest small = r;
-        small.max_states = std::max<int64_t>(2, limit);
-        const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper, narrow);
-        if (part.exact) {
-          EXPECT_EQ(part.value, exact.value) << "seed " << seed;
-          exact_anyway += narrow == ExactSolver::Narrow::upper;
-          continue;
-        }
-        EXPECT_LE(part.lower, exact.value) << "seed " << seed;
-        EXPECT_GE(part.upper, exact.value) << "seed " << seed;
-        EXPECT_GE(part.lower, nominal(t));
-        EXPECT_LE(part.upper, upper);
-        if (limit != root.states / 2) continue;
-        const int toward_lower = narrow == ExactSolver::Narrow::lower;
-        stopped += !toward_lower;
-        raised[toward_lower] += part.lower > nominal(t);
-        lowered[toward_lower] += part.upper < upper;
+    using Narrow = ExactSolver::Narrow;
+    const std::pair<int64_t, Narrow> stops[] = {
+        {root.states / 2, Narrow::upper}, {root.states / 2, Narrow::lower}, {root.states * 3 / 4, Narrow::upper}};
+    for (const auto& [limit, narrow] : stops) {
+      SolveRequest small = r;
+      small.max_states = std::max<int64_t>(2, limit);
+      const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper, narrow);
+      if (part.exact) {
+        EXPECT_EQ(part.value, exact.value) << "seed " << seed;
+        exact_anyway += narrow == Narrow::upper;
+        continue;
       }
+      EXPECT_LE(part.lower, exact.value) << "seed " << seed;
+      EXPECT_GE(part.upper, exact.value) << "seed " << seed;
+      EXPECT_GE(part.lower, nominal(t));
+      EXPECT_LE(part.upper, upper);
+      if (limit != root.states / 2) continue;
+      const int toward_lower = narrow == Narrow::lower;
+      stopped += !toward_lower;
+      raised[toward_lower] += part.lower > nominal(t);
+      lowered[toward_lower] += part.upper < upper;
+    }
     full_states += exact.states;
     threshold_states += root.states;
     ++checked;
