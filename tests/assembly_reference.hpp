@@ -18,7 +18,7 @@ enum Status { todo, active, done, defective, reworking };
 enum Kind { free_, start, mistake, rework, hold, wait };
 
 struct Act {
-  int verb = 0;  // 0 wait, 1 start, 2 rework, 3 hold
+  int verb = 0;  // 0 wait, 1 start, 2 rework, 3 hold, 4 await (the robot waits until the unit before the human is free)
   int op = -1;
   bool operator==(const Act&) const = default;
 };
@@ -55,8 +55,10 @@ struct Game {
     }
     return false;
   }
+  bool human_at_work() const { return human.kind == start || human.kind == mistake || human.kind == rework; }
   bool legal(bool is_human, const Act& a, bool open_at_start) const {
     if (a.verb == 0) return !is_human || !open_at_start || d > 0;
+    if (a.verb == 4) return !is_human && a.op == -1 && human_at_work() && human.left >= 2;
     if (a.op < 0 || a.op >= n()) return false;
     const int dur = is_human ? op(a.op).duration.human : op(a.op).duration.robot;
     if (a.verb == 1) {
@@ -70,8 +72,8 @@ struct Game {
 
   std::vector<Act> legal_actions(bool is_human, bool open_at_start) const {
     std::vector<Act> out;
-    for (int v = 0; v < 4; ++v)
-      for (int x = (v == 0 ? -1 : 0); x < (v == 0 ? 0 : n()); ++x)
+    for (int v = 0; v < 5; ++v)
+      for (int x = (v == 0 || v == 4 ? -1 : 0); x < (v == 0 || v == 4 ? 0 : n()); ++x)
         if (legal(is_human, {v, x}, open_at_start)) out.push_back({v, x});
     return out;
   }
@@ -107,6 +109,8 @@ struct Game {
     if (a.verb == 0) {
       if (is_human && open_at_start && d > 0) --d;
       j = {wait, -1, 1, 1};
+    } else if (a.verb == 4) {
+      j = {wait, -1, human.left - 1, human.left - 1};
     } else if (a.verb == 1) {
       const int dur = is_human ? o.duration.human : o.duration.robot;
       const bool wrong = !preds_done(a.op);
@@ -129,7 +133,7 @@ struct Game {
     const bool open0 = human_open();
     if (robot_act) apply(false, *robot_act, open0);
     if (!human_act) return;
-    const bool conflict = robot_act && robot_act->verb != 0 && human_act->verb != 0 && human_act->op == robot_act->op;
+    const bool conflict = robot_act && robot_act->op >= 0 && human_act->verb != 0 && human_act->op == robot_act->op;
     apply(true, conflict ? Act{0, -1} : *human_act, open0);
   }
 
@@ -154,6 +158,24 @@ struct Game {
     for (const Job* j : {&robot, &human})
       s.append("|").append(std::to_string(j->kind)).append(",").append(std::to_string(j->op)).append(",").append(std::to_string(j->left));
     return s;
+  }
+
+  // The longest chain of operations at the faster agent's time (at least 1), by longest paths
+  // to each operation's end in list order repeated until nothing changes.
+  int critical_path() const {
+    std::vector<int> end(n(), 0);
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (int x = 0; x < n(); ++x) {
+        int before = 0;
+        for (int p : op(x).after) before = std::max(before, end[p]);
+        const int d = op(x).duration.robot == 0   ? op(x).duration.human
+                      : op(x).duration.human == 0 ? op(x).duration.robot
+                                                  : std::min(op(x).duration.robot, op(x).duration.human);
+        if (before + d != end[x]) end[x] = before + d, changed = true;
+      }
+    }
+    return std::max(1, *std::max_element(end.begin(), end.end()));
   }
 
   // The observation of one agent, from scratch (docs/assembly-model.md, "Observations").
@@ -182,6 +204,8 @@ struct Game {
     const Job& other = is_human ? robot : human;
     o.push_back(self.kind == free_ ? 1.0f : 0.0f);
     o.push_back(other.kind == free_ ? 1.0f : 0.0f);
+    o.push_back(other.kind == free_ ? 0.0f : static_cast<float>(other.left) / static_cast<float>(critical_path()));
+    o.push_back(other.kind != free_ && other.left == 1 ? 1.0f : 0.0f);
     return o;
   }
 };

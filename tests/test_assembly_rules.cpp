@@ -106,6 +106,54 @@ operations:
   EXPECT_EQ(g.refusal(Agent::human, start(g, "b")), Refusal::none);
 }
 
+// An await is the waits up to the unit before the human decides, in one step: the robot then
+// decides at that unit, where its hold still protects the human's next decision.
+TEST(AssemblyRules, AnAwaitEndsTheUnitBeforeTheHumanDecides) {
+  const char* kLong = R"(
+kind: assembly
+name: long
+rules: {max_time: 5000}
+operations:
+  - {id: a, human: 1000}
+  - {id: b, after: [a], robot: 2, human: 2}
+  - {id: c, human: 1}
+)";
+  AssemblyGame g(assembly_from(kLong, {{"human.mistakes", "1"}}));
+  constexpr AssemblyAction kAwait{Verb::await, -1};
+  EXPECT_EQ(g.refusal(Agent::human, kAwait), Refusal::human_cannot_await);
+  act(g, Agent::human, start(g, "a"));  // 0..1000
+  EXPECT_EQ(g.mask(Agent::robot)[action_index(kAwait, g.layout().n)], 1);
+  EXPECT_EQ(g.observation(Agent::robot)[kOpFeatures * g.layout().n + kObsOtherEndsNext], 0.0f);
+  const AssemblyStepOutcome& out = act(g, Agent::robot, kAwait);
+  EXPECT_EQ(out.elapsed, 999);
+  EXPECT_EQ(out.records[0].event, AssemblyEvent::wait);
+  EXPECT_EQ(g.state().t, 999);
+  EXPECT_TRUE(g.decides(Agent::robot));
+  EXPECT_EQ(g.observation(Agent::robot)[kOpFeatures * g.layout().n + kObsOtherEndsNext], 1.0f);
+  // One unit is left of the human's work: nothing to await, and the mask says so.
+  EXPECT_EQ(g.refusal(Agent::robot, kAwait), Refusal::nothing_to_await);
+  EXPECT_EQ(g.mask(Agent::robot)[action_index(kAwait, g.layout().n)], 0);
+  act(g, Agent::robot, hold(g, "b"));  // protects the human's decision at 1000
+  EXPECT_EQ(g.state().t, 1000);
+  EXPECT_EQ(g.refusal(Agent::human, start(g, "b")), Refusal::held);
+  // The human's wait lasts one unit: there is nothing to await while it runs.
+  act(g, Agent::human, start(g, "c"));  // 1000..1001
+  EXPECT_EQ(g.refusal(Agent::robot, kAwait), Refusal::nothing_to_await);
+
+  // The same as 999 one-unit waits: the states reached agree.
+  AssemblyGame w(assembly_from(kLong, {{"human.mistakes", "1"}}));
+  act(w, Agent::human, start(w, "a"));
+  for (int i = 0; i < 999; ++i) act(w, Agent::robot, kWait);
+  AssemblyGame a(assembly_from(kLong, {{"human.mistakes", "1"}}));
+  act(a, Agent::human, start(a, "a"));
+  act(a, Agent::robot, kAwait);
+  EXPECT_EQ(a.state().t, w.state().t);
+  EXPECT_EQ(a.state().agent[1].remaining, w.state().agent[1].remaining);
+  const auto vec = [](auto span) { return std::vector(span.begin(), span.end()); };
+  EXPECT_EQ(vec(a.observation(Agent::robot)), vec(w.observation(Agent::robot)));
+  EXPECT_EQ(vec(a.mask(Agent::robot)), vec(w.mask(Agent::robot)));
+}
+
 TEST(AssemblyRules, TheRobotMayHoldCorrectWork) {
   AssemblyGame g(assembly_from("kind: assembly\nname: two\noperations: [{id: x, robot: 2, human: 2}, {id: y, robot: 2, human: 1}]\n"));
   act(g, Agent::human, start(g, "x"));
@@ -242,7 +290,7 @@ TEST(AssemblyRules, EpisodesAreTruncatedAtMaxTime) {
 TEST(AssemblyRules, ActionsMasksAndObservations) {
   AssemblyGame g(assembly_from(testing::kGearboxAssembly));
   const int n = g.layout().n;
-  EXPECT_EQ(g.layout().num_actions, 1 + 3 * n);
+  EXPECT_EQ(g.layout().num_actions, 2 + 3 * n);
   EXPECT_EQ(g.layout().obs_size, kOpFeatures * n + kGlobalFeatures);
   for (int i = 0; i < g.layout().num_actions; ++i) EXPECT_EQ(action_index(action_at(i, n), n), i);
   // The robot does not decide at t = 0 (alternating): its mask is wait only.

@@ -192,9 +192,10 @@ int worst_of_observed(const AssemblyTask& t, const PriorityRule& rule, int k, in
     int32_t best = 0, best_rank = INT_MAX;
     for (int x = 0; x < n; ++x) {
       const bool open = obs[static_cast<size_t>(x) * kOpFeatures + kOpOpenToMe] > 0.5f;
-      const bool legal = mask[1 + x] || mask[1 + n + x];
+      const int32_t start = action_index({Verb::start, x}, n), rework = action_index({Verb::rework, x}, n);
+      const bool legal = mask[start] || mask[rework];
       EXPECT_EQ(open, legal) << "operation " << x;
-      if (open && rule.rank[x] < best_rank) best_rank = rule.rank[x], best = mask[1 + x] ? 1 + x : 1 + n + x;
+      if (open && rule.rank[x] < best_rank) best_rank = rule.rank[x], best = mask[start] ? start : rework;
     }
     return best;
   };
@@ -680,9 +681,9 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfARuleIsAnUpperBound) {
 ObservedPolicy idler(int n, bool last_part_first) {
   return [n, last_part_first](std::span<const float>, std::span<const uint8_t> mask) {
     for (int i = 0; i < n; ++i)
-      if (const int x = last_part_first ? n - 1 - i : i; mask[1 + 2 * n + x]) return 1 + 2 * n + x;
+      if (const int32_t hold = action_index({Verb::hold, last_part_first ? n - 1 - i : i}, n); mask[hold]) return hold;
     if (mask[0]) return 0;
-    for (int i = 2 * n; i > 0; --i)
+    for (int i = action_index({Verb::rework, n - 1}, n); i >= kGlobalActions; --i)  // every rework and start, last first
       if (mask[i]) return i;
     return 0;
   };
@@ -789,12 +790,14 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
     const int n = t.size();
     const bool holds = seed % 3 == 0;
     const ObservedPolicy one = [n, holds](std::span<const float> obs, std::span<const uint8_t> mask) {
+      const auto index = [n](Verb v, OpIndex x) { return action_index({v, x}, n); };
       if (holds)
-        for (int x = 0; x < n; ++x)
-          if (mask[1 + 2 * n + x]) return 1 + 2 * n + x;
-      for (int x = n - 1; x >= 0; --x)
-        if (obs[static_cast<size_t>(x) * kOpFeatures + kOpOpenToMe] > 0.5f) return mask[1 + x] ? 1 + x : 1 + n + x;
-      for (int i = 0; i < 1 + 3 * n; ++i)
+        for (OpIndex x = 0; x < n; ++x)
+          if (mask[index(Verb::hold, x)]) return index(Verb::hold, x);
+      for (OpIndex x = n - 1; x >= 0; --x)
+        if (obs[static_cast<size_t>(x) * kOpFeatures + kOpOpenToMe] > 0.5f)
+          return mask[index(Verb::start, x)] ? index(Verb::start, x) : index(Verb::rework, x);
+      for (int i = 0; i < num_assembly_actions(n); ++i)
         if (mask[i]) return i;
       return 0;
     };
@@ -803,7 +806,7 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
       ++single_calls;
       return one(obs, mask);
     };
-    const size_t obs_size = assembly_observation_size(n), actions = static_cast<size_t>(1 + 3 * n);
+    const size_t obs_size = assembly_observation_size(n), actions = static_cast<size_t>(num_assembly_actions(n));
     const ObservedPolicies batched = [&](std::span<const float> obs, std::span<const uint8_t> masks, int count,
                                          std::span<int32_t> out) {
       ++batch_calls;

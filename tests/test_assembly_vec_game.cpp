@@ -113,7 +113,7 @@ TEST(AssemblyVecGame, SeveralProductsEachPlayLikeASingleGame) {
   std::mt19937_64 rng(9);
   int episodes[2] = {0, 0};
   const auto to_product = [&](int32_t index) {  // a padded action as an action of the game's product
-    return index == 0 ? AssemblyAction{} : AssemblyAction{static_cast<Verb>(1 + (index - 1) / width), static_cast<OpIndex>((index - 1) % width)};
+    return action_at(index, width);
   };
   for (int step = 0; step < 1500; ++step) {
     for (int i = 0; i < kGames; ++i) {

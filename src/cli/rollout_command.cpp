@@ -35,7 +35,7 @@ void add_rollout_command(CLI::App& app, std::vector<Command>& commands) {
       ->check(CLI::IsMember({"single", "single-human", "multi"}));
   cmd->add_option("--robot", r->request.robot,
                   "the robot's actions: on a grid, letters U D L R W (spaces and commas ignored); on an assembly, "
-                  "tokens start:ID, rework:ID, hold:ID, wait separated by commas")
+                  "tokens start:ID, rework:ID, hold:ID, wait, await separated by commas")
       ->type_name("ACTIONS");
   cmd->add_option("--human", r->request.human, "the human's actions, as for --robot")->type_name("ACTIONS");
   cmd->add_option("--format", r->format, "jsonl (one JSON object per line, the default) or text (a table)")

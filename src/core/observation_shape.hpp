@@ -21,7 +21,8 @@ struct GraphProduct {
 struct GraphInput {
   int nodes = 0, node_features = 0, global_features = 0;
   int static_features = 0;
-  int actions_per_node = 0;  // action 0, then actions_per_node blocks of `nodes`
+  int global_actions = 1;    // the actions of no node come first (a wait, ...),
+  int actions_per_node = 0;  // then actions_per_node blocks of `nodes`
   std::vector<GraphProduct> products;
   bool indexed() const { return products.size() > 1; }  // observations end with the product's index
 };

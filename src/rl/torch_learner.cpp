@@ -193,8 +193,8 @@ struct ActorCriticImpl : PolicyNet {
 // shared by every operation, then rounds of messages along the precedence arcs, both ways
 // (the mean over predecessors and over successors, and the mean over all operations), each
 // round's weights shared by every operation. Per operation, the logits of its start, rework and
-// hold; from the pooled embedding (mean and max over operations, with the globals) the wait
-// logit and the critic. No weight depends on the number of operations, so one network runs on
+// hold; from the pooled embedding (mean and max over operations, with the globals) the logits
+// of the actions of no operation (the assembly's wait and await) and the critic. No weight depends on the number of operations, so one network runs on
 // a product of any size, and renumbering the operations permutes its logits and nothing else.
 struct GraphNetImpl : PolicyNet {
   static constexpr int kRounds = 3;
@@ -229,7 +229,7 @@ struct GraphNetImpl : PolicyNet {
     }
     node_head = register_module("node_head", init(torch::nn::Linear(H, g.actions_per_node), 0.01));
     actor_pool = register_module("actor_pool", init(torch::nn::Linear(2 * H + g.global_features, H), gain));
-    wait_head = register_module("wait_head", init(torch::nn::Linear(H, 1), 0.01));
+    wait_head = register_module("wait_head", init(torch::nn::Linear(H, g.global_actions), 0.01));
     critic_pool = register_module("critic_pool", init(torch::nn::Linear(2 * H + g.global_features, H), gain));
     critic_head = register_module("critic_head", init(torch::nn::Linear(H, 1), 1.0));
   }
@@ -320,7 +320,7 @@ static std::shared_ptr<PolicyNet> seeded_network(const TrainConfig& c, Observati
   torch::manual_seed(c.seed);
   if (c.network == "graph") {
     if (!s.graph) throw std::runtime_error("a graph network needs the task's graph (train.network: graph is for assemblies)");
-    if (1 + s.graph->nodes * s.graph->actions_per_node != num_actions || s.graph->products.empty())
+    if (s.graph->global_actions + s.graph->nodes * s.graph->actions_per_node != num_actions || s.graph->products.empty())
       throw std::runtime_error("the graph's actions do not make the task's action space");
     return std::make_shared<GraphNetImpl>(c, *s.graph);
   }

@@ -246,9 +246,9 @@ class ParallelEnvApi(unittest.TestCase):
         n = len(ops)
 
         def token(i):
-            if i == 0:
-                return "wait"
-            return f"{('start', 'rework', 'hold')[(i - 1) // n]}:{ops[(i - 1) % n]}"
+            if i < 2:
+                return ("wait", "await")[i]
+            return f"{('start', 'rework', 'hold')[(i - 2) // n]}:{ops[(i - 2) % n]}"
 
         for seed in range(5):
             observations, infos = env.reset(seed=seed)

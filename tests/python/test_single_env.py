@@ -24,11 +24,11 @@ def play(env, seed, policy):
 
 
 def first_work(obs):
-    """The first start or rework the mask allows (actions 1 .. 2n), else wait."""
+    """The first start or rework the mask allows (actions 2 .. 2n + 1, after wait and await), else wait."""
     mask = obs["action_mask"]
-    n = (len(mask) - 1) // 3
-    legal = np.flatnonzero(mask[1 : 2 * n + 1])
-    return int(legal[0]) + 1 if legal.size else 0
+    n = (len(mask) - 2) // 3
+    legal = np.flatnonzero(mask[2 : 2 * n + 2])
+    return int(legal[0]) + 2 if legal.size else 0
 
 
 class GymnasiumApi(unittest.TestCase):

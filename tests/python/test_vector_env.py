@@ -11,10 +11,10 @@ from helpers import GEARBOX
 
 
 def first_work(mask):
-    """Per row: the first start or rework the mask allows, else wait."""
-    n = (mask.shape[1] - 1) // 3
-    work = mask[:, 1 : 2 * n + 1]
-    return np.where(work.any(axis=1), work.argmax(axis=1) + 1, 0)
+    """Per row: the first start or rework the mask allows (after wait and await), else wait."""
+    n = (mask.shape[1] - 2) // 3
+    work = mask[:, 2 : 2 * n + 2]
+    return np.where(work.any(axis=1), work.argmax(axis=1) + 2, 0)
 
 
 class VectorEnvApi(unittest.TestCase):

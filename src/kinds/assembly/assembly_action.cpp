@@ -11,12 +11,13 @@ std::string_view name_of(Verb v) {
     case Verb::start: return "start";
     case Verb::rework: return "rework";
     case Verb::hold: return "hold";
+    case Verb::await: return "await";
   }
   return "?";
 }
 
 std::string token_of(AssemblyAction a, const AssemblyTask& task) {
-  if (a.verb == Verb::wait) return "wait";
+  if (a.verb == Verb::wait || a.verb == Verb::await) return std::string(name_of(a.verb));
   return std::string(name_of(a.verb)) + ":" + task.op(a.op).id;
 }
 
@@ -25,7 +26,7 @@ std::vector<ScriptedAction> parse_assembly_actions(std::string_view text, const 
   std::vector<ScriptedAction> out;
   std::vector<std::string> ids;
   for (const auto& op : task.operations) ids.push_back(op.id);
-  static const std::vector<std::string> verbs = {"start", "rework", "hold", "wait"};
+  static const std::vector<std::string> verbs = {"start", "rework", "hold", "wait", "await"};
   size_t i = 0;
   while (i < text.size()) {
     while (i < text.size() && (text[i] == ',' || text[i] == ' ' || text[i] == '\t')) ++i;
@@ -37,7 +38,8 @@ std::vector<ScriptedAction> parse_assembly_actions(std::string_view text, const 
     const size_t colon = token.find(':');
     const std::string verb = token.substr(0, colon);
     ScriptedAction s{{}, static_cast<int>(begin + 1)};
-    if (verb == "wait" && colon == std::string::npos) {
+    if ((verb == "wait" || verb == "await") && colon == std::string::npos) {
+      if (verb == "await") s.action.verb = Verb::await;
       out.push_back(s);
       continue;
     }
@@ -47,7 +49,7 @@ std::vector<ScriptedAction> parse_assembly_actions(std::string_view text, const 
     else {
       std::string problem = "'" + token + "' is not an action";
       if (auto near = nearest(verb, verbs)) problem += "; did you mean '" + *near + "'?";
-      throw InputError(at, problem, "expected start:ID, rework:ID, hold:ID or wait, separated by commas");
+      throw InputError(at, problem, "expected start:ID, rework:ID, hold:ID, wait or await, separated by commas");
     }
     if (colon == std::string::npos || colon + 1 == token.size())
       throw InputError(at, "'" + token + "' names no operation", "expected " + verb + ":ID, such as " + verb + ":" + task.op(0).id);

@@ -73,7 +73,8 @@ GraphInput assembly_graph_input(const std::vector<const AssemblyTask*>& products
   g.node_features = kOpFeatures;
   g.global_features = kGlobalFeatures;
   g.static_features = kStaticOpFeatures;
-  g.actions_per_node = (num_assembly_actions(g.nodes) - 1) / std::max(1, g.nodes);
+  g.global_actions = kGlobalActions;
+  g.actions_per_node = 3;  // start, rework, hold
   for (const AssemblyTask* t : products) g.products.push_back(product_of(*t, g.nodes));
   return g;
 }

@@ -8,15 +8,17 @@ namespace rarl {
 
 AssemblyAction priority_action(const AssemblyDecision& d, std::span<const int> rank) {
   const int n = d.layout.n;
-  const bool robot_takes = d.robot_now.verb != Verb::wait;
+  const bool robot_takes = d.robot_now.op >= 0;
   AssemblyAction best;
   int best_rank = INT_MAX;
   for (OpIndex x = 0; x < n; ++x) {
     if (rank[x] >= best_rank || (robot_takes && d.robot_now.op == x)) continue;
     // Open: a start that is not a mistake, or a rework.
-    if (d.mask[1 + x] && d.view.missing[x] == 0) best = {Verb::start, x}, best_rank = rank[x];
-    else if (d.mask[1 + n + x]) best = {Verb::rework, x}, best_rank = rank[x];
+    if (d.mask[action_index({Verb::start, x}, n)] && d.view.missing[x] == 0) best = {Verb::start, x}, best_rank = rank[x];
+    else if (d.mask[action_index({Verb::rework, x}, n)]) best = {Verb::rework, x}, best_rank = rank[x];
   }
+  // A robot with nothing to do while the human works awaits it: the waits it would make one by one.
+  if (best.verb == Verb::wait && d.mask[action_index({Verb::await, -1}, n)]) return {Verb::await, -1};
   if (best.verb != Verb::wait || d.mask[0]) return best;
   if (robot_takes) {
     const AssemblyAction same{d.robot_now.verb == Verb::rework ? Verb::rework : Verb::start, d.robot_now.op};
@@ -68,7 +70,10 @@ class Sloppy final : public Cooperative {
     if (d.ep.mistakes_left > 0 && rng.unit() < p_) {
       const int n = d.layout.n;
       // A start whose predecessors are not all done: a mistake.
-      const AssemblyAction m = draw(d, rng, [&](int i) { return i >= 1 && i <= n && d.view.missing[i - 1] > 0; });
+      const AssemblyAction m = draw(d, rng, [&](int i) {
+        const AssemblyAction a = action_at(i, n);
+        return a.verb == Verb::start && d.view.missing[a.op] > 0;
+      });
       if (m.verb != Verb::wait) return m;
     }
     return cooperate(d);

@@ -28,6 +28,8 @@ enum GlobalFeature : int {
   kObsDoneShare = 0,  // operations done / n
   kObsMistakesLeft, kObsDelayLeft,
   kObsSelfFree, kObsOtherFree,
+  kObsOtherLeft,      // the time left of the other agent's work, as a share of the critical path
+  kObsOtherEndsNext,  // the other agent's work ends at the next instant (a hold now protects a part)
   kGlobalFeatures
 };
 
@@ -39,8 +41,9 @@ struct AssemblyLayout {
 
   AssemblyTask task;
   int n;            // operations
-  int num_actions;  // 1 + 3n: wait, start x, rework x, hold x
+  int num_actions;  // 2 + 3n: wait, await, start x, rework x, hold x
   int obs_size;     // kOpFeatures * n + kGlobalFeatures
+  float critical_path;  // the longest chain at the faster agents' times, at least 1: the unit of kObsOtherLeft
   std::vector<int32_t> duration;    // [agent * n + op]; 0: the agent cannot do it
   std::vector<int32_t> rework;      // [agent * n + op]; 0: the agent cannot rework it
   std::vector<int32_t> succ_begin;  // [n + 1], into succ

@@ -133,6 +133,9 @@ struct Step {
       g[kObsDelayLeft] = static_cast<float>(ep.delay_left);
       g[kObsSelfFree] = ep.agent[a].work == Work::free ? 1.0f : 0.0f;
       g[kObsOtherFree] = ep.agent[1 - a].work == Work::free ? 1.0f : 0.0f;
+      const AgentWork& other = ep.agent[1 - a];
+      g[kObsOtherLeft] = other.work == Work::free ? 0.0f : static_cast<float>(other.remaining) / L.critical_path;
+      g[kObsOtherEndsNext] = other.work != Work::free && other.remaining == 1 ? 1.0f : 0.0f;
     }
   }
 
@@ -152,25 +155,26 @@ struct Step {
       }
       const int32_t* can = &L.duration[static_cast<size_t>(a) * n];
       if (a == kRobot) {
-        m[0] = 1;
+        m[1] = ep.await_length() > 0;
         const ShieldView shield{L, ep, b.status, b.missing};
         const bool work = shield.robot_has_work();
         const uint8_t hold = L.task.rules.robot_hold;
         for (OpIndex x = 0; x < n; ++x) {
           const uint8_t s = b.status[x], able = can[x] > 0;
-          m[1 + x] = (s == todo) & able & (b.missing[x] == 0);
-          m[1 + n + x] = (s == defective) & able;
-          m[1 + 2 * n + x] = (s == todo) & hold && !shield.stalls({Verb::hold, x}, work);
+          m[kGlobalActions + x] = (s == todo) & able & (b.missing[x] == 0);
+          m[kGlobalActions + n + x] = (s == defective) & able;
+          m[kGlobalActions + 2 * n + x] = (s == todo) & hold && !shield.stalls({Verb::hold, x}, work);
         }
         m[0] = !shield.stalls({}, work);
       } else {
         m[0] = !(ep.human_open && ep.delay_left == 0);
+        m[1] = 0;
         const bool mistakes = ep.mistakes_left > 0;
         for (OpIndex x = 0; x < n; ++x) {
           const uint8_t s = b.status[x], able = can[x] > 0;
-          m[1 + x] = (s == todo) & able & (x != ep.held) & ((b.missing[x] == 0) | mistakes);
-          m[1 + n + x] = (s == defective) & able;
-          m[1 + 2 * n + x] = 0;
+          m[kGlobalActions + x] = (s == todo) & able & (x != ep.held) & ((b.missing[x] == 0) | mistakes);
+          m[kGlobalActions + n + x] = (s == defective) & able;
+          m[kGlobalActions + 2 * n + x] = 0;
         }
       }
     }
@@ -209,6 +213,10 @@ struct Step {
     switch (act.verb) {
       case Verb::wait:
         wait(a, human_open, false);
+        return;
+      case Verb::await:
+        begin(a, Work::wait, -1, ep.await_length());
+        record(a, AssemblyEvent::wait, act);
         return;
       case Verb::start: {
         const bool mistake = b.missing[x] > 0;  // only a human start can be out of order
@@ -322,6 +330,7 @@ Refusal refusal_of(const AssemblyLayout& L, const AssemblyEpisode& ep, AssemblyV
   if (ep.over() || !ep.decides(agent)) return Refusal::not_deciding;
   const bool human = agent == Agent::human;
   if (act.verb == Verb::wait) return human && ep.human_open && ep.delay_left == 0 ? Refusal::must_work : Refusal::none;
+  if (act.verb == Verb::await) return human ? Refusal::human_cannot_await : ep.await_length() > 0 ? Refusal::none : Refusal::nothing_to_await;
   if (act.op < 0 || act.op >= L.n) return Refusal::no_such_operation;
   const OpIndex x = act.op;
   const auto status = static_cast<OpStatus>(b.status[x]);
@@ -343,6 +352,7 @@ Refusal refusal_of(const AssemblyLayout& L, const AssemblyEpisode& ep, AssemblyV
       if (!L.task.rules.robot_hold) return Refusal::hold_not_allowed;
       return status == OpStatus::todo ? Refusal::none : Refusal::not_todo;
     case Verb::wait:
+    case Verb::await:
       break;
   }
   return Refusal::none;
@@ -382,6 +392,9 @@ std::string explain(Refusal r, const AssemblyLayout& L, const AssemblyEpisode& e
     case Refusal::human_cannot_hold: return "only the robot may hold a part";
     case Refusal::must_work:
       return "the human may not wait: correct work is open to it and its delay budget is used up";
+    case Refusal::human_cannot_await: return "only the robot may await the human's next decision";
+    case Refusal::nothing_to_await:
+      return "the human is not at work that ends after the next instant: there is nothing to await (a wait is one unit)";
   }
   return "refused";
 }

@@ -43,6 +43,11 @@ struct AssemblyEpisode {
   bool over() const { return terminated || truncated; }
   bool decides(Agent a) const { return (deciding >> index_of(a)) & 1u; }
   bool free(Agent a) const { return agent[index_of(a)].work == Work::free; }
+  // The units an `await` of the robot's would wait: the human's work left less one (<= 0: none).
+  int32_t await_length() const {
+    const AgentWork& h = agent[index_of(Agent::human)];
+    return h.work == Work::start || h.work == Work::mistake || h.work == Work::rework ? h.remaining - 1 : 0;
+  }
 };
 
 // Why the rules refuse an action; `none` when they allow it.
@@ -59,6 +64,8 @@ enum class Refusal : uint8_t {
   hold_not_allowed,   // rules.robot_hold is false
   human_cannot_hold,
   must_work,          // a human wait while correct work is open and d = 0
+  human_cannot_await,
+  nothing_to_await,   // an await while the human is not at work that ends after the next instant
 };
 
 enum class AssemblyEvent : uint8_t { start, mistake, finish, defective, rework, hold, wait, delay };

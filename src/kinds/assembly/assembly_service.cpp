@@ -111,7 +111,7 @@ class AssemblySession final : public Session {
  private:
   AssemblyAction checked(Agent agent, const std::string& text) const {
     const std::vector<ScriptedAction> parsed = parse_assembly_actions(text, served_.task(), "action");
-    if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID or wait"};
+    if (parsed.size() != 1) throw Refused{400, "expected one action: start:ID, rework:ID, hold:ID, wait or await"};
     const AssemblyAction action = parsed.front().action;
     if (pending_.has(agent))
       throw Refused{409, fmt::format("the {} has already acted at t = {}", name_of(agent), game_.state().t)};

@@ -56,8 +56,8 @@ AgentWork read_work(const Json& j, const AssemblyLayout& L, Agent a, const JsonP
   AgentWork w;
   w.work = work_named(string_at(j, "work", where), where / "work");
   if (w.work == Work::free) return w;
-  if (w.work == Work::wait) {
-    w.length = w.remaining = 1;
+  if (w.work == Work::wait) {  // a unit, or the robot's await of the human's work (its length as written)
+    w.length = w.remaining = a == Agent::robot && j.contains("remaining") ? int_at(j, "remaining", 1, kMaxTime, where) : 1;
     return w;
   }
   w.op = op_named(L.task, member_at(j, "operation", where), where / "operation");

@@ -114,16 +114,16 @@ void AssemblyVecGame::publish(int game) {
     const uint8_t* m = own_mask(game, a);
     uint8_t* mask = mask_row(game, a);
     std::fill_n(mask, num_actions(), uint8_t{0});
-    mask[0] = m[0];
-    for (int verb = 0; verb < 3; ++verb) std::copy_n(m + 1 + verb * n, n, mask + 1 + verb * width_);
+    std::copy_n(m, kGlobalActions, mask);
+    for (int verb = 0; verb < 3; ++verb) std::copy_n(m + kGlobalActions + verb * n, n, mask + kGlobalActions + verb * width_);
   }
 }
 
 int32_t AssemblyVecGame::product_action(int game, int32_t index) const {
-  if (!padded() || index <= 0) return index;
-  const int n = layout(game).n, verb = (index - 1) / width_, x = (index - 1) % width_;
-  if (x >= n) throw std::invalid_argument("an action on an operation past the game's product");
-  return 1 + verb * n + x;
+  if (!padded() || index < kGlobalActions) return index;
+  const AssemblyAction a = action_at(index, width_);
+  if (a.op >= layout(game).n) throw std::invalid_argument("an action on an operation past the game's product");
+  return action_index(a, layout(game).n);
 }
 
 void AssemblyVecGame::draw_among_smallest(int count) {

@@ -72,9 +72,7 @@ class AssemblyVecGame final : public VecGameOf<AssemblyVecGame> {
     return {padded() ? own_mask(i, 0) : masks_.data() + row(i) * num_actions(), n};
   }
   // An action of a game's product as an index into the batch's action space.
-  int32_t batch_action(AssemblyAction a) const {
-    return a.verb == Verb::wait ? 0 : 1 + (static_cast<int>(a.verb) - 1) * width_ + a.op;
-  }
+  int32_t batch_action(AssemblyAction a) const { return action_index(a, width_); }
 
  private:
   friend class VecGameOf<AssemblyVecGame>;

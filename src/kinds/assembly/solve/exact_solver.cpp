@@ -367,18 +367,25 @@ class Core {
   }
 
   // The best action of the deciding side at a game state. The robust robot's ties: the first
-  // move tried, or (fastest) the one soonest done with the cooperative human.
+  // move tried, or (fastest) the one soonest done with the cooperative human; a wait that an
+  // await matches is the await (the same play in one decision, which a learner copies cheaply).
   // `preferred`, when given, is taken wherever its worst case is the best move's.
   AssemblyAction best_robot(const State<W>& s, bool fastest, const AssemblyAction* preferred = nullptr) {
     AssemblyAction best;
     int64_t best_v = kInf + 1, best_worst = kInf + 1, preferred_worst = kInf + 1;
     int low = INT_MAX;
-    for_robot_moves(s, [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
+    const auto consider = [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
       const int64_t v = to_pending ? value(child, 1, low) : advance(child, 1, low);
       const int64_t key = fastest ? v : worst_of(v);
-      if (key < best_v) best_v = key, best = a, best_worst = worst_of(v);
+      if (key < best_v || (key == best_v && a.verb == Verb::await)) best_v = key, best = a, best_worst = worst_of(v);
       if (preferred && a == *preferred) preferred_worst = worst_of(v);
-    });
+    };
+    for_robot_moves(s, consider);
+    const bool human_at_work = s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework;
+    if (human_at_work && s.h.rem >= 2 && (best.verb == Verb::wait || (preferred && preferred->verb == Verb::await))) {
+      const AssemblyAction await{Verb::await, -1};
+      consider(await, robot_applied(s, await, instant(s)), false);
+    }
     return preferred && preferred_worst <= best_worst ? *preferred : best;
   }
 
@@ -671,6 +678,7 @@ class Core {
     const int x = a.op;
     switch (a.verb) {
       case Verb::wait: c.r = {kWait, -1, 1}; break;
+      case Verb::await: c.r = {kWait, -1, s.h.rem - 1}; break;  // the human is at work (the mask's await)
       case Verb::start: c.r = {kStart, static_cast<int16_t>(x), dur_[0][x]}; break;
       case Verb::rework: c.r = {kRework, static_cast<int16_t>(x), rework_[0][x]}; break;
       case Verb::hold: c.r = {kHold, static_cast<int16_t>(x), 1}; break;
@@ -717,7 +725,8 @@ class Core {
     // Among equal values the first move tried is kept: work, then waiting, then holding.
     if (!(shield_ && has_work && human_may_idle(-1))) move({});
     // A hold changes something only if the human decides now (a conflict) or at the next
-    // instant; otherwise it is a wait, and is not tried twice.
+    // instant; otherwise it is a wait, and is not tried twice. An await is never tried: it is
+    // one-unit waits with no decision between them, whose states the search meets anyway.
     if (hold_ && (to_pending || s.h.rem == 1))
       (tf & human_can_).each([&](int x) {
         const bool once = hold_once && (s.k > 0 || now.ready.test(x));  // the human could start x
