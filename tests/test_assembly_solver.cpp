@@ -65,6 +65,34 @@ TEST(AssemblySolver, HoldLowersTheRobustMakespan) {
   EXPECT_EQ(cooperative_makespan(chain, critical_path_rule(chain)), 9);
 }
 
+// Where the robust robot's best move is to wait for the human's long work, it names the await
+// (the same play, in one decision instead of 999), under either tie-break; a hold at the unit
+// before the human decides is still its own move.
+TEST(AssemblySolver, TheRobustRobotAwaitsWhereItWouldWait) {
+  const AssemblyTask t = assembly_from(R"(
+kind: assembly
+name: long
+rules: {max_time: 5000}
+human: {mistakes: 1, delay: 0}
+operations:
+  - {id: a, human: 1000}
+  - {id: b, after: [a], robot: 5, human: 5}
+  - {id: c, after: [b], robot: 5, human: 5}
+)");
+  SolveRequest r;
+  r.budget = t.human;
+  ExactSolver solver(t, r);
+  ASSERT_TRUE(solver.solve().exact);
+  AssemblyGame g(t);
+  g.step({}, {Verb::start, t.find("a")});
+  for (auto ties : {ExactSolver::RobustTies::first, ExactSolver::RobustTies::fastest})
+    EXPECT_EQ(solver.best_robot(g, ties), (AssemblyAction{Verb::await, -1}));
+  g.step({Verb::await, -1}, {});
+  ASSERT_EQ(g.state().t, 999);
+  // Now the hold of c keeps the human from erring on it at 1000; nothing is left to await.
+  EXPECT_EQ(solver.best_robot(g), (AssemblyAction{Verb::hold, t.find("c")}));
+}
+
 TEST(AssemblySolver, TwoIndependentOperations) {
   const AssemblyTask t = assembly_from(R"(
 kind: assembly
