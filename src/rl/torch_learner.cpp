@@ -802,7 +802,8 @@ void load_checked(Net& net, torch::serialize::InputArchive& archive) {
     if (!now) now = buffers.find(key);
     if (now && now->sizes().vec() != sizes)
       throw std::runtime_error("its '" + key + "' has shape " + shape_text(now->sizes()) + ", this network's " + shape_text(sizes) +
-                               " (it was trained on a task of another size or kind)");
+                               " (it was trained on a task of another size or kind, or by an older rarl: an assembly policy from before the "
+                               "robot's await action must be trained again)");
   }
 }
 
