@@ -4,6 +4,7 @@
 
 #include "assembly_tasks.hpp"
 #include "kinds/assembly/assembly_game.hpp"
+#include "kinds/assembly/assembly_state_json.hpp"
 
 namespace rarl {
 namespace {
@@ -152,6 +153,20 @@ operations:
   const auto vec = [](auto span) { return std::vector(span.begin(), span.end()); };
   EXPECT_EQ(vec(a.observation(Agent::robot)), vec(w.observation(Agent::robot)));
   EXPECT_EQ(vec(a.mask(Agent::robot)), vec(w.mask(Agent::robot)));
+
+  // A service state with the robot mid-await (a wait of many units) reads back as written.
+  AssemblyGame busy(assembly_from(kLong, {{"human.mistakes", "1"}}));
+  act(busy, Agent::human, start(busy, "a"));
+  const bool reported[kNumAgents] = {false, false};
+  AssemblyEpisode ep;
+  std::vector<uint8_t> status(3), mask(busy.layout().num_actions);
+  std::vector<int16_t> missing(3);
+  std::vector<float> obs(busy.layout().obs_size);
+  Json state = assembly_state_json(busy, reported);
+  state["agents"]["robot"] = {{"work", "wait"}, {"operation", nullptr}, {"remaining", 998}};
+  read_assembly_state(state, busy.layout(), ep, {status.data(), missing.data(), {obs.data(), nullptr}, {mask.data(), nullptr}}, {});
+  EXPECT_EQ(ep.agent[0].work, Work::wait);
+  EXPECT_EQ(ep.agent[0].remaining, 998);
 }
 
 TEST(AssemblyRules, TheRobotMayHoldCorrectWork) {
