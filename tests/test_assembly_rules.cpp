@@ -159,8 +159,8 @@ operations:
   act(busy, Agent::human, start(busy, "a"));
   const bool reported[kNumAgents] = {false, false};
   AssemblyEpisode ep;
-  std::vector<uint8_t> status(3), mask(busy.layout().num_actions);
-  std::vector<int16_t> missing(3);
+  std::vector<uint8_t> status(busy.layout().n), mask(busy.layout().num_actions);
+  std::vector<int16_t> missing(busy.layout().n);
   std::vector<float> obs(busy.layout().obs_size);
   Json state = assembly_state_json(busy, reported);
   state["agents"]["robot"] = {{"work", "wait"}, {"operation", nullptr}, {"remaining", 998}};

@@ -271,8 +271,8 @@ TEST(GraphPolicy, TheRuleAsTeacherBringsTheGeneralistToTheRuleOnLargerProducts) 
   // Measured with seeds 1-4 (2026-12-24, the action space with await): on 60 and 120 operations
   // within 1% of the rule (152-152 and 326-329 against 152 and 326); on the 30-operation product,
   // of the training sizes, 104 / 96 / 104 / 104 against the rule's 96 (its order of starts is
-  // imitated less well there); without the teacher (seeds 1, 2) +54% to +86% on all three.
-  for (const auto [ops, within] : {std::pair{30, 1.10}, {60, 1.03}, {120, 1.03}}) {
+  // imitated less well there); without the teacher (seeds 1, 2) +44% to +86% on all three.
+  for (const auto& [ops, within] : {std::pair{30, 1.10}, {60, 1.03}, {120, 1.03}}) {
     const AssemblyTask product = generated(ops, static_cast<uint64_t>(ops));
     const TaskFile other = file_of(product);
     TrainedRun run = load_trained_run(dir, &other);

@@ -194,8 +194,9 @@ struct ActorCriticImpl : PolicyNet {
 // (the mean over predecessors and over successors, and the mean over all operations), each
 // round's weights shared by every operation. Per operation, the logits of its start, rework and
 // hold; from the pooled embedding (mean and max over operations, with the globals) the logits
-// of the actions of no operation (the assembly's wait and await) and the critic. No weight depends on the number of operations, so one network runs on
-// a product of any size, and renumbering the operations permutes its logits and nothing else.
+// of the actions of no operation (the assembly's wait and await) and the critic. No weight
+// depends on the number of operations, so one network runs on a product of any size, and
+// renumbering the operations permutes its logits and nothing else.
 struct GraphNetImpl : PolicyNet {
   static constexpr int kRounds = 3;
 

@@ -21,18 +21,14 @@ GraphProduct product_of(const AssemblyTask& task, int rows) {
       g.from.push_back(p);
       g.to.push_back(x);
     }
-  std::vector<double> head(n, 0), tail(n, 0);
+  std::vector<double> head(n, 0);
   double total = 0;
   for (OpIndex x : order) {
     for (OpIndex p : task.op(x).after) head[x] = std::max(head[x], head[p] + task.op(p).min_duration());
     total += task.op(x).min_duration();
   }
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    double after = 0;
-    for (OpIndex s : succ[*it]) after = std::max(after, tail[s]);
-    tail[*it] = after + task.op(*it).min_duration();
-  }
-  const double path = std::max(1.0, *std::max_element(tail.begin(), tail.end()));
+  const std::vector<int> tail = tail_lengths(task);
+  const double path = critical_path(task);  // the observations' unit too (AssemblyLayout::critical_path)
   total = std::max(1.0, total);
   // Descendants as bit sets, from the last operation back: each operation's is its successors' union.
   std::vector<std::vector<bool>> below(n, std::vector<bool>(n, false));

@@ -1,6 +1,5 @@
 #include "kinds/assembly/assembly_layout.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 
 namespace rarl {
@@ -35,8 +34,7 @@ AssemblyLayout::AssemblyLayout(const AssemblyTask& t)
     pred_count[x] = static_cast<int16_t>(op.after.size());
     for (OpIndex p : op.after) ++succ_begin[p + 1];
   }
-  const std::vector<int> tails = tail_lengths(t);
-  critical_path = static_cast<float>(std::max(1, *std::max_element(tails.begin(), tails.end())));
+  critical_path = static_cast<float>(rarl::critical_path(t));
   for (int x = 0; x < n; ++x) succ_begin[x + 1] += succ_begin[x];
   succ.resize(succ_begin[n]);
   std::vector<int32_t> fill(succ_begin.begin(), succ_begin.end() - 1);

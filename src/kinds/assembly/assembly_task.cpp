@@ -85,6 +85,11 @@ std::vector<int> tail_lengths(const AssemblyTask& task) {
   return tail;
 }
 
+int critical_path(const AssemblyTask& task) {
+  const std::vector<int> tail = tail_lengths(task);
+  return std::max(1, *std::max_element(tail.begin(), tail.end()));
+}
+
 std::vector<int> critical_path_ranks(const AssemblyTask& task) {
   const std::vector<int> tail = tail_lengths(task);
   std::vector<int> order(tail.size());

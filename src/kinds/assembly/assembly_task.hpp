@@ -74,6 +74,9 @@ double order_strength(const AssemblyTask& task);
 // Each operation's longest path to the end, itself included, at its faster agent's duration:
 // the critical-path priority of list scheduling and of the cooperative human.
 std::vector<int> tail_lengths(const AssemblyTask& task);
+// The longest of them, at least 1: the time unit of the observations' times and the graph
+// policy's inputs (one unit for both, so the network can compare them).
+int critical_path(const AssemblyTask& task);
 // Each operation's rank by its tail length, longest first, ties in list order (0 goes first).
 std::vector<int> critical_path_ranks(const AssemblyTask& task);
 

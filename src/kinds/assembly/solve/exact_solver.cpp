@@ -381,8 +381,7 @@ class Core {
       if (preferred && a == *preferred) preferred_worst = worst_of(v);
     };
     for_robot_moves(s, consider);
-    const bool human_at_work = s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework;
-    if (human_at_work && s.h.rem >= 2 && (best.verb == Verb::wait || (preferred && preferred->verb == Verb::await))) {
+    if (await_length(s) > 0 && (best.verb == Verb::wait || (preferred && preferred->verb == Verb::await))) {
       const AssemblyAction await{Verb::await, -1};
       consider(await, robot_applied(s, await, instant(s)), false);
     }
@@ -662,6 +661,11 @@ class Core {
     observe_assembly(L, ep, b);
   }
 
+  // The units a robot's await waits at s: AssemblyEpisode::await_length on the solver's state.
+  static int32_t await_length(const State<W>& s) {
+    return s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework ? s.h.rem - 1 : 0;
+  }
+
   // What the human sees at the start of an instant, computed once per robot decision: which
   // operations are ready, and whether correct work is open to the human.
   struct Instant {
@@ -678,7 +682,7 @@ class Core {
     const int x = a.op;
     switch (a.verb) {
       case Verb::wait: c.r = {kWait, -1, 1}; break;
-      case Verb::await: c.r = {kWait, -1, s.h.rem - 1}; break;  // the human is at work (the mask's await)
+      case Verb::await: c.r = {kWait, -1, await_length(s)}; break;
       case Verb::start: c.r = {kStart, static_cast<int16_t>(x), dur_[0][x]}; break;
       case Verb::rework: c.r = {kRework, static_cast<int16_t>(x), rework_[0][x]}; break;
       case Verb::hold: c.r = {kHold, static_cast<int16_t>(x), 1}; break;
