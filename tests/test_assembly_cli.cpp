@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 
 #include "cli_runner.hpp"
 #include "temp_folder.hpp"
@@ -200,6 +202,37 @@ TEST(AssemblyCli, PastTheStateLimitItPrintsBoundsAndSaysSo) {
   EXPECT_GE(b["upper"].get<int>(), t_rob);
   const auto text = run_rarl({"assembly", "solve", kSource + "/tasks/pump.yaml", "--max-states", "50"});
   EXPECT_NE(text.out.find("BOUNDS"), std::string::npos) << text.out;
+}
+
+// Each question the threshold search tells on stderr is answered truly: "yes" at a budget of
+// at least T_rob, "no" below it (the pump: T_rob(1, 2) = 32, searched with too few states for
+// the programme, so that some questions are answered and some stop).
+TEST(AssemblyCli, WithProgressItTellsEachQuestionAndItsAnswerOnStderr) {
+  const auto whole = run_rarl({"assembly", "solve", kSource + "/tasks/pump.yaml", "--json"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_EQ(whole.err, "");  // quick: nothing on stderr without --progress
+  const int t_rob = json::parse(whole.out)["robust"].get<int>();
+  const std::regex question(R"(T_rob\(1, 2\) <= (\d+)\? (yes|no|stopped))");
+  std::map<std::string, int> answers;
+  for (const char* limit : {"300", "500"}) {
+    const auto r = run_rarl({"assembly", "solve", kSource + "/tasks/pump.yaml", "--json", "--max-states", limit, "--progress"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(json::accept(r.out));  // stdout is still the JSON alone
+    EXPECT_NE(r.err.find("T_nom: 23"), std::string::npos) << r.err;
+    for (std::sregex_iterator m(r.err.begin(), r.err.end(), question), end; m != end; ++m) {
+      const int budget = std::stoi((*m)[1]);
+      const std::string answer = (*m)[2];
+      ++answers[answer];
+      if (answer == "yes") {
+        EXPECT_GE(budget, t_rob) << r.err;
+      } else if (answer == "no") {
+        EXPECT_LT(budget, t_rob) << r.err;
+      }
+    }
+  }
+  EXPECT_GE(answers["yes"], 1);
+  EXPECT_GE(answers["no"], 1);
+  EXPECT_GE(answers["stopped"], 1);
 }
 
 // A picture's pixels, read back with cairo.

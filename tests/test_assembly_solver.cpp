@@ -558,14 +558,13 @@ TEST(AssemblySolver, TheNominalPlanEndsAtTNomUnderBothTurnRules) {
 
 // The threshold search's T_rob equals the full programme's on hundreds of random tasks of
 // 4 to 7 operations, every rule setting, searched between T_nom and the critical-path rule's
-// worst case, with fewer states; and stopped by the state limit part-way, the interval it
-// proved holds T_rob. With half or three quarters of the states its questions need in all,
-// many searches still end exact (a question that finds the table full is asked again on an
-// empty one; one that does not fit even so is followed by easier ones), and those that stop
-// have narrowed the end their easier questions move toward.
+// worst case, with fewer states; and with too few, the interval it proved holds T_rob. With
+// half the states its questions need, every search still ends exact (its cache gives up the
+// entries cheapest to prove again and goes on); stopped by a sixteenth of them, those that
+// stop have narrowed the end their easier questions move toward.
 TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
-  int checked = 0, stopped = 0, exact_anyway = 0;
-  int raised[2] = {0, 0}, lowered[2] = {0, 0};  // at half the states, easier questions toward [upper, lower]
+  int checked = 0, stopped = 0, exact_at_half = 0;
+  int raised[2] = {0, 0}, lowered[2] = {0, 0};  // at a sixteenth, easier questions toward [upper, lower]
   int64_t full_states = 0, threshold_states = 0;
   for (uint64_t seed = 1; seed <= 240; ++seed) {
     std::mt19937_64 rng(seed * 7919);
@@ -584,21 +583,21 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     EXPECT_EQ(root.value, exact.value) << "seed " << seed;
     using Narrow = ExactSolver::Narrow;
     const std::pair<int64_t, Narrow> stops[] = {
-        {root.states / 2, Narrow::upper}, {root.states / 2, Narrow::lower}, {root.states * 3 / 4, Narrow::upper}};
+        {root.states / 2, Narrow::upper}, {root.states / 16, Narrow::upper}, {root.states / 16, Narrow::lower}};
     for (const auto& [limit, narrow] : stops) {
       SolveRequest small = r;
       small.max_states = std::max<int64_t>(2, limit);
       const SolveResult part = ExactSolver(t, small).root_value_between(nominal(t), upper, narrow);
       if (part.exact) {
         EXPECT_EQ(part.value, exact.value) << "seed " << seed;
-        exact_anyway += narrow == Narrow::upper;
+        exact_at_half += limit == root.states / 2;
         continue;
       }
       EXPECT_LE(part.lower, exact.value) << "seed " << seed;
       EXPECT_GE(part.upper, exact.value) << "seed " << seed;
       EXPECT_GE(part.lower, nominal(t));
       EXPECT_LE(part.upper, upper);
-      if (limit != root.states / 2) continue;
+      if (limit == root.states / 2) continue;
       const int toward_lower = narrow == Narrow::lower;
       stopped += !toward_lower;
       raised[toward_lower] += part.lower > nominal(t);
@@ -609,21 +608,23 @@ TEST(AssemblySolver, TheThresholdSearchEqualsTheFullProgramme) {
     ++checked;
   }
   EXPECT_GE(checked, 200);
-  EXPECT_LT(threshold_states, full_states);
+  EXPECT_LT(threshold_states, full_states);  // measured 214,446 against 773,809
+  // Measured: all 240 exact at half the states (139 of 480 searches at a half and three
+  // quarters when a full table stopped a question); at a sixteenth, 227 of 240 stop; of those,
+  // 13 raise the lower end and 44 lower the upper one with easier questions toward the upper
+  // end, 118 and 10 toward the lower end.
+  EXPECT_GE(exact_at_half, checked * 9 / 10);
   EXPECT_GT(stopped, 100);
-  EXPECT_GT(exact_anyway, 100);  // measured 139 of the 480 searches (130 without easier questions)
-  // Measured: of 218 stopped searches 102 raise the lower end and 77 lower the upper one with
-  // easier questions toward the upper end; 140 and 39 of 219 toward the lower end; 78 and 23
-  // of 221 without easier questions.
-  EXPECT_GT(raised[0], 10) << "the stopped searches' lower bounds are no better than T_nom";
-  EXPECT_GT(lowered[0], 50);
+  EXPECT_GT(raised[0], 5) << "the stopped searches' lower bounds are no better than T_nom";
+  EXPECT_GT(lowered[0], 25);
   EXPECT_GT(raised[1], raised[0]);
   EXPECT_GT(lowered[0], lowered[1]);
 }
 
 // Past the state limit T_rob's interval holds the exact value, with its lower end raised above
 // T_nom's by the games with the human restricted to one of its budgets (exact, or the threshold
-// search's lower end), on random tasks whose programme is stopped at a third of its states.
+// search's lower end), on random tasks whose searches are stopped at a fortieth of the
+// programme's states (at a third the threshold search ends exact on every one).
 TEST(AssemblySolver, TheHumanRestrictedToOneBudgetBoundsTRobFromBelow) {
   int stopped = 0, raised = 0;
   for (uint64_t seed = 1; seed <= 150; ++seed) {
@@ -636,9 +637,9 @@ TEST(AssemblySolver, TheHumanRestrictedToOneBudgetBoundsTRobFromBelow) {
     ASSERT_TRUE(exact.exact) << exact.why_not;
     ValueOptions o;
     o.budget = budget;
-    o.max_states = std::max<int64_t>(2, exact.states / 3);
+    o.max_states = std::max<int64_t>(2, exact.states / 40);
     const AssemblyValues v = compute_values(t, o);
-    if (v.robust.states == exact.states) continue;  // (solved within the limit after all)
+    if (v.robust.method == "dynamic programme") continue;  // (solved within the limit after all)
     EXPECT_LE(v.robust.lower, exact.value) << "seed " << seed;
     if (v.robust.upper) {
       EXPECT_GE(*v.robust.upper, exact.value) << "seed " << seed;
@@ -654,7 +655,7 @@ TEST(AssemblySolver, TheHumanRestrictedToOneBudgetBoundsTRobFromBelow) {
     raised += v.robust.method.rfind("threshold search", 0) != 0 && v.robust.lower > before;
   }
   EXPECT_GT(stopped, 50);
-  EXPECT_GT(raised, 5) << "the restricted games never raised the lower end";
+  EXPECT_GT(raised, 20) << "the restricted games never raised the lower end";  // measured 87 of 150
 }
 
 // Solved past a state limit of one state, a quarter and half of those needed, a worst case that
@@ -736,7 +737,8 @@ TEST(AssemblySolver, TheBoundedWorstCaseOfAShieldedPolicyIsAnUpperBound) {
 // bound cutting the questions it already answers) equals the full programme's, for the
 // critical-path rule and for a policy under the shield that idles wherever it may, on hundreds
 // of random tasks of every rule setting, with fewer states for the rule; stopped by the state
-// limit half-way, the interval it proved holds the value.
+// limit at a quarter of the states it needs (its one question may meet twice the limit), the
+// interval it proved holds the value.
 TEST(AssemblySolver, TheWorstCaseByThresholdSearchEqualsTheFullProgramme) {
   int checked = 0, stopped = 0;
   int64_t full_states = 0, threshold_states = 0;
@@ -754,7 +756,7 @@ TEST(AssemblySolver, TheWorstCaseByThresholdSearchEqualsTheFullProgramme) {
       ASSERT_TRUE(root.exact) << root.why_not;
       EXPECT_EQ(root.value, exact.value) << where;
       SolveRequest small = r;
-      small.max_states = std::max<int64_t>(2, root.states / 2);
+      small.max_states = std::max<int64_t>(2, root.states / 4);
       if (const SolveResult part = ExactSolver(t, small).root_value_between(0, kUnbounded); !part.exact) {
         EXPECT_LE(part.lower, exact.value) << where;
         EXPECT_GE(part.upper, exact.value) << where;

@@ -1,5 +1,6 @@
 // `rarl assembly import | generate | solve | gantt | graph`: real and synthetic products as
 // assembly tasks, their exact values, and pictures of their schedules and precedence graphs.
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -56,9 +57,10 @@ void write_task(const AssemblyTask& t, const std::string& out, const std::string
 }
 
 struct Solve {
+  static constexpr double kQuietSeconds = 2;
   TaskOptions task;
   std::optional<int> mistakes, delay;
-  bool json = false, plan = false;
+  bool json = false, plan = false, progress = false;
   int64_t max_states = 4'000'000;
   double milp_seconds = 10;
 
@@ -68,6 +70,13 @@ struct Solve {
     o.budget = {mistakes.value_or(t.human.mistakes), delay.value_or(t.human.delay)};
     o.max_states = max_states;
     o.milp_seconds = milp_seconds;
+    // Progress on stderr once the command has run a while (or from the start with --progress):
+    // silent where it answers at once, telling what it does where a search takes minutes.
+    const auto begin = std::chrono::steady_clock::now();
+    o.progress = [begin, quiet = progress ? 0.0 : kQuietSeconds](const std::string& line) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+      if (seconds >= quiet) std::cerr << fmt::format("[{:6.1f} s] {}\n", seconds, line) << std::flush;
+    };
     const AssemblyValues v = compute_values(t, o);
     if (json) {
       Json j = values_json(t, v);
@@ -172,7 +181,9 @@ void add_assembly_commands(CLI::App& app, std::vector<Command>& commands) {
   solve->add_option("--delay", so->delay, "the human's delay budget D (default: the task's)")->check(CLI::Range(0, kMaxBudget));
   solve->add_flag("--json", so->json, "print JSON: nominal, robust, exact, states, seconds, baselines, bounds");
   solve->add_flag("--plan", so->plan, "also print the plans: the nominal one, and the robust robot against its worst human");
-  solve->add_option("--max-states", so->max_states, "give up the exact programme past this many states (a million take at most 0.2-0.4 GB, more with more operations); default 4000000")
+  solve->add_flag("--progress", so->progress,
+                  "print each stage and each question of a threshold search on stderr from the start (by default once the command has run 2 s)");
+  solve->add_option("--max-states", so->max_states, "give up the exact programme past this many states (a million take at most 0.2-0.4 GB, more with more operations); past it, the threshold search keeps as many in its cache and meets up to 8 times as many; default 4000000")
       ->check(CLI::Range(int64_t{1}, int64_t{1'000'000'000}));
   solve->add_option("--milp-seconds", so->milp_seconds, "time limit of the MILP for T_nom past the exact programme; default 10")
       ->check(CLI::Range(0.1, 86400.0));

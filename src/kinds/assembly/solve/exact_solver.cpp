@@ -12,6 +12,7 @@
 
 #include "kinds/assembly/assembly_layout.hpp"
 #include "util/deep_stack.hpp"
+#include "util/zeroed_pages.hpp"
 
 namespace rarl {
 namespace {
@@ -111,6 +112,19 @@ Key<W> pack(const State<W>& s) {
   return k;
 }
 
+template <int W>
+size_t hash_of(const Key<W>& k) {
+  uint64_t h = 0x9E3779B97F4A7C15ull;
+  auto mix = [&h](uint64_t v) {
+    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h *= 0xBF58476D1CE4E5B9ull;
+  };
+  for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
+  mix(k.agents);
+  mix(k.misc);
+  return static_cast<size_t>(h ^ (h >> 29));
+}
+
 double physical_memory() {
   static const double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   return bytes;
@@ -167,21 +181,11 @@ class Table {
  private:
   // The slot holding k, or the empty one where it would go.
   size_t slot_of(const Key<W>& k) const {
-    size_t i = hash(k) & mask_;
+    size_t i = hash_of(k) & mask_;
     while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
     return i;
   }
-  static size_t hash(const Key<W>& k) {
-    uint64_t h = 0x9E3779B97F4A7C15ull;
-    auto mix = [&h](uint64_t v) {
-      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h *= 0xBF58476D1CE4E5B9ull;
-    };
-    for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
-    mix(k.agents);
-    mix(k.misc);
-    return static_cast<size_t>(h ^ (h >> 29));
-  }
+
   void grow(size_t capacity) {
     // The old table and the new one live side by side while it grows: refuse to take more
     // than 3/4 of the machine's memory rather than be killed by the system for it.
@@ -189,17 +193,108 @@ class Table {
     if (bytes > 0.75 * physical_memory())
       throw StateLimit{fmt::format("{} states would take {:.1f} GB, more than this machine's memory allows: the exact programme stopped",
                                    used_, bytes / 1e9)};
-    std::vector<Entry> old = std::move(slots_);
-    slots_.assign(capacity, Entry{});
+    ZeroedPages<Entry> old = std::move(slots_);
+    slots_ = ZeroedPages<Entry>(capacity);  // every entry empty: all its bytes zero (kEmpty)
     mask_ = capacity - 1;
     for (const Entry& e : old)
       if (e.mark != kEmpty) find(e.key) = e;
   }
 
-  std::vector<Entry> slots_;
+  ZeroedPages<Entry> slots_;
   size_t mask_ = 0;
   int64_t used_ = 0;
   int64_t max_states_;
+};
+
+// The threshold search's memory of what it has proven: each state's interval, held by open
+// addressing where a state lies within kWindow entries of its hash's. It grows as a Table does,
+// at three quarters full, until it has room for the state limit; then a state new to it whose
+// window is full takes the place of an entry there that the question being asked has not used,
+// the one cheapest to prove again (as chess programs keep their transposition tables: were the
+// entries of earlier questions kept for their cost, they would fill the cache and the question
+// being asked would thrash in what is left). It holds only proven facts, so one given up costs
+// time, never a wrong answer, and a search can go on past the limit.
+template <int W>
+class Cache {
+ public:
+  struct Entry {
+    Key<W> key;
+    int64_t value;      // the interval
+    uint32_t work;      // states met below it (capped): what giving it up would cost
+    uint16_t question;  // the question that last used it (modulo 2^16)
+    uint8_t used;
+  };
+
+  // Room for `states` as a Table holds them: up to three quarters of its entries used.
+  explicit Cache(int64_t states) : capacity_(std::bit_ceil(static_cast<uint64_t>(std::max<int64_t>(states, 1)) * 4 / 3 + 1)) {}
+
+  Entry* find(const Key<W>& k) {
+    if (slots_.empty()) return nullptr;
+    for (size_t i = hash_of(k) & mask_, n = 0; n < kWindow; ++n, i = (i + 1) & mask_) {
+      Entry& e = slots_[i];
+      if (!e.used) return nullptr;  // nothing is ever removed, so k would lie before it
+      if (e.key == k) {
+        e.question = question_;
+        return &e;
+      }
+    }
+    return nullptr;
+  }
+  // A new question begins: the entries it does not use age.
+  void next_question() { ++question_; }
+  // k's entry; `fresh` says it is new (its value is the caller's to set).
+  Entry& insert(const Key<W>& k, bool& fresh) {
+    if (Entry* e = find(k)) {
+      fresh = false;
+      return *e;
+    }
+    fresh = true;
+    if (slots_.size() < capacity_ && 4 * (held_ + 1) > 3 * slots_.size()) grow(slots_.empty() ? size_t{1} << 12 : slots_.size() * 2);
+    Entry& e = place(k);
+    e.key = k, e.work = 0, e.question = question_, e.used = 1;
+    return e;
+  }
+
+ private:
+  static constexpr size_t kWindow = 16;
+  // The first empty entry of k's window; else, of those the question being asked has not
+  // used, the one cheapest to prove again, its work discounted by a sixteenth for each
+  // question since it was used; else the cheapest of the question's own.
+  Entry& place(const Key<W>& k) {
+    Entry* victim = nullptr;
+    uint64_t cheapest = UINT64_MAX;
+    for (size_t i = hash_of(k) & mask_, n = 0; n < kWindow; ++n, i = (i + 1) & mask_) {
+      Entry& e = slots_[i];
+      if (!e.used) {
+        ++held_;
+        return e;
+      }
+      const int age = static_cast<uint16_t>(question_ - e.question);
+      const uint64_t cost = age == 0 ? (uint64_t{1} << 32) + e.work : age > 8 ? 0 : e.work >> (4 * (age - 1));
+      if (cost < cheapest) victim = &e, cheapest = cost;
+    }
+    return *victim;
+  }
+  void grow(size_t capacity) {
+    const double bytes = static_cast<double>(capacity + slots_.size()) * sizeof(Entry);
+    if (bytes > 0.75 * physical_memory()) {
+      capacity_ = slots_.size();  // no more room: replace from now on
+      return;
+    }
+    ZeroedPages<Entry> old = std::move(slots_);
+    slots_ = ZeroedPages<Entry>(capacity);
+    mask_ = capacity - 1;
+    held_ = 0;
+    for (const Entry& e : old)
+      if (e.used) {
+        Entry& n = place(e.key);
+        if (!n.used || n.work < e.work) n = e;
+      }
+  }
+
+  ZeroedPages<Entry> slots_;
+  size_t mask_ = 0, held_ = 0, capacity_;
+  uint16_t question_ = 0;
 };
 
 // A human move: its action and what it costs in budgets.
@@ -226,6 +321,7 @@ class Core {
     }
     if (objective_ == Objective::nominal) budget_ = {0, 0};
     shield_ = req.shield;
+    on_question_ = req.on_question;
     shielded_ = req.shield || req.policy;
     if (objective_ == Objective::worst_case) {
       if (req.policy) {
@@ -411,20 +507,20 @@ class Core {
   // robot move that succeeds, one human move that defeats it), and cut at once where a lower
   // bound on the time to go exceeds the budget or, for a fixed robot (worst_case), its work
   // bound is within it. Each state keeps the interval its value is known to lie in, across the
-  // bisection's steps. Only the worst case is searched (not the cooperative makespan), and no
-  // table of values is left to play from. `upper` must be proven (for the robust objective a
+  // bisection's steps while the cache (known_) keeps it. Only the worst case is searched (not
+  // the cooperative makespan), and no table of values is left to play from. `upper` must be proven (for the robust objective a
   // value some robot is known to guarantee: a rule's worst case, exact or bounded); a state's
   // first upper bound (first_upper) stands in for it where lower. What the bisection has proven
   // is kept as it goes: stopped part-way (the state limit), the interval is still an exact
   // statement about the value.
-  // A question that does not fit (asked again on an empty table, within_at_root) is followed, up
-  // to kEasierQuestions times in the whole search, by an easier one on an empty table, halfway
-  // from it to the upper end proven so far (a budget nearer one some robot keeps) or, where only
-  // the lower end matters, to the lower end: where the whole search stops, that end has still
-  // moved (random tasks with half the states the search needs: 77 of 218 stopped searches end
-  // below the rule's worst case, 23 of 221 without easier questions; toward the lower end, 140 of
-  // 219 above T_nom, 102 toward the upper end). Not for a fixed robot's worst case (see
-  // within_at_root).
+  // A question that does not fit (ask) is followed, up to kEasierQuestions times in the whole
+  // search, by an easier one, halfway from it to the upper end proven so far (a budget nearer
+  // one some robot keeps) or, where only the lower end matters, to the lower end: where the
+  // whole search stops, that end has still moved (random tasks with a sixteenth of the states
+  // the search needs: 44 of 227 stopped searches end below the rule's worst case, 13 above
+  // T_nom; toward the lower end, 118 above T_nom). Not for a fixed robot's worst case: there one
+  // question (the one at the value) takes nearly all the states, and a search that stops is
+  // followed by the bounded programme (values.cpp).
   static constexpr int kEasierQuestions = 3;
   int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) {
     const bool toward_upper = narrow == ExactSolver::Narrow::upper;
@@ -432,28 +528,28 @@ class Core {
     int64_t& lo = proven_[0];
     int64_t& hi = proven_[1];
     lo = std::max(lower, lower_bound(s0)), hi = std::min(upper, first_upper(s0));
-    int easier_left = asks_again() ? kEasierQuestions : 0;
+    int easier_left = objective_ == Objective::robust ? kEasierQuestions : 0;
     // The question at the upper end first: its answer is known (yes), but asking it records, at
     // every robot move it rejects on the way, that the move cannot keep within it, which cuts
     // those moves at once in every later question (random tasks with half or three quarters of
-    // the states needed: 100 of 480 searches exact with it, 78 without). Where it does not fit,
-    // the bisection goes on from an empty table (139 exact).
+    // the states needed: 100 of 480 searches exact with it, 78 without). Where it stops, what it
+    // proved on the way stays in the cache.
     try {
-      if (!within(s0, hi, 0)) throw std::logic_error("the upper bound given is not guaranteed");
+      if (!ask(s0, hi)) throw std::logic_error("the upper bound given is not guaranteed");
     } catch (const StateLimit&) {
-      forget_known();
     }
     while (lo < hi) {
       int64_t mid = lo + (hi - lo) / 2;
       bool within_mid = false;
       for (;;) {
         try {
-          within_mid = within_at_root(s0, mid);
+          within_mid = ask(s0, mid);
+          told(mid, within_mid ? "yes" : "no");
           break;
         } catch (const StateLimit&) {
-          if (easier_left-- == 0 || (toward_upper ? mid + 1 >= hi : mid <= lo)) throw;
+          told(mid, "stopped");
+          if (easier_left-- == 0 || met_ >= kSearchStates * max_states_ || (toward_upper ? mid + 1 >= hi : mid <= lo)) throw;
           mid = toward_upper ? mid + (hi - mid) / 2 : mid - (mid - lo) / 2;
-          forget_known();
         }
       }
       if (within_mid) hi = mid;
@@ -461,33 +557,22 @@ class Core {
     }
     return lo;
   }
-  std::pair<int64_t, int64_t> threshold_interval() const { return {proven_[0], proven_[1]}; }
-  int64_t threshold_states() const { return earlier_threshold_states_ + known_.used(); }
-
-  // One question of the threshold search. Its table keeps what every earlier question proved,
-  // which speeds the later ones but also fills the table: a question that finds it full is asked
-  // once more on an empty one (what is in the table is only a cache of proven intervals), where
-  // it may fit (on a 35-operation product the search needed 4.33 M states in all, one more than
-  // the default limit, and no question alone as many). Not for a fixed robot's worst case: there
-  // one question (the one at the value) takes nearly all the states, and a search that stops
-  // is followed by the bounded programme (values.cpp), so a second try would double the time
-  // spent where it fails (the study's 50-operation product: 9.8 s in all against 4.7 s).
-  bool within_at_root(const State<W>& s0, int64_t budget) {
-    const int64_t before = known_.used();
-    try {
-      return within(s0, budget, 0);
-    } catch (const StateLimit&) {
-      if (before == 0 || !asks_again()) throw;
-      forget_known();
-      return within(s0, budget, 0);
-    }
+  void told(int64_t budget, const char* answer) const {
+    if (on_question_) on_question_(budget, answer, threshold_states());
   }
-  // Whether a question that does not fit is asked again, or an easier one (robust objective only).
-  bool asks_again() const { return objective_ == Objective::robust; }
-  // The threshold search's table emptied (it only caches proven intervals), its states counted.
-  void forget_known() {
-    earlier_threshold_states_ += known_.used();
-    known_.clear();
+  std::pair<int64_t, int64_t> threshold_interval() const { return {proven_[0], proven_[1]}; }
+  int64_t threshold_states() const { return met_; }
+
+  // One question of the threshold search, "within `budget` from s0?", from what the cache holds
+  // of the earlier ones. A question may search kQuestionStates times the state limit's states
+  // (more than the cache holds: it gives up the entries cheapest to prove again, and proves
+  // them again if met again), the whole search kSearchStates times.
+  static constexpr int64_t kQuestionStates = 2, kSearchStates = 8;
+  bool ask(const State<W>& s0, int64_t budget) {
+    question_start_ = met_;
+    met_limit_ = std::min(met_ + kQuestionStates * max_states_, kSearchStates * max_states_);
+    known_.next_question();
+    return within(s0, budget, 0);
   }
 
  private:
@@ -906,16 +991,27 @@ class Core {
     if (depth > kMaxDepth)
       throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
     const Key<W> key = pack(s);
-    auto* e = &known_.insert(key);
-    if (e->mark != Table<W>::kDone) e->mark = Table<W>::kDone, e->value = interval(lower_bound(s), first_upper(s));
+    const auto entry = [&] {
+      bool fresh = false;
+      auto& e = known_.insert(key, fresh);
+      if (fresh) {
+        e.value = interval(lower_bound(s), first_upper(s));  // first: an entry may have held another state
+        if (++met_ > met_limit_)
+          throw StateLimit{fmt::format("more than {} states: the threshold search stopped", met_ - 1 - question_start_)};
+      }
+      return &e;
+    };
+    auto* e = entry();
     if ((e->value & kNoUpper) <= budget) return true;
     if ((e->value >> 32) > budget) return false;
+    const int64_t before = met_;
     const bool ok = with_stack_room([&] { return within_expand(s, budget, depth); });
-    e = &known_.find(key);  // the table may have grown meanwhile
+    e = entry();  // it may have moved (the cache grew) or given way to another meanwhile
     int64_t lower = e->value >> 32, upper = e->value & kNoUpper;
     if (ok) upper = std::min(upper, budget);
     else lower = std::max(lower, budget + 1);
     e->value = interval(lower, upper);
+    e->work = static_cast<uint32_t>(std::min<int64_t>(int64_t{e->work} + met_ - before + 1, UINT32_MAX));
     return ok;
   }
 
@@ -1033,8 +1129,10 @@ class Core {
   std::vector<OpIndex> topological_;
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   int64_t max_states_;  // the state limit of each table (gather() takes up to it, or half)
-  Table<W> known_;
-  int64_t earlier_threshold_states_ = 0;  // held by known_ before forget_known emptied it
+  Cache<W> known_;
+  // The threshold search's states met (a state met again after the cache gave it up counts
+  // again), where its question began, and where it must stop.
+  int64_t met_ = 0, question_start_ = 0, met_limit_ = 0;
   // worst_case past the state limit: each operation's slower time and rework, the longest
   // mistake and rework, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
@@ -1042,6 +1140,7 @@ class Core {
   mutable std::vector<int64_t> chain_end_;  // chain_left's longest chain ending at each operation
   int64_t longest_mistake_ = 0, longest_rework_ = 0, leaf_bounds_ = 0;
   int64_t proven_[2] = {0, 0};
+  std::function<void(int64_t, const char*, int64_t)> on_question_;  // SolveRequest::on_question
   int64_t unit_ = 1;            // one time unit as a value
   std::vector<int> cooperative_rank_;
   std::vector<Bits<W>> pred_;

@@ -58,6 +58,10 @@ struct SolveRequest {
   // work left, see work_bound; sound for a rule and for a policy under the shield), so the
   // result is an upper bound (`upper`).
   bool bound_past_limit = false;
+  // Optional, for a long search's progress: told, as the threshold search answers each question
+  // "within `budget`?", the answer ("yes", "no", or "stopped" at the state limit) and the states
+  // it has met so far.
+  std::function<void(int64_t budget, const char* answer, int64_t states)> on_question;
   // robust and nominal: the robot's moves under the shield (robot_stalls in assembly_rules.hpp),
   // which must change no value: the tests solve with and without it.
   bool shield = false;
@@ -115,8 +119,11 @@ class ExactSolver {
   // for the robust objective (T_rob) a makespan some robot is known to guarantee (a rule's worst
   // case, exact or bounded); for worst_case (T_worst of a rule, or of a policy under the shield)
   // kUnbounded will do, as each state's work bound prunes the states whose time to go it proves
-  // within the question's budget. The solver's other answers do not use it.
-  // Where the search stops short, `narrow` says which end its easier questions lower or raise.
+  // within the question's budget. The solver's other answers do not use it. Its memory holds
+  // max_states states, giving up the cheapest to prove again past them; it stops once a question
+  // has met twice as many, or the whole search eight times as many (`states`: those met, a
+  // state met again after it was given up counted again). Where the search stops short,
+  // `narrow` says which end its easier questions lower or raise.
   enum class Narrow { upper, lower };
   SolveResult root_value_between(int lower, int upper, Narrow narrow = Narrow::upper);
 

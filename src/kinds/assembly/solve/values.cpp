@@ -21,6 +21,24 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 constexpr int kLongestForTheProgramme = 5000;  // T_nom's lower bound, in time units
 
+void tell(const ValueOptions& o, const std::string& line) {
+  if (o.progress) o.progress(line);
+}
+std::string states_text(int64_t states) {
+  return states < 100'000 ? fmt::format("{} states", states) : fmt::format("{:.1f} M states", static_cast<double>(states) / 1e6);
+}
+// The threshold search's questions about `what`, told as they are answered.
+std::function<void(int64_t, const char*, int64_t)> questions(const ValueOptions& o, const std::string& what) {
+  if (!o.progress) return {};
+  return [&o, what](int64_t budget, const char* answer, int64_t states) {
+    o.progress(fmt::format("{} <= {}? {} ({} so far)", what, budget, answer, states_text(states)));
+  };
+}
+std::string interval_text(int lower, std::optional<int> upper) {
+  if (upper && *upper == lower) return std::to_string(lower);
+  return upper ? fmt::format("in [{}, {}]", lower, *upper) : fmt::format(">= {}", lower);
+}
+
 }  // namespace
 
 ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
@@ -110,6 +128,7 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
   request.budget = o.budget;
   request.robot = &rule;
   request.max_states = o.max_states;
+  request.on_question = questions(o, fmt::format("the {} rule's worst case", name));
   // The root value alone first: the threshold search needs a half to a fifth of the programme's
   // states (the study's 50-operation product: 22 M against 43 M). Stopped, the programme bounds
   // the states past the limit for an upper bound.
@@ -125,6 +144,8 @@ BaselineValues baseline(const std::string& name, const AssemblyTask& task, const
     else if (const int upper = std::min(worst.upper, root.upper); upper > 0 && upper < kUnbounded) b.worst_upper = upper;
   }
   b.seconds = since(begin);
+  tell(o, fmt::format("the {} rule's worst case: {} ({:.1f} s)", name,
+                      b.worst ? std::to_string(*b.worst) : b.worst_upper ? fmt::format("at most {}", *b.worst_upper) : "unbounded", b.seconds));
   return b;
 }
 
@@ -142,6 +163,7 @@ struct RobustSearch {
 RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineValues>& baselines, int nominal_lower,
                            const ValueOptions& o, ExactSolver::Narrow narrow) {
   RobustSearch r;
+  const std::string what = fmt::format("T_rob({}, {})", o.budget.mistakes, o.budget.delay);
   SolveRequest request;
   request.budget = o.budget;
   request.max_states = o.max_states;
@@ -149,6 +171,8 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
   r.whole = r.programme->solve();
   ValueBounds& v = r.bounds;
   v.states = r.whole.states;
+  tell(o, fmt::format("{}: the dynamic programme {} ({}, {:.1f} s)", what, r.whole.exact ? "is exact" : "stopped",
+                      states_text(r.whole.states), r.whole.seconds));
   if (r.whole.exact) {
     v.value = v.lower = static_cast<int>(r.whole.value);
     v.upper = v.value;
@@ -162,6 +186,8 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
     if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!v.upper || *w < *v.upper)) v.upper = w;
   r.why = "the dynamic programme stopped: " + r.whole.why_not;
   if (!v.upper) return r;
+  tell(o, fmt::format("{}: the threshold search between {} and {}", what, v.lower, *v.upper));
+  request.on_question = questions(o, what);
   const SolveResult root = ExactSolver(task, request).root_value_between(v.lower, *v.upper, narrow);
   v.states += root.states;
   if (root.exact) {
@@ -172,6 +198,7 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
     v.lower = root.lower;
     v.upper = root.upper;
   }
+  tell(o, fmt::format("{}: {} ({:.1f} s)", what, interval_text(v.lower, v.upper), root.seconds));
   return r;
 }
 
@@ -190,6 +217,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   AssemblyValues out;
   out.budget = o.budget;
   out.nominal = nominal_makespan(task, o, out.nominal_plan);
+  tell(o, fmt::format("T_nom: {} ({:.1f} s)", interval_text(out.nominal.lower, out.nominal.upper), out.nominal.seconds));
 
   out.baselines = baselines_of(task, out.nominal_plan, o);
 

@@ -4,6 +4,7 @@
 // worst-case makespans, each exact where the exact programme (or the bounds, or the MILP) can
 // give it and as bounds otherwise, saying which.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ struct ValueOptions {
   int64_t search_nodes = 20'000'000;  // the branch and bound for T_nom
   double search_seconds = 5;
   double milp_seconds = 10;
+  // Optional: told a line as each stage of the computation ends and as each question of a
+  // threshold search is answered (a search past the programme can take many minutes).
+  std::function<void(const std::string&)> progress;
 };
 
 struct AssemblyValues {
