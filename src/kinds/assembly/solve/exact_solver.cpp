@@ -12,7 +12,6 @@
 
 #include "kinds/assembly/assembly_layout.hpp"
 #include "util/deep_stack.hpp"
-#include "util/zeroed_pages.hpp"
 
 namespace rarl {
 namespace {
@@ -193,14 +192,14 @@ class Table {
     if (bytes > 0.75 * physical_memory())
       throw StateLimit{fmt::format("{} states would take {:.1f} GB, more than this machine's memory allows: the exact programme stopped",
                                    used_, bytes / 1e9)};
-    ZeroedPages<Entry> old = std::move(slots_);
-    slots_ = ZeroedPages<Entry>(capacity);  // every entry empty: all its bytes zero (kEmpty)
+    std::vector<Entry> old = std::move(slots_);
+    slots_.assign(capacity, Entry{});
     mask_ = capacity - 1;
     for (const Entry& e : old)
       if (e.mark != kEmpty) find(e.key) = e;
   }
 
-  ZeroedPages<Entry> slots_;
+  std::vector<Entry> slots_;
   size_t mask_ = 0;
   int64_t used_ = 0;
   int64_t max_states_;
@@ -281,8 +280,8 @@ class Cache {
       capacity_ = slots_.size();  // no more room: replace from now on
       return;
     }
-    ZeroedPages<Entry> old = std::move(slots_);
-    slots_ = ZeroedPages<Entry>(capacity);
+    std::vector<Entry> old = std::move(slots_);
+    slots_.assign(capacity, Entry{});
     mask_ = capacity - 1;
     held_ = 0;
     for (const Entry& e : old)
@@ -292,7 +291,7 @@ class Cache {
       }
   }
 
-  ZeroedPages<Entry> slots_;
+  std::vector<Entry> slots_;
   size_t mask_ = 0, held_ = 0, capacity_;
   uint16_t question_ = 0;
 };
@@ -997,7 +996,9 @@ class Core {
       if (fresh) {
         e.value = interval(lower_bound(s), first_upper(s));  // first: an entry may have held another state
         if (++met_ > met_limit_)
-          throw StateLimit{fmt::format("more than {} states: the threshold search stopped", met_ - 1 - question_start_)};
+          throw StateLimit{met_limit_ == kSearchStates * max_states_
+                               ? fmt::format("more than {} states in all its questions: the threshold search stopped", met_limit_)
+                               : fmt::format("a question met more than {} states: the threshold search stopped", met_limit_ - question_start_)};
       }
       return &e;
     };

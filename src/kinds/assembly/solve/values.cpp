@@ -160,31 +160,35 @@ struct RobustSearch {
   SolveResult whole;                       // the programme's result
 };
 
+// `with_table`: the programme first, whose table plays the robust robot; without, where only the
+// value is wanted (the restricted games), the threshold search alone.
 RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineValues>& baselines, int nominal_lower,
-                           const ValueOptions& o, ExactSolver::Narrow narrow) {
+                           const ValueOptions& o, ExactSolver::Narrow narrow, bool with_table) {
   RobustSearch r;
   const std::string what = fmt::format("T_rob({}, {})", o.budget.mistakes, o.budget.delay);
   SolveRequest request;
   request.budget = o.budget;
   request.max_states = o.max_states;
-  r.programme = std::make_unique<ExactSolver>(task, request);
-  r.whole = r.programme->solve();
   ValueBounds& v = r.bounds;
-  v.states = r.whole.states;
-  tell(o, fmt::format("{}: the dynamic programme {} ({}, {:.1f} s)", what, r.whole.exact ? "is exact" : "stopped",
-                      states_text(r.whole.states), r.whole.seconds));
-  if (r.whole.exact) {
-    v.value = v.lower = static_cast<int>(r.whole.value);
-    v.upper = v.value;
-    v.method = "dynamic programme";
-    return r;
+  if (with_table) {
+    r.programme = std::make_unique<ExactSolver>(task, request);
+    r.whole = r.programme->solve();
+    v.states = r.whole.states;
+    tell(o, fmt::format("{}: the dynamic programme {} ({}, {:.1f} s)", what, r.whole.exact ? "is exact" : "stopped",
+                        states_text(r.whole.states), r.whole.seconds));
+    if (r.whole.exact) {
+      v.value = v.lower = static_cast<int>(r.whole.value);
+      v.upper = v.value;
+      v.method = "dynamic programme";
+      return r;
+    }
+    r.programme.reset();  // its memory goes, as the threshold search needs its own
+    r.why = "the dynamic programme stopped: " + r.whole.why_not;
   }
-  r.programme.reset();  // its memory goes, as the threshold search needs its own
   // T_rob >= T_nom, and no worse than what any robot rule guarantees.
   v.lower = nominal_lower;
   for (const auto& b : baselines)
     if (const auto w = b.worst ? b.worst : b.worst_upper; w && (!v.upper || *w < *v.upper)) v.upper = w;
-  r.why = "the dynamic programme stopped: " + r.whole.why_not;
   if (!v.upper) return r;
   tell(o, fmt::format("{}: the threshold search between {} and {}", what, v.lower, *v.upper));
   request.on_question = questions(o, what);
@@ -192,9 +196,9 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
   v.states += root.states;
   if (root.exact) {
     v.value = v.lower = *v.upper = static_cast<int>(root.value);
-    v.method = fmt::format("threshold search, {} states; {}", root.states, r.why);
+    v.method = fmt::format("threshold search, {} states{}{}", root.states, r.why.empty() ? "" : "; ", r.why);
   } else {
-    r.why += fmt::format("; the threshold search proved [{}, {}], then stopped: {}", root.lower, root.upper, root.why_not);
+    r.why += fmt::format("{}the threshold search proved [{}, {}], then stopped: {}", r.why.empty() ? "" : "; ", root.lower, root.upper, root.why_not);
     v.lower = root.lower;
     v.upper = root.upper;
   }
@@ -222,7 +226,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   out.baselines = baselines_of(task, out.nominal_plan, o);
 
   const auto robust_begin = Clock::now();
-  RobustSearch robust = search_robust(task, out.baselines, out.nominal.lower, o, ExactSolver::Narrow::upper);
+  RobustSearch robust = search_robust(task, out.baselines, out.nominal.lower, o, ExactSolver::Narrow::upper, true);
   out.robust = robust.bounds;
   if (robust.programme) {
     ExactSolver& solver = *robust.programme;
@@ -243,7 +247,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
       with_less.human = less;
       // The rules' worst cases against the whole budget bound this game's from above too, and
       // only its lower end is used: its own baselines would cost two searches each for nothing.
-      const ValueBounds r = search_robust(with_less, out.baselines, out.nominal.lower, lesser, ExactSolver::Narrow::lower).bounds;
+      const ValueBounds r = search_robust(with_less, out.baselines, out.nominal.lower, lesser, ExactSolver::Narrow::lower, false).bounds;
       if (!r.exact() && r.lower <= out.nominal.lower) continue;  // it learnt nothing
       restricted += fmt::format("{}T_rob({}, {}) >= {}", restricted.empty() ? "" : ", ", less.mistakes, less.delay, r.lower);
       if (r.lower > out.robust.lower) out.robust.lower = r.lower;
