@@ -4,11 +4,6 @@
 
 namespace rarl {
 
-std::string value_text(const ValueBounds& v) {
-  if (v.value) return std::to_string(*v.value);
-  return v.upper ? fmt::format("{} to {}", v.lower, *v.upper) : fmt::format(">= {}", v.lower);
-}
-
 Json value_json(const std::optional<int>& v) { return v ? Json(*v) : Json(nullptr); }
 
 Json bounds_json(const ValueBounds& v) {

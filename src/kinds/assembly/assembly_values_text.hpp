@@ -13,7 +13,6 @@ namespace rarl {
 
 using Json = nlohmann::ordered_json;
 
-std::string value_text(const ValueBounds& v);  // "28", "26 to 31", ">= 26"
 Json value_json(const std::optional<int>& v);  // null when unknown
 Json bounds_json(const ValueBounds& v);
 Json schedule_json(const AssemblyTask& t, const Schedule& s);

@@ -164,12 +164,6 @@ class Table {
   }
   int64_t used() const { return used_; }
   bool full() const { return used_ >= max_states_; }
-  // Empty again, its memory given back; the limit stays.
-  void clear() {
-    slots_ = {};
-    mask_ = 0;
-    used_ = 0;
-  }
   // The entry of a state already in the table, else null (nothing is inserted).
   const Entry* lookup(const Key<W>& k) const {
     if (slots_.empty()) return nullptr;

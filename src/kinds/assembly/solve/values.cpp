@@ -34,12 +34,12 @@ std::function<void(int64_t, const char*, int64_t)> questions(const ValueOptions&
     o.progress(fmt::format("{} <= {}? {} ({} so far)", what, budget, answer, states_text(states)));
   };
 }
-std::string interval_text(int lower, std::optional<int> upper) {
-  if (upper && *upper == lower) return std::to_string(lower);
-  return upper ? fmt::format("in [{}, {}]", lower, *upper) : fmt::format(">= {}", lower);
-}
-
 }  // namespace
+
+std::string value_text(const ValueBounds& v) {
+  if (v.value) return std::to_string(*v.value);
+  return v.upper ? fmt::format("{} to {}", v.lower, *v.upper) : fmt::format(">= {}", v.lower);
+}
 
 ValueBounds nominal_makespan(const AssemblyTask& task, const ValueOptions& o, Schedule& plan) {
   const auto begin = Clock::now();
@@ -202,7 +202,7 @@ RobustSearch search_robust(const AssemblyTask& task, const std::vector<BaselineV
     v.lower = root.lower;
     v.upper = root.upper;
   }
-  tell(o, fmt::format("{}: {} ({:.1f} s)", what, interval_text(v.lower, v.upper), root.seconds));
+  tell(o, fmt::format("{}: {} ({:.1f} s)", what, value_text(v), root.seconds));
   return r;
 }
 
@@ -221,7 +221,7 @@ AssemblyValues compute_values(const AssemblyTask& task_as_given, const ValueOpti
   AssemblyValues out;
   out.budget = o.budget;
   out.nominal = nominal_makespan(task, o, out.nominal_plan);
-  tell(o, fmt::format("T_nom: {} ({:.1f} s)", interval_text(out.nominal.lower, out.nominal.upper), out.nominal.seconds));
+  tell(o, fmt::format("T_nom: {} ({:.1f} s)", value_text(out.nominal), out.nominal.seconds));
 
   out.baselines = baselines_of(task, out.nominal_plan, o);
 

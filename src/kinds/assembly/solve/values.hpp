@@ -56,6 +56,8 @@ struct AssemblyValues {
   bool exact() const { return nominal.exact() && robust.exact(); }
 };
 
+std::string value_text(const ValueBounds& v);  // "28", "26 to 31", ">= 26"
+
 AssemblyValues compute_values(const AssemblyTask& task, const ValueOptions& options);
 
 // T_nom alone: the bounds; if they do not meet, the branch and bound; if it stops unproven,
