@@ -1,7 +1,10 @@
 // Data-parallel learners (rl/collective.hpp): two ranks in two threads of this process, joined
 // over loopback with c10d's Gloo, each updating on a rollout of its own.
+#include <dirent.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <random>
@@ -96,6 +99,36 @@ TEST(RankedLearners, TwoRanksHoldTheSameParametersAfterUpdatesOnRolloutsOfTheirO
   ASSERT_FALSE(after[0].empty());
   EXPECT_EQ(after[0], after[1]);  // bit for bit, input statistics included
   EXPECT_NE(after[0], alone);     // and rank 1's gradients and observations counted
+}
+
+// The scheduling policy of every thread of this process.
+std::vector<int> thread_policies() {
+  std::vector<int> policies;
+  DIR* d = opendir("/proc/self/task");
+  while (const dirent* e = d ? readdir(d) : nullptr)
+    if (e->d_name[0] != '.') policies.push_back(sched_getscheduler(std::atoi(e->d_name)));
+  if (d) closedir(d);
+  return policies;
+}
+
+// Gloo's I/O thread, which spins while a rank's thread holds a connection's lock, is made one
+// whose wake-ups never preempt (SCHED_BATCH); the ranks' own threads stay as they were.
+TEST(RankedLearners, GloosThreadsNeverPreemptTheRanksOwn) {
+  int batch_threads = 0;
+  int rank_policy[2] = {-1, -1};
+  on_two_ranks([&](int rank, Collective& ranks) {
+    float x[1] = {1};
+    ranks.sum(x, "a sum");  // both ranks joined and their I/O threads started
+    rank_policy[rank] = sched_getscheduler(0);
+    if (rank == 0) {
+      const std::vector<int> p = thread_policies();
+      batch_threads = static_cast<int>(std::count(p.begin(), p.end(), SCHED_BATCH));
+    }
+    ranks.sum(x, "a sum");  // rank 1 stays joined while rank 0 looks
+  });
+  EXPECT_GE(batch_threads, 2);  // at least each rank's I/O loop
+  EXPECT_EQ(rank_policy[0], SCHED_OTHER);
+  EXPECT_EQ(rank_policy[1], SCHED_OTHER);
 }
 
 // Past two ranks the values are gathered (not exchanged) and combined in rank order: the sums

@@ -3,6 +3,8 @@
 // learner plugin with the rest of libtorch (rl/collective.hpp).
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
+#include <dirent.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +27,31 @@ bool is_loopback(const std::string& host) {
   return host == "localhost" || host.rfind("127.", 0) == 0 || host == "::1";
 }
 
+std::set<int> thread_ids() {
+  std::set<int> ids;
+  if (DIR* d = opendir("/proc/self/task")) {
+    while (const dirent* e = readdir(d))
+      if (e->d_name[0] != '.') ids.insert(std::atoi(e->d_name));
+    closedir(d);
+  }
+  return ids;
+}
+
+// Gloo's I/O thread spins while a rank's own thread holds the connection's lock: its epoll is
+// level-triggered and its handler only try-locks the pair, returning at once when the lock is
+// taken. Woken by the other rank's message while this rank's thread posts a send or receive, it
+// preempted that thread on its core and spun there for a whole scheduler slice: measured on two
+// ranks of the grid on two cores (uprobes on Gloo's Pair), 99% of its handler calls found the lock
+// taken, in stretches of 2-5 ms, a quarter of the time. As SCHED_BATCH (the same share of the
+// core, but a wake-up never preempts) it runs when the rank's thread waits for the exchange, as
+// it then does at once: the grid's collectives went from 31-34 ms an iteration to 13-14 ms.
+// Best effort: where the scheduler refuses, the threads stay as they were.
+void never_preempting(const std::set<int>& threads, const std::set<int>& except) {
+  const sched_param none{};
+  for (int tid : threads)
+    if (!except.count(tid)) sched_setscheduler(tid, SCHED_BATCH, &none);
+}
+
 class GlooRanks final : public Collective {
  public:
   explicit GlooRanks(const Rendezvous& r) : rank_(r.rank), world_(r.world_size) {
@@ -41,6 +68,7 @@ class GlooRanks final : public Collective {
       o.waitWorkers = true;
       o.timeout = timeout_;
       store_ = c10::make_intrusive<c10d::TCPStore>(r.master_addr, o);
+      const std::set<int> before = thread_ids();
       auto options = c10d::ProcessGroupGloo::Options::create(timeout_);
       // As torch.distributed picks the address others reach this rank at: GLOO_SOCKET_IFNAME's
       // interface, loopback when rank 0 is on this machine's loopback, else the host name's.
@@ -51,6 +79,8 @@ class GlooRanks final : public Collective {
       else
         options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
       group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store_, r.rank, r.world_size, options);
+      // The threads the device and the group started: Gloo's I/O loop, the group's workers.
+      never_preempting(thread_ids(), before);
     });
     heartbeat_ = std::thread([this] { beat(); });
   }
