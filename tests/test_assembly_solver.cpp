@@ -367,6 +367,17 @@ TEST(AssemblySolver, PlansPlayedThroughTheGameEndAtTheirValues) {
   }
 }
 
+// A human taking any legal action, uniformly.
+Chooser random_legal_human(std::mt19937_64& rng) {
+  return [&rng](const AssemblyGame& g, AssemblyAction) {
+    std::vector<int> legal;
+    const auto mask = g.mask(Agent::human);
+    for (int i = 0; i < g.layout().num_actions; ++i)
+      if (mask[i]) legal.push_back(i);
+    return action_at(legal[rng() % legal.size()], g.layout().n);
+  };
+}
+
 // The guarantee itself: against any human within the budgets (here: random ones, and the
 // cooperative one), the robust robot finishes by T_rob.
 TEST(AssemblySolver, TheRobustRobotFinishesByTRobAgainstAnyHuman) {
@@ -379,13 +390,7 @@ TEST(AssemblySolver, TheRobustRobotFinishesByTRobAgainstAnyHuman) {
         r.budget = t.human;
         ExactSolver solver(t, r);
         const int t_rob = solver.solve().value;
-        const Chooser random_human = [&rng](const AssemblyGame& g, AssemblyAction) {
-          std::vector<int> legal;
-          const auto mask = g.mask(Agent::human);
-          for (int i = 0; i < g.layout().num_actions; ++i)
-            if (mask[i]) legal.push_back(i);
-          return action_at(legal[rng() % legal.size()], g.layout().n);
-        };
+        const Chooser random_human = random_legal_human(rng);
         for (int episode = 0; episode < 30; ++episode) {
           const PlayedEpisode e = play(t, solver_robot(solver), random_human);
           ASSERT_TRUE(e.end.terminated);
@@ -454,6 +459,13 @@ AssemblyTask random_rules_task(std::mt19937_64& rng, uint64_t seed) {
   return t;
 }
 
+// The same with a budget of K <= 1 mistakes and 1 <= D <= 2 delay units.
+AssemblyTask random_budgeted_task(std::mt19937_64& rng, uint64_t seed) {
+  AssemblyTask t = random_rules_task(rng, seed);
+  t.human = {static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 2)};
+  return t;
+}
+
 // The rest of an episode from `g`: each side's choices from its chooser.
 int finished_at(AssemblyGame g, const Chooser& robot, const Chooser& human) {
   while (!g.over()) {
@@ -472,8 +484,7 @@ TEST(AssemblySolver, TheRuleCorrectedWhereItWouldLoseTheGuaranteeStillGuarantees
   std::mt19937_64 rng(5);
   int rule_worse = 0, tasks = 0, corrections = 0;
   for (uint64_t seed = 1; seed <= 150; ++seed) {
-    AssemblyTask t = random_rules_task(rng, seed);
-    t.human = {static_cast<int>(rng() % 2), 1 + static_cast<int>(rng() % 2)};
+    const AssemblyTask t = random_budgeted_task(rng, seed);
     SolveRequest r;
     r.budget = t.human;
     ExactSolver solver(t, r);
@@ -504,6 +515,57 @@ TEST(AssemblySolver, TheRuleCorrectedWhereItWouldLoseTheGuaranteeStillGuarantees
   EXPECT_GT(tasks, 100);
   EXPECT_GT(rule_worse, 10) << "too few tasks where the rule needs correcting";
   EXPECT_GT(corrections, 10);
+}
+
+// The rule with lookahead (SolveRequest::lookahead): at each decision the move whose worst case,
+// with the robot of one step less after it, is least. On random tasks of every rule setting its
+// worst case lies between T_rob and the rule's, each step of lookahead no worse than the one
+// before, and better than the rule on many; played through the game, its moves against the worst
+// human of its own search end exactly at that worst case, and random humans never past it.
+TEST(AssemblySolver, TheRuleWithLookaheadIsNoWorseThanTheRuleAndEndsAtItsWorstCase) {
+  std::mt19937_64 rng(17);
+  int tasks = 0, better = 0, better_again = 0;
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    const AssemblyTask t = random_budgeted_task(rng, seed);
+    SolveRequest robust;
+    robust.budget = t.human;
+    const SolveResult t_rob = ExactSolver(t, robust).solve();
+    ASSERT_TRUE(t_rob.exact) << t_rob.why_not;
+    const PriorityRule rule = critical_path_rule(t);
+    SolveRequest r;
+    r.objective = Objective::worst_case;
+    r.budget = t.human;
+    r.robot = &rule;
+    int worst[3];
+    for (int steps = 0; steps <= 2; ++steps) {
+      r.lookahead = steps;
+      const SolveResult w = ExactSolver(t, r).solve();
+      ASSERT_TRUE(w.exact) << w.why_not;
+      worst[steps] = w.value;
+    }
+    const std::string where = "seed " + std::to_string(seed);
+    EXPECT_LE(t_rob.value, worst[2]) << where;
+    EXPECT_LE(worst[2], worst[1]) << where;
+    EXPECT_LE(worst[1], worst[0]) << where;
+    better += worst[1] < worst[0];
+    better_again += worst[2] < worst[1];
+    r.lookahead = 1;
+    ExactSolver looking(t, r);
+    const Chooser robot = [&](const AssemblyGame& g, AssemblyAction) { return looking.fixed_robot(g); };
+    const PlayedEpisode against = play(t, robot, solver_human(looking));
+    ASSERT_TRUE(against.end.terminated) << where;
+    EXPECT_EQ(against.end.t, worst[1]) << where;
+    const Chooser random_human = random_legal_human(rng);
+    for (int episode = 0; episode < 5; ++episode) {
+      const PlayedEpisode e = play(t, robot, random_human);
+      ASSERT_TRUE(e.end.terminated) << where;
+      EXPECT_LE(e.end.t, worst[1]) << where;
+    }
+    ++tasks;
+  }
+  EXPECT_EQ(tasks, 200);
+  EXPECT_GT(better, 50);        // measured: 74 of 200
+  EXPECT_GT(better_again, 20);  // 36
 }
 
 // Under simultaneous turns both agents choose at once. The nominal search orders the two choices

@@ -16,6 +16,7 @@
 #include "kinds/assembly/product_import.hpp"
 #include "kinds/assembly/solve/baselines.hpp"
 #include "kinds/assembly/solve/exact_solver.hpp"
+#include "kinds/assembly/solve/plan.hpp"
 
 namespace rarl {
 namespace {
@@ -199,7 +200,9 @@ TEST(AssemblyTeacher, ItsLabelsPlayTheRobustFastRobot) {
 // times to 2,000 on the larger, one robot-only and one human-only operation in ten), every
 // episode ends at the rule's own makespan with that human, product by product. The mixed
 // teacher is the exact robot where the programme runs (the gearbox: 18, where the rule takes
-// 19) and the rule on the others.
+// 19) and the rule on the others; the lookahead teacher, the rule with one step of lookahead
+// where its worst case is searched within the limit (the gearbox, its moves as the solver's
+// robot plays them), the rule on the others.
 TEST(AssemblyTeacher, TheRuleTeachesWhereTheExactProgrammeDoesNot) {
   std::vector<AssemblyTask> tasks = {testing::assembly_from(testing::kGearboxAssembly)};
   for (const auto& [ops, max_time] : {std::pair{40, 30}, std::pair{120, 2000}}) {
@@ -223,9 +226,20 @@ TEST(AssemblyTeacher, TheRuleTeachesWhereTheExactProgrammeDoesNot) {
   robust.budget = tasks[0].human;
   const int fastest = *ExactSolver(tasks[0], robust).solve().fastest_cooperative;
   ASSERT_NE(fastest, rule[0]);
-  for (const char* kind : {"critical-path", "mixed"}) {
+  const PriorityRule gearbox_rule = critical_path_rule(tasks[0]);
+  SolveRequest lookahead;
+  lookahead.objective = Objective::worst_case;
+  lookahead.budget = tasks[0].human;
+  lookahead.robot = &gearbox_rule;
+  lookahead.lookahead = 1;
+  ExactSolver looking(tasks[0], lookahead);
+  const Chooser looking_robot = [&](const AssemblyGame& g, AssemblyAction) { return looking.fixed_robot(g); };
+  const int looked = play(tasks[0], looking_robot, rule_chooser(cooperative_human_rule(tasks[0]), Agent::human)).end.t;
+  ASSERT_NE(looked, rule[0]);  // 18 against 19: the labels tell the lookahead from the rule
+  for (const char* kind : {"critical-path", "mixed", "lookahead"}) {
     std::vector<int> expected = rule;
     if (kind == std::string("mixed")) expected[0] = fastest;
+    if (kind == std::string("lookahead")) expected[0] = looked;
     AssemblyVecGame batch(products, 6, 5);
     AssemblyTeacher teacher(tasks, kind, 20000);  // the gearbox within the limit, the others past it
     ASSERT_EQ(teacher.products_taught(), 3);

@@ -29,7 +29,7 @@ const std::vector<Field>& fields() {
       {"products", &TrainConfig::products},
       {"generate", &TrainConfig::generate},
       {"teach", &TrainConfig::teach, 0, 1000},
-      {"teacher", &TrainConfig::teacher, 0, 0, {"exact", "critical-path", "mixed", "guided"}},
+      {"teacher", &TrainConfig::teacher, 0, 0, {"exact", "critical-path", "mixed", "guided", "lookahead", "lookahead2"}},
       {"teach_until", &TrainConfig::teach_until, 0, 1},
       {"teach_floor", &TrainConfig::teach_floor, 0, 1},
       {"teach_states", &TrainConfig::teach_states, 1, 1e10},

@@ -8,20 +8,24 @@
 namespace rarl {
 
 AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, const std::string& kind, int64_t max_states) {
-  if (kind != "exact" && kind != "critical-path" && kind != "mixed" && kind != "guided")
+  if (kind != "exact" && kind != "critical-path" && kind != "mixed" && kind != "guided" && kind != "lookahead" &&
+      kind != "lookahead2")
     throw std::invalid_argument("no teacher named " + kind);
   guided_ = kind == "guided";
+  lookahead_ = kind == "lookahead" ? 1 : kind == "lookahead2" ? 2 : 0;
   for (const AssemblyTask& t : products) {
     std::unique_ptr<ExactSolver> solver;
     if (kind != "critical-path") {
       SolveRequest r;
       r.budget = t.human;
       r.max_states = max_states;
+      const PriorityRule rule = critical_path_rule(t);
+      if (lookahead_ > 0) r.objective = Objective::worst_case, r.robot = &rule, r.lookahead = lookahead_;
       solver = std::make_unique<ExactSolver>(t, r);
       if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
     }
-    // The rule teaches where no search does (mixed), everywhere (critical-path, guided).
-    const bool rule = kind == "critical-path" || guided_ || (kind == "mixed" && !solver);
+    // The rule teaches where no search does (mixed, lookahead), everywhere (critical-path, guided).
+    const bool rule = kind == "critical-path" || guided_ || ((kind == "mixed" || lookahead_ > 0) && !solver);
     ranks_.push_back(rule ? critical_path_rule(t).rank : std::vector<int>{});
     solvers_.push_back(std::move(solver));
   }
@@ -40,6 +44,7 @@ int AssemblyTeacher::products_taught() const {
 AssemblyAction AssemblyTeacher::move_of(const AssemblyVecGame& batch, int game) {
   const AssemblyEpisode& ep = batch.episode(game);
   const int product = batch.product(game);
+  if (solvers_[product] && lookahead_ > 0) return solvers_[product]->fixed_robot(ep, batch.view(game));
   if (solvers_[product] && !guided_) return solvers_[product]->best_robot(ep, batch.view(game), ExactSolver::RobustTies::fastest);
   const AssemblyAction rule = priority_action({batch.layout(game), ep, batch.view(game), batch.robot_mask(game), {}}, ranks_[product]);
   return solvers_[product] ? solvers_[product]->robust_or(ep, batch.view(game), rule) : rule;

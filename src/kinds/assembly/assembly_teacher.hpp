@@ -11,6 +11,11 @@
 //                  where the rule's move would lose the exact robot's worst case from that state:
 //                  there the exact robot's (the exact robot is indifferent among many moves, and
 //                  what it picks among them does not carry over to other products; the rule does)
+//   lookahead      the critical-path rule improved by one step of lookahead (SolveRequest::
+//   lookahead2     lookahead; two steps), on the products whose worst case with it is searched
+//                  within train.teach_states, the rule on the others: its moves depart from the
+//                  rule's only where they lower the worst case with the rule (or the robot of
+//                  one step less) playing after them
 #include <memory>
 #include <span>
 #include <string>
@@ -43,6 +48,7 @@ class AssemblyTeacher {
   std::vector<std::unique_ptr<ExactSolver>> solvers_;
   std::vector<std::vector<int>> ranks_;
   bool guided_ = false;
+  int lookahead_ = 0;  // lookahead, lookahead2: the rule's steps of lookahead
 };
 
 }  // namespace rarl

@@ -1,294 +1,21 @@
 #include "kinds/assembly/solve/exact_solver.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <climits>
 #include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "kinds/assembly/assembly_layout.hpp"
+#include "kinds/assembly/solve/solver_state.hpp"
 #include "util/deep_stack.hpp"
 
 namespace rarl {
 namespace {
 
-// Limits of the packed state below.
-constexpr int kMaxExactOps = 256;
-constexpr int kRemBits = 18, kOpBits = 10;
-constexpr int kMaxExactDuration = (1 << kRemBits) - 1;
-constexpr int kMaxExactMistakes = (1 << 16) - 1, kMaxExactDelay = (1 << 20) - 1;
-constexpr int64_t kInf = INT64_MAX / 4;
-
-enum Kind : uint8_t { kFree = 0, kStart, kMistake, kRework, kHold, kWait };
-
-// Thrown when the search must stop: past max_states, or nested deeper than kMaxDepth decisions
-// (very long episodes: a wait lasts one time unit, so with task times in the thousands an
-// episode has tens of thousands of decisions). The recursion moves to a new stack whenever the
-// thread's is nearly used up (util/deep_stack.hpp), so its depth is bounded by memory, not by
-// the stack the program was started with; kMaxDepth bounds that memory.
-struct StateLimit {
-  std::string why;
-};
-constexpr int kMaxDepth = 1'000'000;
-constexpr int64_t kMaxPackedValue = (int64_t{1} << 29) - 1;  // either half of a robust value pair
-
-template <int W>
-struct Bits {
-  uint64_t w[W] = {};
-  bool test(int x) const { return (w[x >> 6] >> (x & 63)) & 1u; }
-  void set(int x) { w[x >> 6] |= uint64_t{1} << (x & 63); }
-  void clear(int x) { w[x >> 6] &= ~(uint64_t{1} << (x & 63)); }
-  bool any() const {
-    for (int i = 0; i < W; ++i)
-      if (w[i]) return true;
-    return false;
-  }
-  int count() const {
-    int c = 0;
-    for (int i = 0; i < W; ++i) c += std::popcount(w[i]);
-    return c;
-  }
-  Bits operator&(const Bits& o) const {
-    Bits r;
-    for (int i = 0; i < W; ++i) r.w[i] = w[i] & o.w[i];
-    return r;
-  }
-  Bits operator|(const Bits& o) const {
-    Bits r;
-    for (int i = 0; i < W; ++i) r.w[i] = w[i] | o.w[i];
-    return r;
-  }
-  Bits minus(const Bits& o) const {
-    Bits r;
-    for (int i = 0; i < W; ++i) r.w[i] = w[i] & ~o.w[i];
-    return r;
-  }
-  bool operator==(const Bits&) const = default;
-  template <class F>
-  void each(F f) const {
-    for (int i = 0; i < W; ++i)
-      for (uint64_t b = w[i]; b; b &= b - 1) f(i * 64 + std::countr_zero(b));
-  }
-};
-
-struct Job {
-  uint8_t kind = kFree;
-  int16_t op = -1;
-  int32_t rem = 0;
-  bool operator==(const Job&) const = default;
-};
-
-// One decision state. `pending` marks the simultaneous-turns node where the robot has chosen
-// and the human chooses knowing it, judged on the state at the start of the instant.
-template <int W>
-struct State {
-  Bits<W> done, bad;  // bad: defective (also while being reworked)
-  Job r, h;
-  int k = 0, d = 0, held = -1;
-  bool pending = false, open0 = false, free_wait = false;
-};
-
-template <int W>
-struct Key {
-  uint64_t done[W], bad[W], agents, misc;
-  bool operator==(const Key&) const = default;
-};
-
-uint64_t pack_job(const Job& j) {
-  return uint64_t{j.kind} | (static_cast<uint64_t>(j.op + 1) << 3) | (static_cast<uint64_t>(j.rem) << (3 + kOpBits));
-}
-template <int W>
-Key<W> pack(const State<W>& s) {
-  Key<W> k;
-  for (int i = 0; i < W; ++i) k.done[i] = s.done.w[i], k.bad[i] = s.bad.w[i];
-  k.agents = pack_job(s.r) | (pack_job(s.h) << 32);
-  k.misc = static_cast<uint64_t>(s.k) | (static_cast<uint64_t>(s.d) << 16) | (static_cast<uint64_t>(s.held + 1) << 36) |
-           (uint64_t{s.pending} << 47) | (uint64_t{s.open0} << 48) | (uint64_t{s.free_wait} << 49);
-  return k;
-}
-
-template <int W>
-size_t hash_of(const Key<W>& k) {
-  uint64_t h = 0x9E3779B97F4A7C15ull;
-  auto mix = [&h](uint64_t v) {
-    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h *= 0xBF58476D1CE4E5B9ull;
-  };
-  for (int i = 0; i < W; ++i) mix(k.done[i]), mix(k.bad[i]);
-  mix(k.agents);
-  mix(k.misc);
-  return static_cast<size_t>(h ^ (h >> 29));
-}
-
-double physical_memory() {
-  static const double bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  return bytes;
-}
-
-// Open addressing, linear probing. An entry whose value depended on a state still being
-// computed higher up (a cycle of idle time) is released rather than memoised, and computed
-// again when met later.
-template <int W>
-class Table {
- public:
-  enum Mark : uint8_t { kEmpty = 0, kWorking, kDone, kReleased };
-  struct Entry {
-    Key<W> key;
-    int64_t value;
-    int32_t depth;
-    Mark mark;
-  };
-
-  // Nothing is allocated until the first state: a solver holds two tables and most searches
-  // use one (and a small block allocated early changes how glibc serves the big ones later).
-  explicit Table(int64_t max_states) : max_states_(max_states) {}
-
-  Entry& find(const Key<W>& k) { return slots_[slot_of(k)]; }
-  Entry& insert(const Key<W>& k) {
-    // Grown at three quarters full: the table holds a state in 1.33 to 2.67 entries (2 to 4 at
-    // half full), and linear probing stays short: bench_assembly's RobustSolve/1 took 367 ms
-    // at half full and 218 ms so (less memory to fault in), the other two the same.
-    if (4 * static_cast<size_t>(used_ + 1) > 3 * slots_.size()) grow(slots_.empty() ? size_t{1} << 12 : slots_.size() * 2);
-    Entry& e = find(k);
-    if (e.mark == kEmpty) {
-      if (used_ >= max_states_) throw StateLimit{fmt::format("more than {} states: the exact programme stopped", max_states_)};
-      ++used_;
-      e.key = k;
-      e.mark = kReleased;
-    }
-    return e;
-  }
-  int64_t used() const { return used_; }
-  bool full() const { return used_ >= max_states_; }
-  // The entry of a state already in the table, else null (nothing is inserted).
-  const Entry* lookup(const Key<W>& k) const {
-    if (slots_.empty()) return nullptr;
-    const Entry& e = slots_[slot_of(k)];
-    return e.mark == kEmpty ? nullptr : &e;
-  }
-
- private:
-  // The slot holding k, or the empty one where it would go.
-  size_t slot_of(const Key<W>& k) const {
-    size_t i = hash_of(k) & mask_;
-    while (slots_[i].mark != kEmpty && !(slots_[i].key == k)) i = (i + 1) & mask_;
-    return i;
-  }
-
-  void grow(size_t capacity) {
-    // The old table and the new one live side by side while it grows: refuse to take more
-    // than 3/4 of the machine's memory rather than be killed by the system for it.
-    const double bytes = static_cast<double>(capacity + slots_.size()) * sizeof(Entry);
-    if (bytes > 0.75 * physical_memory())
-      throw StateLimit{fmt::format("{} states would take {:.1f} GB, more than this machine's memory allows: the exact programme stopped",
-                                   used_, bytes / 1e9)};
-    std::vector<Entry> old = std::move(slots_);
-    slots_.assign(capacity, Entry{});
-    mask_ = capacity - 1;
-    for (const Entry& e : old)
-      if (e.mark != kEmpty) find(e.key) = e;
-  }
-
-  std::vector<Entry> slots_;
-  size_t mask_ = 0;
-  int64_t used_ = 0;
-  int64_t max_states_;
-};
-
-// The threshold search's memory of what it has proven: each state's interval, held by open
-// addressing where a state lies within kWindow entries of its hash's. It grows as a Table does,
-// at three quarters full, until it has room for the state limit; then a state new to it whose
-// window is full takes the place of an entry there that the question being asked has not used,
-// the one cheapest to prove again (as chess programs keep their transposition tables: were the
-// entries of earlier questions kept for their cost, they would fill the cache and the question
-// being asked would thrash in what is left). It holds only proven facts, so one given up costs
-// time, never a wrong answer, and a search can go on past the limit.
-template <int W>
-class Cache {
- public:
-  struct Entry {
-    Key<W> key;
-    int64_t value;      // the interval
-    uint32_t work;      // states met below it (capped): what giving it up would cost
-    uint16_t question;  // the question that last used it (modulo 2^16)
-    uint8_t used;
-  };
-
-  // Room for `states` as a Table holds them: up to three quarters of its entries used.
-  explicit Cache(int64_t states) : capacity_(std::bit_ceil(static_cast<uint64_t>(std::max<int64_t>(states, 1)) * 4 / 3 + 1)) {}
-
-  Entry* find(const Key<W>& k) {
-    if (slots_.empty()) return nullptr;
-    for (size_t i = hash_of(k) & mask_, n = 0; n < kWindow; ++n, i = (i + 1) & mask_) {
-      Entry& e = slots_[i];
-      if (!e.used) return nullptr;  // nothing is ever removed, so k would lie before it
-      if (e.key == k) {
-        e.question = question_;
-        return &e;
-      }
-    }
-    return nullptr;
-  }
-  // A new question begins: the entries it does not use age.
-  void next_question() { ++question_; }
-  // k's entry; `fresh` says it is new (its value is the caller's to set).
-  Entry& insert(const Key<W>& k, bool& fresh) {
-    if (Entry* e = find(k)) {
-      fresh = false;
-      return *e;
-    }
-    fresh = true;
-    if (slots_.size() < capacity_ && 4 * (held_ + 1) > 3 * slots_.size()) grow(slots_.empty() ? size_t{1} << 12 : slots_.size() * 2);
-    Entry& e = place(k);
-    e.key = k, e.work = 0, e.question = question_, e.used = 1;
-    return e;
-  }
-
- private:
-  static constexpr size_t kWindow = 16;
-  // The first empty entry of k's window; else, of those the question being asked has not
-  // used, the one cheapest to prove again, its work discounted by a sixteenth for each
-  // question since it was used; else the cheapest of the question's own.
-  Entry& place(const Key<W>& k) {
-    Entry* victim = nullptr;
-    uint64_t cheapest = UINT64_MAX;
-    for (size_t i = hash_of(k) & mask_, n = 0; n < kWindow; ++n, i = (i + 1) & mask_) {
-      Entry& e = slots_[i];
-      if (!e.used) {
-        ++held_;
-        return e;
-      }
-      const int age = static_cast<uint16_t>(question_ - e.question);
-      const uint64_t cost = age == 0 ? (uint64_t{1} << 32) + e.work : age > 8 ? 0 : e.work >> (4 * (age - 1));
-      if (cost < cheapest) victim = &e, cheapest = cost;
-    }
-    return *victim;
-  }
-  void grow(size_t capacity) {
-    const double bytes = static_cast<double>(capacity + slots_.size()) * sizeof(Entry);
-    if (bytes > 0.75 * physical_memory()) {
-      capacity_ = slots_.size();  // no more room: replace from now on
-      return;
-    }
-    std::vector<Entry> old = std::move(slots_);
-    slots_.assign(capacity, Entry{});
-    mask_ = capacity - 1;
-    held_ = 0;
-    for (const Entry& e : old)
-      if (e.used) {
-        Entry& n = place(e.key);
-        if (!n.used || n.work < e.work) n = e;
-      }
-  }
-
-  std::vector<Entry> slots_;
-  size_t mask_ = 0, held_ = 0, capacity_;
-  uint16_t question_ = 0;
-};
+using namespace solver;
 
 // A human move: its action and what it costs in budgets.
 struct HumanMove {
@@ -334,6 +61,17 @@ class Core {
       } else {
         rank_ = req.robot->rank;
         bound_past_limit_ = req.bound_past_limit;
+        if (req.lookahead > 0) {
+          // The worst case of the robot one step of lookahead less (the rule, at the last),
+          // from which this one's moves are chosen: among every move the robust robot may make
+          // (holds too), under the shield, as a learned robot plays.
+          SolveRequest less = req;
+          less.lookahead = req.lookahead - 1, less.bound_past_limit = false;
+          base_ = std::make_unique<Core<W>>(t, less);
+          base_->hold_ = t.rules.robot_hold;
+          base_->shield_ = base_->shielded_ = shielded_ = true;
+          bound_past_limit_ = false;
+        }
       }
     }
     topological_ = t.topological_order();
@@ -477,6 +215,11 @@ class Core {
     return preferred && preferred_worst <= best_worst ? *preferred : best;
   }
 
+  // worst_case: the fixed robot's move.
+  AssemblyAction robot_choice(const State<W>& s) {
+    return base_ ? base_->lookahead_choice(s) : policy_ ? policy_choice(s) : rule_choice(s, ready(s));
+  }
+
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
     // Under simultaneous turns the robot has chosen at this instant too: the human answers it.
     // (The nominal search orders the two choices of an instant as it likes, so a plan played
@@ -608,6 +351,26 @@ class Core {
     });
     reworks.each([&](int x) {
       if (rank_[x] < best_rank) best_rank = rank_[x], best = {Verb::rework, static_cast<OpIndex>(x)};
+    });
+    return best;
+  }
+
+  // The rule improved by one step of lookahead (SolveRequest::lookahead), asked of the rule's
+  // own core: the robot's move whose worst case, with the rule playing after it, is least; the
+  // rule's move where no other is less. Its worst case is at most the rule's from every state
+  // (the step's improvement, applied at every decision, by induction on the time to go).
+  AssemblyAction lookahead_choice(const State<W>& s) {
+    const Instant now = instant(s);
+    const bool to_pending = !alternating_ && s.h.kind == kFree;
+    int low = INT_MAX;
+    const auto worst_after = [&](const State<W>& child, bool pending) { return pending ? value(child, 1, low) : advance(child, 1, low); };
+    const AssemblyAction own = robot_choice(s);
+    AssemblyAction best = own;
+    int64_t best_v = worst_after(robot_applied(s, own, now), to_pending);
+    for_every_robot_move(s, [&](const AssemblyAction& a, const State<W>& child, bool pending) {
+      if (a == own) return;
+      const int64_t v = worst_after(child, pending);
+      if (v < best_v) best_v = v, best = a;
     });
     return best;
   }
@@ -785,11 +548,19 @@ class Core {
   void for_robot_moves(const State<W>& s, F f) {
     const Instant now = instant(s);
     const bool to_pending = !alternating_ && s.h.kind == kFree;
-    auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
     if (objective_ == Objective::worst_case) {
-      move(policy_ ? policy_choice(s) : rule_choice(s, now.ready));
+      const AssemblyAction a = robot_choice(s);
+      f(a, robot_applied(s, a, now), to_pending);
       return;
     }
+    for_every_robot_move(s, f);
+  }
+  // Every move the robot may make (the robust objective's, and a lookahead's candidates).
+  template <class F>
+  void for_every_robot_move(const State<W>& s, F f) {
+    const Instant now = instant(s);
+    const bool to_pending = !alternating_ && s.h.kind == kFree;
+    auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
     const Bits<W> tf = todo_free(s), starts = tf & now.ready & robot_can_, reworks = s.bad.minus(worked(s)) & robot_can_;
     starts.each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
     reworks.each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
@@ -915,7 +686,7 @@ class Core {
   // Under simultaneous turns a human whose start is lost to the robot's waits a unit for free,
   // at most once per start or rework of the robot's: that many more.
   int64_t work_bound(const State<W>& s) const {
-    if (policy_) {
+    if (policy_ || base_) {  // a robot under the shield, which may hold or wait with work open
       const auto [work, jobs] = left_of(s);
       return work + jobs + s.d + 1;
     }
@@ -1142,6 +913,7 @@ class Core {
   Bits<W> all_, robot_can_, human_can_;
   std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
   std::vector<int> rank_;
+  std::unique_ptr<Core<W>> base_;  // worst_case with lookahead: the rule's own core
   // The policy of worst_case, and the buffers it observes states through.
   struct Observer {
     explicit Observer(const AssemblyTask& t)
@@ -1178,6 +950,7 @@ struct AnyCore {
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
+  virtual AssemblyAction fixed_robot(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) = 0;
   virtual int64_t threshold_states() const = 0;
   virtual int64_t leaf_bounds() const = 0;
@@ -1204,6 +977,9 @@ struct CoreOf final : AnyCore {
   }
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) override {
     return core.best_human(core.from_state(ep, view), robot_now);
+  }
+  AssemblyAction fixed_robot(const AssemblyEpisode& ep, AssemblyView view) override {
+    return core.robot_choice(core.from_state(ep, view));
   }
   int64_t threshold_value(int64_t lower, int64_t upper, ExactSolver::Narrow narrow) override {
     return core.threshold_value(lower, upper, narrow);
@@ -1301,6 +1077,13 @@ AssemblyAction ExactSolver::best_robot(const AssemblyGame& game, RobustTies ties
 
 AssemblyAction ExactSolver::best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties) {
   return impl_->guarded([&] { return impl_->core->best_robot(ep, view, ties == RobustTies::fastest, nullptr); });
+}
+
+AssemblyAction ExactSolver::fixed_robot(const AssemblyGame& game) { return fixed_robot(game.state(), game.view()); }
+
+AssemblyAction ExactSolver::fixed_robot(const AssemblyEpisode& ep, AssemblyView view) {
+  if (impl_->request.objective != Objective::worst_case) throw std::logic_error("fixed_robot: the worst_case objective's robot");
+  return impl_->guarded([&] { return impl_->core->fixed_robot(ep, view); });
 }
 
 AssemblyAction ExactSolver::robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred) {

@@ -47,6 +47,11 @@ struct SolveRequest {
   Objective objective = Objective::robust;
   HumanBudget budget;                  // K and D (nominal ignores them)
   const PriorityRule* robot = nullptr;  // worst_case: the robot's rule, or
+  // worst_case with `robot`: the rule improved by this many steps of lookahead. At each decision
+  // the robot takes, among its moves under the shield (holds too, where the task allows them),
+  // the one whose worst case with the robot of one step less playing after it is least (that
+  // robot's own move where none is less); the rule at 0.
+  int lookahead = 0;
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   // worst_case with `policy`, optional: the same policy batched. Before searching from a state,
   // the states reachable from it are gathered breadth first and the robot's decisions asked in
@@ -110,6 +115,10 @@ class ExactSolver {
   // The same at a state held in other buffers (a batched game's).
   AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, RobustTies ties = RobustTies::first);
   AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, AssemblyAction robot_now = {});
+  // worst_case: the fixed robot's move at this state (the rule's, the policy's, or the rule's
+  // with lookahead: SolveRequest::lookahead).
+  AssemblyAction fixed_robot(const AssemblyGame& game);
+  AssemblyAction fixed_robot(const AssemblyEpisode& ep, AssemblyView view);
   // `preferred` where it keeps the robust robot's worst case from this state, else the
   // robust-then-fast move (a rule corrected only where it would lose the guarantee).
   AssemblyAction robust_or(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& preferred);
