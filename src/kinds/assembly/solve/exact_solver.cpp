@@ -108,7 +108,8 @@ class Core {
     }
   }
 
-  int64_t states() const { return memoised_; }
+  // The states memoised, the lookahead's programmes of the robots with fewer steps included.
+  int64_t states() const { return memoised_ + (base_ ? base_->states() : 0); }
 
   // The robust objective's values are pairs, packed into one integer so that the programme's
   // comparisons order them lexicographically: (worst case, makespan with the cooperative human)
