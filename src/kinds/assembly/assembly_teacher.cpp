@@ -19,8 +19,8 @@ AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, cons
       SolveRequest r;
       r.budget = t.human;
       r.max_states = max_states;
-      const PriorityRule rule = critical_path_rule(t);
-      if (lookahead_ > 0) r.objective = Objective::worst_case, r.robot = &rule, r.lookahead = lookahead_;
+      const PriorityRule critical_path = critical_path_rule(t);  // what the lookahead improves
+      if (lookahead_ > 0) r.objective = Objective::worst_case, r.robot = &critical_path, r.lookahead = lookahead_;
       solver = std::make_unique<ExactSolver>(t, r);
       if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
     }

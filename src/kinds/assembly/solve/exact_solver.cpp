@@ -356,10 +356,11 @@ class Core {
     return best;
   }
 
-  // The rule improved by one step of lookahead (SolveRequest::lookahead), asked of the rule's
-  // own core: the robot's move whose worst case, with the rule playing after it, is least; the
-  // rule's move where no other is less. Its worst case is at most the rule's from every state
-  // (the step's improvement, applied at every decision, by induction on the time to go).
+  // One step of lookahead (SolveRequest::lookahead) over this core's own robot (the rule, or
+  // the robot of one step less), asked of this core: the move whose worst case, with that robot
+  // playing after it, is least; that robot's own move where no other is less. So its worst case
+  // is at most that robot's from every state (policy improvement: by induction on the time to
+  // go, each decision's move costs at most what the robot's own would).
   AssemblyAction lookahead_choice(const State<W>& s) {
     const Instant now = instant(s);
     const bool to_pending = !alternating_ && s.h.kind == kFree;
@@ -914,7 +915,7 @@ class Core {
   Bits<W> all_, robot_can_, human_can_;
   std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
   std::vector<int> rank_;
-  std::unique_ptr<Core<W>> base_;  // worst_case with lookahead: the rule's own core
+  std::unique_ptr<Core<W>> base_;  // worst_case with lookahead: the core of the robot of one step less
   // The policy of worst_case, and the buffers it observes states through.
   struct Observer {
     explicit Observer(const AssemblyTask& t)

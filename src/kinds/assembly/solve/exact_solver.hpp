@@ -50,7 +50,8 @@ struct SolveRequest {
   // worst_case with `robot`: the rule improved by this many steps of lookahead. At each decision
   // the robot takes, among its moves under the shield (holds too, where the task allows them),
   // the one whose worst case with the robot of one step less playing after it is least (that
-  // robot's own move where none is less); the rule at 0.
+  // robot's own move where none is less); the rule at 0. Each step's programme has its own
+  // table of max_states; none is bounded past the limit (bound_past_limit is ignored).
   int lookahead = 0;
   const ObservedPolicy* policy = nullptr;  // worst_case: the robot's policy, asked once per state
   // worst_case with `policy`, optional: the same policy batched. Before searching from a state,
