@@ -524,7 +524,7 @@ TEST(AssemblySolver, TheRuleCorrectedWhereItWouldLoseTheGuaranteeStillGuarantees
 // human of its own search end exactly at that worst case, and random humans never past it.
 TEST(AssemblySolver, TheRuleWithLookaheadIsNoWorseThanTheRuleAndEndsAtItsWorstCase) {
   std::mt19937_64 rng(17);
-  int tasks = 0, better = 0, better_again = 0;
+  int better = 0, better_again = 0;
   for (uint64_t seed = 1; seed <= 200; ++seed) {
     const AssemblyTask t = random_budgeted_task(rng, seed);
     SolveRequest robust;
@@ -561,9 +561,7 @@ TEST(AssemblySolver, TheRuleWithLookaheadIsNoWorseThanTheRuleAndEndsAtItsWorstCa
       ASSERT_TRUE(e.end.terminated) << where;
       EXPECT_LE(e.end.t, worst[1]) << where;
     }
-    ++tasks;
   }
-  EXPECT_EQ(tasks, 200);
   EXPECT_GT(better, 50);        // measured: 74 of 200
   EXPECT_GT(better_again, 20);  // 36
 }

@@ -14,19 +14,19 @@ AssemblyTeacher::AssemblyTeacher(const std::vector<AssemblyTask>& products, cons
   guided_ = kind == "guided";
   lookahead_ = kind == "lookahead" ? 1 : kind == "lookahead2" ? 2 : 0;
   for (const AssemblyTask& t : products) {
+    const PriorityRule critical_path = critical_path_rule(t);  // taught, or what the lookahead improves
     std::unique_ptr<ExactSolver> solver;
     if (kind != "critical-path") {
       SolveRequest r;
       r.budget = t.human;
       r.max_states = max_states;
-      const PriorityRule critical_path = critical_path_rule(t);  // what the lookahead improves
       if (lookahead_ > 0) r.objective = Objective::worst_case, r.robot = &critical_path, r.lookahead = lookahead_;
       solver = std::make_unique<ExactSolver>(t, r);
       if (!solver->solve().exact) solver.reset();  // past the limit: its memory goes with it
     }
     // The rule teaches where no search does (mixed, lookahead), everywhere (critical-path, guided).
     const bool rule = kind == "critical-path" || guided_ || ((kind == "mixed" || lookahead_ > 0) && !solver);
-    ranks_.push_back(rule ? critical_path_rule(t).rank : std::vector<int>{});
+    ranks_.push_back(rule ? critical_path.rank : std::vector<int>{});
     solvers_.push_back(std::move(solver));
   }
 }

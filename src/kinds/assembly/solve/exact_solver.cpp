@@ -203,7 +203,7 @@ class Core {
     int64_t best_v = kInf + 1, best_worst = kInf + 1, preferred_worst = kInf + 1;
     int low = INT_MAX;
     const auto consider = [&](const AssemblyAction& a, const State<W>& child, bool to_pending) {
-      const int64_t v = to_pending ? value(child, 1, low) : advance(child, 1, low);
+      const int64_t v = value_after_robot(child, to_pending, low);
       const int64_t key = fastest ? v : worst_of(v);
       if (key < best_v || (key == best_v && a.verb == Verb::await)) best_v = key, best = a, best_worst = worst_of(v);
       if (preferred && a == *preferred) preferred_worst = worst_of(v);
@@ -214,6 +214,12 @@ class Core {
       consider(await, robot_applied(s, await, instant(s)), false);
     }
     return preferred && preferred_worst <= best_worst ? *preferred : best;
+  }
+
+  // The value after a robot's move at a decision asked from outside the search (best_robot,
+  // lookahead_choice): of the human's pending choice, or from the next instant on.
+  int64_t value_after_robot(const State<W>& child, bool to_pending, int& low) {
+    return to_pending ? value(child, 1, low) : advance(child, 1, low);
   }
 
   // worst_case: the fixed robot's move.
@@ -365,13 +371,12 @@ class Core {
     const Instant now = instant(s);
     const bool to_pending = !alternating_ && s.h.kind == kFree;
     int low = INT_MAX;
-    const auto worst_after = [&](const State<W>& child, bool pending) { return pending ? value(child, 1, low) : advance(child, 1, low); };
     const AssemblyAction own = robot_choice(s);
     AssemblyAction best = own;
-    int64_t best_v = worst_after(robot_applied(s, own, now), to_pending);
+    int64_t best_v = value_after_robot(robot_applied(s, own, now), to_pending, low);
     for_every_robot_move(s, [&](const AssemblyAction& a, const State<W>& child, bool pending) {
       if (a == own) return;
-      const int64_t v = worst_after(child, pending);
+      const int64_t v = value_after_robot(child, pending, low);
       if (v < best_v) best_v = v, best = a;
     });
     return best;
