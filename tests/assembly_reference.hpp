@@ -160,6 +160,12 @@ struct Game {
     return s;
   }
 
+  // An operation's time at the faster agent that can do it.
+  int fastest(int x) const {
+    const int r = op(x).duration.robot, h = op(x).duration.human;
+    return r == 0 ? h : h == 0 ? r : std::min(r, h);
+  }
+
   // The longest chain of operations at the faster agent's time (at least 1), by longest paths
   // to each operation's end in list order repeated until nothing changes.
   int critical_path() const {
@@ -169,13 +175,28 @@ struct Game {
       for (int x = 0; x < n(); ++x) {
         int before = 0;
         for (int p : op(x).after) before = std::max(before, end[p]);
-        const int d = op(x).duration.robot == 0   ? op(x).duration.human
-                      : op(x).duration.human == 0 ? op(x).duration.robot
-                                                  : std::min(op(x).duration.robot, op(x).duration.human);
+        const int d = fastest(x);
         if (before + d != end[x]) end[x] = before + d, changed = true;
       }
     }
     return std::max(1, *std::max_element(end.begin(), end.end()));
+  }
+
+  // Each operation's longest path from its start to the end, at the faster agent's times, by the
+  // same fixed point run backwards (over the operations that list it as a predecessor).
+  std::vector<int> tails() const {
+    std::vector<int> tail(n(), 0);
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (int x = 0; x < n(); ++x) {
+        int after = 0;
+        for (int y = 0; y < n(); ++y)
+          if (std::find(op(y).after.begin(), op(y).after.end(), x) != op(y).after.end()) after = std::max(after, tail[y]);
+        const int d = fastest(x);
+        if (after + d != tail[x]) tail[x] = after + d, changed = true;
+      }
+    }
+    return tail;
   }
 
   // The observation of one agent, from scratch (docs/assembly-model.md, "Observations").
@@ -196,7 +217,15 @@ struct Game {
         else if (status[x] == todo && preds_done(x) && !(is_human && x == held)) open = true;
       }
       o.push_back(open ? 1.0f : 0.0f);
+      o.push_back(0.0f);  // the longest open, below
     }
+    // The critical-path rule's choice: open, with the longest path to the end among the open ones.
+    const std::vector<int> tail = tails();
+    int longest = -1;
+    for (int x = 0; x < n(); ++x)
+      if (o[x * 10 + 8] > 0.5f) longest = std::max(longest, tail[x]);
+    for (int x = 0; x < n(); ++x)
+      if (o[x * 10 + 8] > 0.5f && tail[x] == longest) o[x * 10 + 9] = 1.0f;
     o.push_back(static_cast<float>(std::count(status.begin(), status.end(), done)) / static_cast<float>(n()));
     o.push_back(static_cast<float>(k));
     o.push_back(static_cast<float>(d));

@@ -330,6 +330,34 @@ TEST(AssemblyRules, ActionsMasksAndObservations) {
   EXPECT_EQ(g.observation(Agent::robot)[g.task().find("housing") * kOpFeatures + kOpTimeLeft], 1.0f);
 }
 
+// kOpLongestOpen marks the critical-path rule's choice for each observer: every open operation
+// with the longest path to the end (ties all marked, so list order does not show), no other.
+TEST(AssemblyRules, TheLongestOpenOperationsAreMarkedForEachObserver) {
+  AssemblyGame g(assembly_from(R"(
+kind: assembly
+name: three
+operations:
+  - {id: a, robot: 3, human: 3}
+  - {id: b, robot: 3, human: 3}
+  - {id: c, robot: 2, human: 2}
+  - {id: d, after: [c], robot: 2}
+human: {mistakes: 0, delay: 0}
+)"));
+  const auto marked = [&](Agent who) {
+    std::string ids;
+    const auto obs = g.observation(who);
+    for (OpIndex x = 0; x < g.layout().n; ++x)
+      if (obs[static_cast<size_t>(x) * kOpFeatures + kOpLongestOpen] == 1.0f) ids += g.task().op(x).id;
+    return ids;
+  };
+  EXPECT_EQ(marked(Agent::human), "c");    // c's path (c, d) is 4, a's and b's 3; d is not open
+  act(g, Agent::human, start(g, "c"));
+  EXPECT_EQ(marked(Agent::robot), "ab");   // tied: both
+  act(g, Agent::robot, start(g, "b"));
+  EXPECT_EQ(marked(Agent::robot), "a");
+  EXPECT_EQ(marked(Agent::human), "a");
+}
+
 // The shield (robot_stalls): the robot's mask leaves out exactly the moves that change nothing
 // but the clock, and the rules still allow them. Each state is built by playing to it.
 bool in_mask(const AssemblyGame& g, AssemblyAction a) { return g.mask(Agent::robot)[action_index(a, g.layout().n)] != 0; }

@@ -804,7 +804,7 @@ void load_checked(Net& net, torch::serialize::InputArchive& archive) {
     if (now && now->sizes().vec() != sizes)
       throw std::runtime_error("its '" + key + "' has shape " + shape_text(now->sizes()) + ", this network's " + shape_text(sizes) +
                                " (it was trained on a task of another size or kind, or by an older rarl: an assembly policy from before the "
-                               "robot's await action must be trained again)");
+                               "robot's await action or from before the critical-path rule's choice was an input (2026-12-25) must be trained again)");
   }
 }
 

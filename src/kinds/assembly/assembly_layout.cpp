@@ -35,6 +35,7 @@ AssemblyLayout::AssemblyLayout(const AssemblyTask& t)
     for (OpIndex p : op.after) ++succ_begin[p + 1];
   }
   critical_path = static_cast<float>(rarl::critical_path(t));
+  for (int length : tail_lengths(t)) tail.push_back(length);
   for (int x = 0; x < n; ++x) succ_begin[x + 1] += succ_begin[x];
   succ.resize(succ_begin[n]);
   std::vector<int32_t> fill(succ_begin.begin(), succ_begin.end() - 1);

@@ -20,6 +20,8 @@ enum OpFeature : int {
   kOpRobotOn, kOpHumanOn,  // who is on it (a hold counts: the robot is on the part it holds)
   kOpTimeLeft,           // of the work on it, as a share of that work's length; 0 when nobody is on it
   kOpOpenToMe,           // the observer may start it correctly or rework it now
+  kOpLongestOpen,        // open to the observer, and no operation open to it has a longer path to
+                         // the end: the critical-path rule's choice (every one tied for it)
   kOpFeatures
 };
 enum GlobalFeature : int {
@@ -44,6 +46,7 @@ struct AssemblyLayout {
   int num_actions;  // 2 + 3n: wait, await, start x, rework x, hold x
   int obs_size;     // kOpFeatures * n + kGlobalFeatures
   float critical_path;  // the longest chain at the faster agents' times, at least 1: the unit of kObsOtherLeft
+  std::vector<int32_t> tail;        // [n]: the longest path from each operation's start to the end (tail_lengths)
   std::vector<int32_t> duration;    // [agent * n + op]; 0: the agent cannot do it
   std::vector<int32_t> rework;      // [agent * n + op]; 0: the agent cannot rework it
   std::vector<int32_t> succ_begin;  // [n + 1], into succ

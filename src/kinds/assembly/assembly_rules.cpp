@@ -123,6 +123,21 @@ struct Step {
     }
   }
 
+  // kOpLongestOpen depends on every open operation, so it is rewritten whole after each step: the
+  // rule's choice read directly, so that a policy need not learn an argmax to follow it and learns
+  // where to depart from it.
+  void write_longest_open() {
+    for (int a = 0; a < kNumAgents; ++a) {
+      float* f = b.observation[a];
+      if (!f) continue;
+      int32_t longest = -1;
+      for (OpIndex x = 0; x < L.n; ++x)
+        if (L.tail[x] > longest && open_to(a, x)) longest = L.tail[x];
+      for (OpIndex x = 0; x < L.n; ++x)
+        f[static_cast<size_t>(x) * kOpFeatures + kOpLongestOpen] = L.tail[x] == longest && open_to(a, x) ? 1.0f : 0.0f;
+    }
+  }
+
   void write_globals() {
     for (int a = 0; a < kNumAgents; ++a) {
       float* g = b.observation[a];
@@ -322,6 +337,7 @@ void observe_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const Assemb
   Step s{L, ep, b, nullptr};
   s.choose_deciders();
   for (OpIndex x = 0; x < L.n; ++x) s.write_op(x);
+  s.write_longest_open();
   s.write_globals();
   s.write_masks();
 }
@@ -436,6 +452,7 @@ void step_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const AssemblyB
   out.truncated = ep.truncated;
   if (!ep.over()) s.choose_deciders();
   else ep.deciding = 0;
+  s.write_longest_open();
   s.write_globals();
   s.write_masks();
 }
