@@ -119,22 +119,31 @@ struct Step {
       f[kOpRobotOn] = on_robot;
       f[kOpHumanOn] = on_human;
       f[kOpTimeLeft] = left;
-      f[kOpOpenToMe] = open_to(a, x) ? 1.0f : 0.0f;
+      const float open = open_to(a, x) ? 1.0f : 0.0f;
+      // Opened past the longest, or closed at it: the longest moves (else this mark is all that changes).
+      if (f[kOpOpenToMe] != open) moved[a] |= open != 0.0f ? L.tail[x] > ep.longest_open[a] : L.tail[x] == ep.longest_open[a];
+      f[kOpOpenToMe] = open;
+      f[kOpLongestOpen] = open != 0.0f && L.tail[x] == ep.longest_open[a] ? 1.0f : 0.0f;
     }
   }
 
-  // kOpLongestOpen depends on every open operation, so it is rewritten whole after each step: the
-  // rule's choice read directly, so that a policy need not learn an argmax to follow it and learns
-  // where to depart from it.
-  void write_longest_open() {
+  // kOpLongestOpen depends on every open operation. write_op marks its operation against the
+  // longest open path as it was; only where that may have moved this step (or `all`: a state
+  // set from outside) is the longest found again and every mark rewritten. (Rewritten whole
+  // every step, it made a step a third slower.)
+  bool moved[kNumAgents] = {false, false};
+  void write_longest_open(bool all) {
     for (int a = 0; a < kNumAgents; ++a) {
-      float* f = b.observation[a];
-      if (!f) continue;
+      float* const obs = b.observation[a];
+      if (!obs || !(all || moved[a])) continue;
       int32_t longest = -1;
-      for (OpIndex x = 0; x < L.n; ++x)
-        if (L.tail[x] > longest && open_to(a, x)) longest = L.tail[x];
-      for (OpIndex x = 0; x < L.n; ++x)
-        f[static_cast<size_t>(x) * kOpFeatures + kOpLongestOpen] = L.tail[x] == longest && open_to(a, x) ? 1.0f : 0.0f;
+      const float* f = obs;
+      for (OpIndex x = 0; x < L.n; ++x, f += kOpFeatures) longest = std::max(longest, f[kOpOpenToMe] != 0.0f ? L.tail[x] : -1);
+      if (!all && longest == ep.longest_open[a]) continue;
+      ep.longest_open[a] = longest;
+      float* g = obs;
+      for (OpIndex x = 0; x < L.n; ++x, g += kOpFeatures)
+        g[kOpLongestOpen] = g[kOpOpenToMe] != 0.0f && L.tail[x] == longest ? 1.0f : 0.0f;
     }
   }
 
@@ -337,7 +346,7 @@ void observe_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const Assemb
   Step s{L, ep, b, nullptr};
   s.choose_deciders();
   for (OpIndex x = 0; x < L.n; ++x) s.write_op(x);
-  s.write_longest_open();
+  s.write_longest_open(true);
   s.write_globals();
   s.write_masks();
 }
@@ -452,7 +461,7 @@ void step_assembly(const AssemblyLayout& L, AssemblyEpisode& ep, const AssemblyB
   out.truncated = ep.truncated;
   if (!ep.over()) s.choose_deciders();
   else ep.deciding = 0;
-  s.write_longest_open();
+  s.write_longest_open(false);
   s.write_globals();
   s.write_masks();
 }

@@ -39,6 +39,9 @@ struct AssemblyEpisode {
   bool terminated = false;
   bool truncated = false;
   double returns[kNumAgents] = {0, 0};
+  // Per agent, the longest path to the end among the operations open to it (-1: none), which
+  // its observation's kOpLongestOpen marks: kept so that a step rewrites the marks only when it changes.
+  int32_t longest_open[kNumAgents] = {-1, -1};
 
   bool over() const { return terminated || truncated; }
   bool decides(Agent a) const { return (deciding >> index_of(a)) & 1u; }
