@@ -5,10 +5,13 @@
 // Then the worst case of the same kind of network (its greedy policy) on generated products of
 // 10 and 14 operations (K = 1, D = 3), as the worst-case human of training computes it: asking
 // the network one state at a time, and in batches (SolveRequest::policies); medians of 3.
-// Run: make bench (or build/release/bench/bench_graph)
+// Run: make bench (or build/release/bench/bench_graph [--hidden N], the network's width,
+// train.hidden: 64 unless given).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -22,6 +25,13 @@ using namespace rarl;
 
 namespace {
 
+TrainConfig graph_config(int hidden) {
+  TrainConfig c;
+  c.network = "graph";
+  c.hidden = hidden;
+  return c;
+}
+
 double median_of_3(const std::function<void()>& f) {
   std::vector<double> t;
   for (int i = 0; i < 3; ++i) {
@@ -33,7 +43,7 @@ double median_of_3(const std::function<void()>& f) {
   return t[1];
 }
 
-void worst_cases() {
+void worst_cases(const TrainConfig& c) {
   std::printf("graph policy's worst case (K = 1, D = 3), one state at a time against batched, median of 3\n");
   for (int ops : {10, 14}) {
     GeneratorSettings g;
@@ -43,8 +53,6 @@ void worst_cases() {
     AgentAssignment who;
     who.human = {1, 3};
     const TaskFile task = assembly_task_file(to_assembly(generate_product(g), who));
-    TrainConfig c;
-    c.network = "graph";
     auto learner = make_learner(c, assembly_kind().network_input(task, c), assembly_kind().num_actions(task));
     const ObservedPolicy one = learned_policy(*learner);
     const ObservedPolicies batched = learned_policies(*learner);
@@ -67,8 +75,15 @@ void worst_cases() {
 
 }  // namespace
 
-int main() {
-  std::printf("graph policy, one decision (Policy::decide), one thread, median of 9 x 100\n");
+int main(int argc, char** argv) {
+  int hidden = TrainConfig{}.hidden;
+  if (argc == 3 && std::strcmp(argv[1], "--hidden") == 0 && std::atoi(argv[2]) > 0) hidden = std::atoi(argv[2]);
+  else if (argc != 1) {
+    std::fprintf(stderr, "usage: bench_graph [--hidden N]\n");
+    return 2;
+  }
+  const TrainConfig c = graph_config(hidden);
+  std::printf("graph policy (hidden %d), one decision (Policy::decide), one thread, median of 9 x 100\n", hidden);
   for (int ops : {50, 150, 300}) {
     GeneratorSettings g;
     g.ops = ops;
@@ -76,8 +91,6 @@ int main() {
     g.seed = 1;
     AgentAssignment who;
     const TaskFile task = assembly_task_file(to_assembly(generate_product(g), who));
-    TrainConfig c;
-    c.network = "graph";
     auto learner = make_learner(c, assembly_kind().network_input(task, c), assembly_kind().num_actions(task));
     AssemblyGame game(task.as<AssemblyTask>());
     while (!game.decides(Agent::robot)) game.step({}, {Verb::start, game.task().topological_order().front()});
@@ -90,5 +103,5 @@ int main() {
     std::nth_element(batches.begin(), batches.begin() + 4, batches.end());
     std::printf("  %3d operations: %7.1f us per decision\n", ops, batches[4] * 1e6);
   }
-  worst_cases();
+  worst_cases(c);
 }
