@@ -25,13 +25,6 @@ using namespace rarl;
 
 namespace {
 
-TrainConfig graph_config(int hidden) {
-  TrainConfig c;
-  c.network = "graph";
-  c.hidden = hidden;
-  return c;
-}
-
 double median_of_3(const std::function<void()>& f) {
   std::vector<double> t;
   for (int i = 0; i < 3; ++i) {
@@ -76,14 +69,14 @@ void worst_cases(const TrainConfig& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int hidden = TrainConfig{}.hidden;
-  if (argc == 3 && std::strcmp(argv[1], "--hidden") == 0 && std::atoi(argv[2]) > 0) hidden = std::atoi(argv[2]);
+  TrainConfig c;
+  c.network = "graph";
+  if (argc == 3 && std::strcmp(argv[1], "--hidden") == 0 && std::atoi(argv[2]) > 0) c.hidden = std::atoi(argv[2]);
   else if (argc != 1) {
     std::fprintf(stderr, "usage: bench_graph [--hidden N]\n");
     return 2;
   }
-  const TrainConfig c = graph_config(hidden);
-  std::printf("graph policy (hidden %d), one decision (Policy::decide), one thread, median of 9 x 100\n", hidden);
+  std::printf("graph policy (hidden %d), one decision (Policy::decide), one thread, median of 9 x 100\n", c.hidden);
   for (int ops : {50, 150, 300}) {
     GeneratorSettings g;
     g.ops = ops;
