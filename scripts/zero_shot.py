@@ -52,6 +52,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--order-strength", type=float, default=0.4)
     ap.add_argument("--max-states", type=int, default=2000000)
+    ap.add_argument("--threads", type=int, default=1, help="rarl eval --threads: the certificates' network on this many threads")
     a = ap.parse_args()
     settings = task_settings(a.run)
     rows = []
@@ -63,7 +64,7 @@ def main():
                 run([a.rarl, "assembly", "generate", "--ops", str(n), "--order-strength", str(a.order_strength),
                      "--seed", str(seed), "--out", path] + settings)
                 j = json.loads(run([a.rarl, "eval", a.run, "--task", path, "--greedy", "--certify", "--json",
-                                    "--max-states", str(a.max_states)]))
+                                    "--max-states", str(a.max_states), "--threads", str(a.threads)]))
                 base = j["baselines"]
                 best_coop = min(b["nominal"] for b in base.values())
                 best_worst = min(b.get("worst_at_most") or b.get("worst") or 10**9 for b in base.values())

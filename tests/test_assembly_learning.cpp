@@ -196,6 +196,10 @@ TEST(AssemblyTraining, TheExactTeacherBringsTheRobotNearTRob) {
     const WorstCase w = learned_worst_case(run, task.human, 1'000'000);
     ASSERT_TRUE(w.value) << w.why_not;
     worst[teach] = *w.value;
+    // The network asked on two threads (copies of it): the same certificate.
+    const WorstCase two = learned_worst_case(run, task.human, 1'000'000, 2);
+    EXPECT_EQ(two.value, w.value);
+    EXPECT_EQ(two.states, w.states);
   }
   EXPECT_LE(worst[1], 1.05 * t_rob);
   EXPECT_LT(worst[1], worst[0]);

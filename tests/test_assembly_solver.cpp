@@ -946,9 +946,10 @@ TEST(AssemblySolver, APolicyAskedInBatchesHasTheSameWorstCase) {
 // asked alone it takes action 1 only above one half, else action 2.
 class RoundingPolicy final : public Policy {
  public:
-  int alone = 0;
+  int alone = 0, rows = 0;  // asked alone; rows asked in batches
   void act(std::span<const float> observations, std::span<const uint8_t>, int n, bool, std::span<int32_t> actions,
            std::span<float> log_probs, std::span<float>) override {
+    rows += n;
     for (int i = 0; i < n; ++i) {
       actions[i] = 1;
       if (!log_probs.empty()) log_probs[i] = std::log(observations[static_cast<size_t>(i) * kObs]);
@@ -963,6 +964,7 @@ class RoundingPolicy final : public Policy {
   int observation_size() const override { return kObs; }
   std::string save_policy() const override { return {}; }
   void load_policy(std::string_view) override {}
+  std::unique_ptr<Policy> copy() const override { return std::make_unique<RoundingPolicy>(); }
   static constexpr size_t kObs = 2;
 };
 
@@ -982,6 +984,32 @@ TEST(AssemblySolver, ACertificatesBatchedAsksAnswerAsTheRobotPlays) {
   for (int i = 0; i < n; ++i) {
     const std::span<const float> row(&observations[static_cast<size_t>(i) * RoundingPolicy::kObs], RoundingPolicy::kObs);
     EXPECT_EQ(actions[i], policy.greedy_action(row, {})) << "probability " << p[i];
+  }
+}
+
+// Spread over copies of the robot, one thread each, a batch's rows still answer as one state at a
+// time, each copy asked a share; a batch too small to be worth a thread stays with the first.
+TEST(AssemblySolver, ACertificatesAsksSpreadOverThreadsAnswerAsOne) {
+  RoundingPolicy copies[3];
+  const ObservedPolicies spread = learned_policies_as_played(std::vector<Policy*>{&copies[0], &copies[1], &copies[2]});
+  for (const int n : {100, 40}) {
+    std::vector<float> observations;
+    for (int i = 0; i < n; ++i) observations.insert(observations.end(), {0.45f + 0.1f * static_cast<float>(i % 11) / 10.0f, 0.0f});
+    const std::vector<uint8_t> masks(static_cast<size_t>(n) * 3, 1);
+    std::vector<int32_t> actions(static_cast<size_t>(n), -1);
+    for (RoundingPolicy& c : copies) c.rows = 0;
+    spread(observations, masks, n, actions);
+    for (int i = 0; i < n; ++i) {
+      RoundingPolicy alone;
+      EXPECT_EQ(actions[i], alone.greedy_action(std::span(observations).subspan(static_cast<size_t>(i) * 2, 2), {})) << "row " << i;
+    }
+    EXPECT_EQ(copies[0].rows + copies[1].rows + copies[2].rows, n);
+    if (n == 100) {
+      EXPECT_EQ(copies[0].rows, 33);
+      EXPECT_EQ(copies[2].rows, 34);
+    } else {
+      EXPECT_EQ(copies[0].rows, 40);
+    }
   }
 }
 

@@ -146,6 +146,38 @@ TEST(GraphPolicy, NeverPicksAMaskedAction) {
   }
 }
 
+// A copy (for another thread) decides exactly as the original, its weights those loaded, and
+// a certificate's batch spread over the two answers as each row asked alone.
+TEST(GraphPolicy, ACopyDecidesAsTheOriginal) {
+  const AssemblyTask task = generated(9, 4);
+  auto learner = graph_learner(task);
+  TrainConfig other = graph_config();
+  other.seed = 9;
+  learner->load_policy(graph_learner(task, other)->save_policy());  // weights no fresh network of its config has
+  const std::unique_ptr<Policy> copy = learner->copy();
+  const int obs = assembly_observation_size(task.size()), A = num_assembly_actions(task.size()), n = 96;
+  std::mt19937_64 rng(8);
+  std::vector<float> observations(static_cast<size_t>(n) * obs);
+  for (float& x : observations) x = static_cast<float>(rng() % 1000) / 100.0f;
+  std::vector<uint8_t> masks(static_cast<size_t>(n) * A, 0);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 4; ++k) masks[static_cast<size_t>(i) * A + rng() % A] = 1;
+  for (int i = 0; i < 8; ++i) {
+    const auto o = std::span(observations).subspan(static_cast<size_t>(i) * obs, obs);
+    const auto m = std::span(masks).subspan(static_cast<size_t>(i) * A, A);
+    const Policy::Decision a = learner->decide(o, m), b = copy->decide(o, m);
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(a.probabilities, b.probabilities);
+  }
+  const ObservedPolicies spread = learned_policies_as_played(std::vector<Policy*>{learner.get(), copy.get()});
+  std::vector<int32_t> actions(n, -1);
+  spread(observations, masks, n, actions);
+  for (int i = 0; i < n; ++i)
+    EXPECT_EQ(actions[i], learner->greedy_action(std::span(observations).subspan(static_cast<size_t>(i) * obs, obs),
+                                                 std::span(masks).subspan(static_cast<size_t>(i) * A, A)))
+        << "row " << i;
+}
+
 // One network, trained on a 6-operation product, plays a generated 300-operation one to the end
 // (the shield: it cannot stall), each decision one forward pass of the same weights. (Times
 // here run to 20: a robot's wait lasts one unit, so with times in the thousands an episode is

@@ -63,6 +63,10 @@ void add_eval_command(CLI::App& app, std::vector<Command>& commands) {
       ->check(CLI::Range(int64_t{1}, int64_t{1'000'000'000}));
   cmd->add_option("--milp-seconds", e->request.milp_seconds, "assembly runs, --certify: the MILP's time limit; default 10")
       ->check(CLI::Range(0.1, 86400.0));
+  cmd->add_option("--threads", e->request.threads,
+                  "assembly runs, --certify and --human worst-case: ask the robot's network on this many threads "
+                  "(the same answers with any number); default 1")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--episodes", e->request.episodes, "episodes to play")->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", e->request.seed, "seed of the random human models");
   cmd->add_flag("--greedy", e->request.greedy, "take the most probable action instead of sampling");

@@ -51,6 +51,7 @@ struct EvalRequest {
   bool certify = false;  // the exact values beside the robot's
   int64_t max_states = 4'000'000;
   double milp_seconds = 10;
+  int threads = 1;       // the exact worst case's network questions spread over these
   std::function<void(const std::string&)> progress;  // a line about files written, and such
 };
 

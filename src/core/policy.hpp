@@ -43,6 +43,10 @@ class Policy {
   // std::runtime_error on bytes of another network.
   virtual std::string save_policy() const = 0;
   virtual void load_policy(std::string_view bytes) = 0;
+
+  // Another policy of the same network and parameters, deciding alike: one policy's calls must
+  // not overlap, so work spread over threads takes a copy for each.
+  virtual std::unique_ptr<Policy> copy() const = 0;
 };
 
 // A new policy of a run's network for `shape` and `num_actions`, its parameters to be loaded: how

@@ -348,6 +348,7 @@ class TorchLearner final : public Learner {
   void load(std::string_view bytes) override;
   std::string save_policy() const override;
   void load_policy(std::string_view bytes) override;
+  std::unique_ptr<Policy> copy() const override;
 
  private:
   struct Impl;
@@ -820,6 +821,12 @@ void TorchLearner::load_policy(std::string_view bytes) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("the policy does not fit this network: ") + e.what());
   }
+}
+
+std::unique_ptr<Policy> TorchLearner::copy() const {
+  auto c = std::make_unique<TorchLearner>(impl_->config, impl_->shape, impl_->num_actions);
+  c->load_policy(save_policy());
+  return c;
 }
 
 std::string TorchLearner::save() const {

@@ -30,12 +30,15 @@ static AssemblyTask with_budget(AssemblyTask task, const HumanBudget& budget) {
   return task;
 }
 
-WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states) {
+WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states, int threads) {
   WorstCase w;
   // The robot as it decides when it plays (one state at a time; batches only where a row's
   // answer cannot differ): the certificate is of the policy that is deployed.
   const ObservedPolicy policy = learned_policy(*run.robot);
-  const ObservedPolicies batched = learned_policies_as_played(*run.robot);
+  std::vector<std::unique_ptr<Policy>> copies;
+  std::vector<Policy*> askers = {run.robot.get()};
+  for (int t = 1; t < threads; ++t) askers.push_back(copies.emplace_back(run.robot->copy()).get());
+  const ObservedPolicies batched = learned_policies_as_played(askers);
   SolveRequest request;
   request.objective = Objective::worst_case;
   request.budget = budget;
@@ -125,7 +128,7 @@ void count_budget(const PlayedEpisode& e, int& mistakes, int& delay) {
 }  // namespace
 
 AssemblyEvaluation evaluate_assembly(TrainedRun& run, const std::string& spec_given, int episodes, bool greedy, uint64_t seed,
-                                     int64_t max_states, const std::string& source) {
+                                     int64_t max_states, const std::string& source, int threads) {
   const std::string spec = !spec_given.empty() ? spec_given : run.human ? "trained" : "cooperative";
   AssemblyEvaluation ev;
   ev.human = spec;
@@ -145,7 +148,7 @@ AssemblyEvaluation evaluate_assembly(TrainedRun& run, const std::string& spec_gi
   };
   if (spec == "worst-case") {
     // One episode: the robot is played greedily and the human's best response is exact.
-    ev.worst_case = learned_worst_case(run, assembly_task(run).human, max_states);
+    ev.worst_case = learned_worst_case(run, assembly_task(run).human, max_states, threads);
     if (!ev.worst_case->value) return ev;
     tally(ev.worst_case->episode);
   } else {
@@ -169,7 +172,7 @@ Certificate certify(TrainedRun& run, const AssemblyValues& values, const ValueOp
   const PlayedEpisode nominal = play(task, robot, scripted_chooser("cooperative", task, 1, "certify"));
   c.learned_nominal = nominal.end.t;
   c.learned_nominal_complete = nominal.end.terminated;
-  c.learned_worst = learned_worst_case(run, options.budget, options.max_states);
+  c.learned_worst = learned_worst_case(run, options.budget, options.max_states, options.threads);
   if (!c.learned_worst.value && !c.learned_worst.unbounded) {
     // Past the solver: the worst the other humans find is a lower bound on T_worst.
     std::vector<NamedChooser> humans;

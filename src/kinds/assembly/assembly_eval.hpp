@@ -35,7 +35,8 @@ struct WorstCase {
   std::string why_not;
   PlayedEpisode episode;  // the robot against its worst human, when exact
 };
-WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states);
+// `threads`: the network asked on that many (learned_policies_as_played).
+WorstCase learned_worst_case(TrainedRun& run, const HumanBudget& budget, int64_t max_states, int threads = 1);
 
 struct AssemblyEvaluation {
   std::string human;
@@ -51,7 +52,7 @@ struct AssemblyEvaluation {
 // The run's robot against a human model (above); `spec` empty: the trained adversary of an
 // adversarial run, else cooperative. Bad specs are InputErrors naming `source`.
 AssemblyEvaluation evaluate_assembly(TrainedRun& run, const std::string& spec, int episodes, bool greedy, uint64_t seed,
-                                     int64_t max_states, const std::string& source);
+                                     int64_t max_states, const std::string& source, int threads = 1);
 
 // Everything the certification table shows: the exact values and baselines of the task, and
 // the learned robot (greedy) with the cooperative human and against its worst-case human.

@@ -24,6 +24,7 @@ void certify_run(TrainedRun& run, const EvalRequest& o, std::ostream& out) {
   ValueOptions options;
   options.budget = task.human;
   options.max_states = o.max_states;
+  options.threads = o.threads;
   options.milp_seconds = o.milp_seconds;
   const Certificate c = certify(run, options);
   const AssemblyValues& v = c.values;
@@ -82,7 +83,7 @@ void evaluate_assembly_runs(std::span<TrainedRun> runs, const EvalRequest& o, st
   TrainedRun& run = runs.front();
   const AssemblyTask& task = assembly_task(run);
   if (o.certify) return certify_run(run, o, out);
-  const AssemblyEvaluation ev = evaluate_assembly(run, o.human, o.episodes, o.greedy, o.seed, o.max_states, "--human");
+  const AssemblyEvaluation ev = evaluate_assembly(run, o.human, o.episodes, o.greedy, o.seed, o.max_states, "--human", o.threads);
   if (!o.gantt.empty() && !ev.first.schedule.work.empty()) {
     fs::path base(o.gantt);
     if (base.extension() == ".png" || base.extension() == ".svg") base.replace_extension();

@@ -2,7 +2,10 @@
 // A learned robot as the exact programme asks it (SolveRequest::policy, ::policies): greedily,
 // from the observation and mask alone, one state at a time or many in one forward pass. Used by
 // the worst-case human of training, by certificates and by the service.
+#include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <vector>
 
 #include "core/policy.hpp"
@@ -29,16 +32,49 @@ inline ObservedPolicies learned_policies(Policy& learner) {
 // no other action can be as probable and rounding between batch sizes moves probabilities by far
 // less (a millionth, logits of float sums in another order); every other row is asked again alone.
 inline constexpr float kClearMargin = 0.01f;
-inline ObservedPolicies learned_policies_as_played(Policy& learner) {
-  return [&learner, log_probs = std::vector<float>()](std::span<const float> observations, std::span<const uint8_t> masks, int n,
-                                                      std::span<int32_t> actions) mutable {
-    log_probs.resize(static_cast<size_t>(n));
-    learner.act(observations, masks, n, true, actions, log_probs, {});
+inline void ask_as_played(Policy& learner, std::span<const float> observations, std::span<const uint8_t> masks, int n,
+                          std::span<int32_t> actions, std::vector<float>& log_probs) {
+  log_probs.resize(static_cast<size_t>(n));
+  learner.act(observations, masks, n, true, actions, log_probs, {});
+  const size_t obs = observations.size() / static_cast<size_t>(n), acts = masks.size() / static_cast<size_t>(n);
+  for (int i = 0; i < n; ++i)
+    if (std::exp(log_probs[static_cast<size_t>(i)]) < 0.5f + kClearMargin)
+      actions[static_cast<size_t>(i)] = learner.greedy_action(observations.subspan(i * obs, obs), masks.subspan(i * acts, acts));
+}
+
+// The same over threads, one per policy of `copies` (Policy::copy of one robot; the caller keeps
+// them): a batch's rows in contiguous shares, each asked on its own thread. Every row's answer
+// is its one-state answer, so the split changes no answer. Below kRowsPerThread rows a share is
+// not worth a thread; a certificate spends all but 1% of its time in these forward passes.
+inline constexpr int kRowsPerThread = 32;
+inline ObservedPolicies learned_policies_as_played(std::vector<Policy*> copies) {
+  return [copies = std::move(copies), log_probs = std::vector<std::vector<float>>()](
+             std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) mutable {
+    if (n <= 0) return;
+    const int threads = std::clamp(n / kRowsPerThread, 1, static_cast<int>(copies.size()));
+    log_probs.resize(static_cast<size_t>(threads));
     const size_t obs = observations.size() / static_cast<size_t>(n), acts = masks.size() / static_cast<size_t>(n);
-    for (int i = 0; i < n; ++i)
-      if (std::exp(log_probs[static_cast<size_t>(i)]) < 0.5f + kClearMargin)
-        actions[static_cast<size_t>(i)] = learner.greedy_action(observations.subspan(i * obs, obs), masks.subspan(i * acts, acts));
+    auto share = [&](int t) {
+      const int from = n * t / threads, rows = n * (t + 1) / threads - from;
+      ask_as_played(*copies[static_cast<size_t>(t)], observations.subspan(from * obs, rows * obs), masks.subspan(from * acts, rows * acts),
+                    rows, actions.subspan(static_cast<size_t>(from), static_cast<size_t>(rows)), log_probs[static_cast<size_t>(t)]);
+    };
+    std::vector<std::exception_ptr> failed(static_cast<size_t>(threads));
+    auto guarded = [&](int t) {
+      try {
+        share(t);
+      } catch (...) {
+        failed[static_cast<size_t>(t)] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> others;
+    for (int t = 1; t < threads; ++t) others.emplace_back(guarded, t);
+    guarded(0);
+    for (auto& t : others) t.join();
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
   };
 }
+inline ObservedPolicies learned_policies_as_played(Policy& learner) { return learned_policies_as_played(std::vector<Policy*>{&learner}); }
 
 }  // namespace rarl

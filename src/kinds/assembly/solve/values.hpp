@@ -39,6 +39,9 @@ struct ValueOptions {
   int64_t search_nodes = 20'000'000;  // the branch and bound for T_nom
   double search_seconds = 5;
   double milp_seconds = 10;
+  // certify: the threads a learned robot's network questions are spread over (the same answers
+  // with any number; the certificate's time is all but 1% forward passes).
+  int threads = 1;
   // Optional: told a line as each stage of the computation ends and as each question of a
   // threshold search is answered (a search past the programme can take many minutes).
   std::function<void(const std::string&)> progress;
