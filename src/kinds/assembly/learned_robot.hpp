@@ -19,11 +19,26 @@ inline ObservedPolicy learned_policy(Policy& learner) {
   };
 }
 
+// The greedy actions of n rows (and their log-probabilities, unless empty), in forward passes of
+// at most kRowsPerPass rows: the graph network's [rows, operations, hidden] temporaries then stay
+// in the core's cache (2026-12-25, a certificate's batches of 512 rows in passes of 64: 61.5 s
+// against 71.7 s on a 30-operation product, 18.4 s against 24.0 s on a 50-operation one).
+inline constexpr int kRowsPerPass = 64;
+inline void act_greedily(Policy& learner, std::span<const float> observations, std::span<const uint8_t> masks, int n,
+                         std::span<int32_t> actions, std::span<float> log_probs) {
+  const size_t obs = observations.size() / static_cast<size_t>(n), acts = masks.size() / static_cast<size_t>(n);
+  for (int from = 0; from < n; from += kRowsPerPass) {
+    const size_t f = static_cast<size_t>(from), rows = static_cast<size_t>(std::min(kRowsPerPass, n - from));
+    learner.act(observations.subspan(f * obs, rows * obs), masks.subspan(f * acts, rows * acts), static_cast<int>(rows), true,
+                actions.subspan(f, rows), log_probs.empty() ? log_probs : log_probs.subspan(f, rows), {});
+  }
+}
+
 // A row of a batch may round apart from the one-state answer at a near tie: fine for the
 // worst-case human of training, not for a certificate (learned_policies_as_played).
 inline ObservedPolicies learned_policies(Policy& learner) {
   return [&learner](std::span<const float> observations, std::span<const uint8_t> masks, int n, std::span<int32_t> actions) {
-    learner.act(observations, masks, n, true, actions, {}, {});
+    if (n > 0) act_greedily(learner, observations, masks, n, actions, {});
   };
 }
 
@@ -35,7 +50,7 @@ inline constexpr float kClearMargin = 0.01f;
 inline void ask_as_played(Policy& learner, std::span<const float> observations, std::span<const uint8_t> masks, int n,
                           std::span<int32_t> actions, std::vector<float>& log_probs) {
   log_probs.resize(static_cast<size_t>(n));
-  learner.act(observations, masks, n, true, actions, log_probs, {});
+  act_greedily(learner, observations, masks, n, actions, log_probs);
   const size_t obs = observations.size() / static_cast<size_t>(n), acts = masks.size() / static_cast<size_t>(n);
   for (int i = 0; i < n; ++i)
     if (std::exp(log_probs[static_cast<size_t>(i)]) < 0.5f + kClearMargin)
