@@ -315,6 +315,7 @@ class Core {
     question_start_ = met_;
     met_limit_ = std::min(met_ + kQuestionStates * max_states_, kSearchStates * max_states_);
     known_.next_question();
+    kids_.clear();  // what a stopped question left
     return within(s0, budget, 0);
   }
 
@@ -801,29 +802,67 @@ class Core {
     return kNoUpper;
   }
 
-  bool within_after(State<W> s, int64_t budget, int depth) {
-    const int32_t delta = run_to_next_instant(s);
-    if (s.done == all_) return delta <= budget;
-    return within(s, budget - delta, depth + 1);
-  }
-
-  // The decisions of expand(), asked a yes-or-no question.
+  // The decisions of expand(), asked a yes-or-no question. Every child is first looked up in the
+  // cache, as chess programs do before searching any move ("enhanced transposition cutoffs"): one
+  // already known to answer the question (a human move known to exceed the budget, a robot move
+  // known to keep within it) answers it without a search, and those known to answer nothing
+  // (a human move known to keep within, a robot move known to exceed) are not searched. Only the
+  // rest are, in the order of the moves. The children wait on one stack for all depths (kids_).
+  struct Kid {
+    State<W> state;
+    int64_t budget;
+    Key<W> key;
+  };
   bool within_expand(const State<W>& s, int64_t budget, int depth) {
-    const bool robot_free = s.r.kind == kFree;
-    if (human_decides(s)) {
-      bool all = true;
-      for_human_moves(s, [&](const HumanMove& m) {
-        if (!all) return;
-        const State<W> child = human_applied(s, m);
-        all = (!s.pending && robot_free) ? within(child, budget, depth + 1) : within_after(child, budget, depth);
-      });
-      return all;
+    const bool robot_free = s.r.kind == kFree, human = human_decides(s);
+    const size_t first = kids_.size();
+    bool answered = false;
+    // A child of this instant (a decision now) or of the next one; answered: it settles the question.
+    const auto add = [&](State<W> c, bool now) {
+      if (answered) return;
+      int64_t b = budget;
+      if (!now) {
+        b -= run_to_next_instant(c);
+        if (c.done == all_) {
+          answered = human ? b < 0 : b >= 0;
+          return;
+        }
+      }
+      if (b < 0) {
+        answered = human;
+        return;
+      }
+      kids_.push_back({c, b, pack(c)});
+      known_.prefetch(kids_.back().key);  // the lookups below then wait on memory together
+    };
+    if (human) {
+      for_human_moves(s, [&](const HumanMove& m) { add(human_applied(s, m), !s.pending && robot_free); });
+    } else {
+      for_robot_moves(s, [&](const AssemblyAction&, const State<W>& child, bool to_pending) { add(child, to_pending); });
     }
-    bool any = false;
-    for_robot_moves(s, [&](const AssemblyAction&, const State<W>& child, bool to_pending) {
-      if (!any) any = to_pending ? within(child, budget, depth + 1) : within_after(child, budget, depth);
-    });
-    return any;
+    size_t kept = first;
+    for (size_t i = first; i < kids_.size() && !answered; ++i) {
+      if (const auto* e = known_.find(kids_[i].key)) {
+        const int64_t lower = e->value >> 32, upper = e->value & kNoUpper, b = kids_[i].budget;
+        if (human ? lower > b : upper <= b) answered = true;
+        if (answered || (human ? upper <= b : lower > b)) continue;
+      }
+      if (kept != i) kids_[kept] = kids_[i];
+      ++kept;
+    }
+    kids_.resize(answered ? first : kept);
+    // Without a child that settles it, a human node is within unless a child is not, a robot node
+    // is not unless a child is.
+    bool result = answered ? !human : human;
+    for (size_t i = first; i < kids_.size(); ++i) {
+      const Kid k = kids_[i];  // a copy: the search below pushes onto kids_
+      if (within(k.state, k.budget, depth + 1) != human) {
+        result = !human;
+        break;
+      }
+    }
+    kids_.resize(first);
+    return result;
   }
 
   // A lower bound on the time to go from s whatever either side does: each operation not done
@@ -903,6 +942,7 @@ class Core {
   std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   int64_t max_states_;  // the state limit of each table (gather() takes up to it, or half)
   Cache<W> known_;
+  std::vector<Kid> kids_;  // within_expand's children not yet searched, of every depth
   // The threshold search's states met (a state met again after the cache gave it up counts
   // again), where its question began, and where it must stop.
   int64_t met_ = 0, question_start_ = 0, met_limit_ = 0;

@@ -230,6 +230,10 @@ class Cache {
     }
     return nullptr;
   }
+  // Where find(k) will look, brought toward the cache (a search looks up several children at once).
+  void prefetch(const Key<W>& k) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[hash_of(k) & mask_]);
+  }
   // A new question begins: the entries it does not use age.
   void next_question() { ++question_; }
   // k's entry; `fresh` says it is new (its value is the caller's to set).
