@@ -64,7 +64,7 @@ def main():
                 run([a.rarl, "assembly", "generate", "--ops", str(n), "--order-strength", str(a.order_strength),
                      "--seed", str(seed), "--out", path] + settings)
                 j = json.loads(run([a.rarl, "eval", a.run, "--task", path, "--greedy", "--certify", "--json",
-                                    "--max-states", str(a.max_states), "--threads", str(a.threads)]))
+                                    "--max-states", str(a.max_states)] + (["--threads", str(a.threads)] if a.threads > 1 else [])))
                 base = j["baselines"]
                 best_coop = min(b["nominal"] for b in base.values())
                 best_worst = min(b.get("worst_at_most") or b.get("worst") or 10**9 for b in base.values())
