@@ -316,7 +316,7 @@ class Core {
     met_limit_ = std::min(met_ + kQuestionStates * max_states_, kSearchStates * max_states_);
     known_.next_question();
     kids_.clear();  // what a stopped question left
-    return within(s0, budget, 0);
+    return within(s0, pack(s0), budget, 0);
   }
 
  private:
@@ -758,11 +758,11 @@ class Core {
   static int64_t interval(int64_t lower, int64_t upper) { return lower << 32 | upper; }
   static constexpr int64_t kNoUpper = 0xFFFFFFFF;
 
-  bool within(const State<W>& s, int64_t budget, int depth) {
+  // `key`: pack(s), which the caller has at hand.
+  bool within(const State<W>& s, const Key<W>& key, int64_t budget, int depth) {
     if (budget < 0) return false;
     if (depth > kMaxDepth)
       throw StateLimit{fmt::format("episodes longer than {} decisions: the exact programme stopped", kMaxDepth / 2)};
-    const Key<W> key = pack(s);
     const auto entry = [&] {
       bool fresh = false;
       auto& e = known_.insert(key, fresh);
@@ -856,7 +856,7 @@ class Core {
     bool result = answered ? !human : human;
     for (size_t i = first; i < kids_.size(); ++i) {
       const Kid k = kids_[i];  // a copy: the search below pushes onto kids_
-      if (within(k.state, k.budget, depth + 1) != human) {
+      if (within(k.state, k.key, k.budget, depth + 1) != human) {
         result = !human;
         break;
       }
