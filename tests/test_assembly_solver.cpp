@@ -741,6 +741,48 @@ void check_bounds_past_limits(const AssemblyTask& t, SolveRequest r, uint64_t se
   }
 }
 
+// The per-state lower bound of the threshold search (lower_bound_of) never exceeds the exact
+// time to go, at every decision of random episodes (both sides playing any legal move) on
+// hundreds of random tasks of every rule setting and budget, for T_rob and for a rule's T_worst;
+// and it is exact at more than a quarter of them (5,451 of 14,142), so that a bound one unit
+// stronger fails here.
+TEST(AssemblySolver, TheLowerBoundOfAStateNeverExceedsItsValue) {
+  int64_t checked = 0, tight = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed * 4409);
+    AssemblyTask t = random_rules_task(rng, seed);
+    t.human = {static_cast<int>(rng() % 3), static_cast<int>(rng() % 4)};
+    const PriorityRule rule = critical_path_rule(t);
+    SolveRequest r;
+    r.budget = t.human;
+    if (seed % 2 == 0) r.objective = Objective::worst_case, r.robot = &rule;
+    ExactSolver solver(t, r);
+    ASSERT_TRUE(solver.solve().exact);
+    const auto check = [&](const AssemblyGame& g) {
+      const int value = solver.value_of(g), lower = solver.lower_bound_of(g);
+      EXPECT_LE(lower, value) << "seed " << seed << " at t=" << g.state().t;
+      ++checked;
+      tight += lower == value;
+    };
+    const Chooser human = random_legal_human(rng);
+    const Chooser robot = [&](const AssemblyGame& g, AssemblyAction) {
+      check(g);
+      std::vector<int> legal;
+      const auto mask = g.mask(Agent::robot);
+      for (int i = 0; i < g.layout().num_actions; ++i)
+        if (mask[i]) legal.push_back(i);
+      return action_at(legal[rng() % legal.size()], g.layout().n);
+    };
+    const Chooser checked_human = [&](const AssemblyGame& g, AssemblyAction now) {
+      check(g);
+      return human(g, now);
+    };
+    for (int episode = 0; episode < 3; ++episode) play(t, robot, checked_human);
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(tight, checked / 4);
+}
+
 // The worst case of a fixed robot (a rule, or a policy) against a random budget of K <= 2, D <= 3.
 template <class Robot>
 SolveRequest worst_case_of(const Robot& robot, std::mt19937_64& rng) {

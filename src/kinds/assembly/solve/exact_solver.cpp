@@ -227,6 +227,8 @@ class Core {
     return base_ ? base_->lookahead_choice(s) : policy_ ? policy_choice(s) : rule_choice(s, ready(s));
   }
 
+  int64_t lower_bound_at(const State<W>& s) { return lower_bound(s); }
+
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
     // Under simultaneous turns the robot has chosen at this instant too: the human answers it.
     // (The nominal search orders the two choices of an instant as it likes, so a plan played
@@ -868,7 +870,8 @@ class Core {
   // A lower bound on the time to go from s whatever either side does: each operation not done
   // ends no sooner than its predecessors, plus the work it still needs at its faster agent's
   // pace (a defective one: its rework first); every operation's end is followed by its longest
-  // path to the end; and the work left, over two agents.
+  // path to the end; and the work left, over two agents, the human's share less the delay it
+  // may still spend (below).
   int64_t lower_bound(const State<W>& s) {
     int64_t lb = 0, work = 0;
     for (int x : topological_) {
@@ -890,7 +893,39 @@ class Core {
       end_[x] = end;
       lb = std::max(lb, end + tail_after_[x]);
     }
-    return std::max(lb, (work + 1) / 2);
+    // What a human can waste whatever the robot does (a bound on T_rob and on every robot's
+    // T_worst): one that, at its next decision, makes a mistake if it can, then waits at each
+    // decision while it has delay left (a wait with correct work open uses a unit of it, any
+    // other is free), is idle for d units after that, or for the whole rest of the episode. The
+    // work left (each operation at its faster agent's pace, a mistake's rework added) fits in
+    // the two agents' busy time less the human's idle and mistaken time, so the episode lasts
+    // at least (work + wasted + d) / 2 or, the human idle to the end, the work less the
+    // human's current job's.
+    const int64_t human_busy = s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework ? s.h.rem : 0;
+    const int64_t wasted = s.k > 0 ? mistake_open(s) : 0;
+    const int64_t delayed = std::min<int64_t>((work + wasted + s.d + 1) / 2, work - human_busy);
+    return std::max({lb, (work + 1) / 2, delayed});
+  }
+
+  // After lower_bound's ends (end_): what a mistake at the human's next decision surely wastes,
+  // its time on the operation and the rework it makes. Its candidates are the operations it
+  // may do that nobody works on and that cannot be ready by then (a predecessor's earliest end
+  // is later); the robot may keep it from the best of them by a hold ending then, and under
+  // simultaneous turns from another by a hold at that instant: the next best is the human's.
+  int64_t mistake_open(const State<W>& s) const {
+    const int64_t next = s.h.kind == kFree ? 0 : s.h.rem;
+    const Bits<W> worked_now = worked(s);
+    const int blocked = simultaneous_ ? 2 : 1;
+    int64_t best[3] = {0, 0, 0};  // the largest wastes, largest first
+    human_can_.minus(s.done).minus(s.bad).minus(worked_now).each([&](int x) {
+      bool late = false;
+      pred_[x].each([&](int p) { late = late || (!s.done.test(p) && end_[p] > next); });
+      if (!late) return;
+      int64_t w = dur_[1][x] + fastest_rework_[x];
+      for (int i = 0; i <= blocked; ++i)
+        if (w > best[i]) std::swap(w, best[i]);
+    });
+    return best[blocked];
   }
 
   int64_t expand(const State<W>& s, int depth, int& low) {
@@ -995,6 +1030,7 @@ struct AnyCore {
   // robust-then-fast robot (else kInf); each kInf when unbounded.
   virtual std::pair<int64_t, int64_t> value_from_start() = 0;
   virtual int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
+  virtual int64_t lower_bound_of(const AssemblyEpisode& ep, AssemblyView view) = 0;
   virtual AssemblyAction best_robot(const AssemblyEpisode& ep, AssemblyView view, bool fastest, const AssemblyAction* preferred) = 0;
   virtual AssemblyAction best_human(const AssemblyEpisode& ep, AssemblyView view, const AssemblyAction& robot_now) = 0;
   virtual AssemblyAction fixed_robot(const AssemblyEpisode& ep, AssemblyView view) = 0;
@@ -1014,6 +1050,7 @@ struct CoreOf final : AnyCore {
     const int64_t v = core.value(core.start(), 0, low);
     return {core.worst_of(v), core.lexicographic() ? core.cooperative_of(v) : kInf};
   }
+  int64_t lower_bound_of(const AssemblyEpisode& ep, AssemblyView view) override { return core.lower_bound_at(core.from_state(ep, view)); }
   int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
     int low = INT_MAX;
     core.gather(core.from_state(ep, view));
@@ -1111,6 +1148,10 @@ SolveResult ExactSolver::solve() {
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   impl_->solved = r;
   return r;
+}
+
+int ExactSolver::lower_bound_of(const AssemblyGame& game) {
+  return static_cast<int>(impl_->guarded([&] { return impl_->core->lower_bound_of(game.state(), game.view()); }));
 }
 
 int ExactSolver::value_of(const AssemblyGame& game) {

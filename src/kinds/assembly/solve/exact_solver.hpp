@@ -108,6 +108,10 @@ class ExactSolver {
   // turns answers the robot's action of the same instant (the human knows it). Each throws
   // std::runtime_error when the task is too large or a search has reached the state limit.
   int value_of(const AssemblyGame& game);
+  // A lower bound on that time to go, whatever either side does, with no search (the threshold
+  // search's bound at each state it meets: the nominal relaxation, and what the human can still
+  // waste by a mistake and its delay); for a task too large, the same exception.
+  int lower_bound_of(const AssemblyGame& game);
   // The robust robot breaks ties between moves of equal worst case by taking the first tried
   // (work, then waiting, then holding), or the one soonest done with the cooperative human.
   enum class RobustTies { first, fastest };
