@@ -870,8 +870,8 @@ class Core {
   // A lower bound on the time to go from s whatever either side does: each operation not done
   // ends no sooner than its predecessors, plus the work it still needs at its faster agent's
   // pace (a defective one: its rework first); every operation's end is followed by its longest
-  // path to the end; and the work left, over two agents, the human's share less the delay it
-  // may still spend (below).
+  // path to the end; and the work left over two agents, with what the human can still waste
+  // (below).
   int64_t lower_bound(const State<W>& s) {
     int64_t lb = 0, work = 0;
     for (int x : topological_) {
