@@ -367,16 +367,17 @@ TEST(AssemblySolver, PlansPlayedThroughTheGameEndAtTheirValues) {
   }
 }
 
-// A human taking any legal action, uniformly.
-Chooser random_legal_human(std::mt19937_64& rng) {
-  return [&rng](const AssemblyGame& g, AssemblyAction) {
+// An agent taking any legal action, uniformly.
+Chooser random_legal(Agent agent, std::mt19937_64& rng) {
+  return [agent, &rng](const AssemblyGame& g, AssemblyAction) {
     std::vector<int> legal;
-    const auto mask = g.mask(Agent::human);
+    const auto mask = g.mask(agent);
     for (int i = 0; i < g.layout().num_actions; ++i)
       if (mask[i]) legal.push_back(i);
     return action_at(legal[rng() % legal.size()], g.layout().n);
   };
 }
+Chooser random_legal_human(std::mt19937_64& rng) { return random_legal(Agent::human, rng); }
 
 // The guarantee itself: against any human within the budgets (here: random ones, and the
 // cooperative one), the robust robot finishes by T_rob.
@@ -764,20 +765,15 @@ TEST(AssemblySolver, TheLowerBoundOfAStateNeverExceedsItsValue) {
       ++checked;
       tight += lower == value;
     };
-    const Chooser human = random_legal_human(rng);
-    const Chooser robot = [&](const AssemblyGame& g, AssemblyAction) {
-      check(g);
-      std::vector<int> legal;
-      const auto mask = g.mask(Agent::robot);
-      for (int i = 0; i < g.layout().num_actions; ++i)
-        if (mask[i]) legal.push_back(i);
-      return action_at(legal[rng() % legal.size()], g.layout().n);
+    // Both sides any legal move, the bound checked at every decision of either.
+    const auto checked = [&](Chooser any) {
+      return [&check, any](const AssemblyGame& g, AssemblyAction now) {
+        check(g);
+        return any(g, now);
+      };
     };
-    const Chooser checked_human = [&](const AssemblyGame& g, AssemblyAction now) {
-      check(g);
-      return human(g, now);
-    };
-    for (int episode = 0; episode < 3; ++episode) play(t, robot, checked_human);
+    const Chooser robot = checked(random_legal(Agent::robot, rng)), human = checked(random_legal_human(rng));
+    for (int episode = 0; episode < 3; ++episode) play(t, robot, human);
   }
   EXPECT_GT(checked, 10000);
   EXPECT_GT(tight, checked / 4);

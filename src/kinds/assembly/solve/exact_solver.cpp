@@ -914,12 +914,11 @@ class Core {
   // simultaneous turns from another by a hold at that instant: the next best is the human's.
   int64_t mistake_open(const State<W>& s) const {
     const int64_t next = s.h.kind == kFree ? 0 : s.h.rem;
-    const Bits<W> worked_now = worked(s);
     const int blocked = simultaneous_ ? 2 : 1;
     int64_t best[3] = {0, 0, 0};  // the largest wastes, largest first
-    human_can_.minus(s.done).minus(s.bad).minus(worked_now).each([&](int x) {
+    (todo_free(s) & human_can_).each([&](int x) {
       bool late = false;
-      pred_[x].each([&](int p) { late = late || (!s.done.test(p) && end_[p] > next); });
+      pred_[x].minus(s.done).each([&](int p) { late = late || end_[p] > next; });
       if (!late) return;
       int64_t w = dur_[1][x] + fastest_rework_[x];
       for (int i = 0; i <= blocked; ++i)
