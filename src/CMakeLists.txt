@@ -50,7 +50,7 @@ if(RARL_BUILD_FUZZ)
   endforeach()
   add_custom_command(OUTPUT ${plugin}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${RARL_PLUGIN_DIR}
-    COMMAND g++ -shared ${plugin_objects} -o ${plugin} -ltorch -ltorch_cpu -lc10
+    COMMAND g++ -shared ${plugin_objects} -o ${plugin} -ltorch -ltorch_cpu -lc10 -lgloo
     DEPENDS ${plugin_objects}
     COMMENT "Linking the learner plugin with GCC" VERBATIM)
   add_custom_target(rarl_torch ALL DEPENDS ${plugin})
@@ -62,7 +62,7 @@ else()
   target_include_directories(rarl_torch_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(rarl_torch_objects SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
   target_compile_options(rarl_torch_objects PUBLIC ${TORCH_CXX_FLAGS})
-  target_link_libraries(rarl_torch_objects PUBLIC ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  target_link_libraries(rarl_torch_objects PUBLIC ${TORCH_LIBRARIES} gloo nlohmann_json::nlohmann_json)
   add_library(rarl_torch MODULE $<TARGET_OBJECTS:rarl_torch_objects>)
   target_link_libraries(rarl_torch PRIVATE ${TORCH_LIBRARIES})
   set_target_properties(rarl_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RARL_PLUGIN_DIR})

@@ -233,6 +233,33 @@ TEST(RankedLearners, ADeadRankIsReportedWithinTheTimeout) {
   EXPECT_LT(seconds, 10);
 }
 
+// A rank that hangs in the middle of an exchange, its connection still open: the other, which
+// reads the socket itself while it waits (torch_collective.cpp, exchange), stops at the timeout
+// rather than when the hung rank at last goes away.
+TEST(RankedLearners, ARankThatHangsIsReportedAtTheTimeout) {
+  std::string lost;
+  double seconds = 0;
+  on_two_ranks(
+      [&](int rank, Collective& ranks) {
+        std::vector<float> values(1000, 1.0f);
+        if (rank == 1) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(4500));  // past the 2 s timeout
+          return;
+        }
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          ranks.sum(values, "a test sum");
+        } catch (const RanksLost& e) {
+          lost = e.what();
+        }
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      },
+      /*timeout_seconds=*/2);
+  EXPECT_NE(lost.find("rank 0 of 2: a test sum: another rank died or did not answer within 2 s"), std::string::npos) << lost;
+  EXPECT_GT(seconds, 1.5);
+  EXPECT_LT(seconds, 4.0);
+}
+
 // wait_for_all waits for a rank that is slow past the timeout while its heartbeat goes on, and
 // names one whose heartbeat stopped.
 TEST(RankedLearners, WaitingForAllTellsASlowRankFromADeadOne) {
@@ -281,7 +308,7 @@ void expect_sums_of_different_lengths_to_stop_every_rank(int world) {
   for (int r = 0; r < world; ++r) EXPECT_NE(lost[r].find("a test sum: another rank died or did not answer"), std::string::npos) << lost[r];
 }
 
-// Two ranks exchange, tagged with the length.
+// Two ranks exchange, each message ending with its length.
 TEST(RankedLearners, ExchangesOfDifferentLengthsStopBothRanksCleanly) { expect_sums_of_different_lengths_to_stop_every_rank(2); }
 
 // Three all-gather, after agreeing on the length in the store.

@@ -1,6 +1,10 @@
 // The ranks of a data-parallel run over PyTorch's c10d: a TCPStore at MASTER_ADDR:MASTER_PORT
-// (served by rank 0) for the rendezvous, then ProcessGroupGloo for the reductions. In the
+// (served by rank 0) for the rendezvous, then ProcessGroupGloo for the reductions (two ranks
+// exchange over a Gloo pair of their own: exchange()). In the
 // learner plugin with the rest of libtorch (rl/collective.hpp).
+#include <gloo/rendezvous/context.h>
+#include <gloo/transport/pair.h>
+#include <torch/csrc/distributed/c10d/PrefixStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 #include <dirent.h>
@@ -10,6 +14,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <mutex>
 #include <set>
@@ -79,6 +84,7 @@ class GlooRanks final : public Collective {
       else
         options->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
       group_ = c10::make_intrusive<c10d::ProcessGroupGloo>(store_, r.rank, r.world_size, options);
+      if (world_ == 2) connect_exchange(options->devices.front());
       // The threads the device and the group started: Gloo's I/O loop, the group's workers.
       never_preempting(thread_ids(), before);
     });
@@ -152,38 +158,31 @@ class GlooRanks final : public Collective {
   }
 
   // Every rank's values, combined in rank order, so that every rank computes the same bits from
-  // the same inputs. Gathered rather than all-reduced: measured on this project's machine (two
-  // ranks over loopback), c10d's Gloo all-reduce took 1.15-1.48 ms a call whatever the size (4
-  // or 20,000 floats), a send and a receive 80-116 us, an all-gather about 300 us.
+  // the same inputs. Exchanged (two ranks) or gathered rather than all-reduced: measured on this
+  // project's machine (two ranks over loopback), c10d's Gloo all-reduce took 1.15-1.48 ms a call
+  // whatever the size (4 or 20,000 floats), a send and a receive 80-116 us, an all-gather about
+  // 300 us.
   template <class T, class Combine>
   void reduce(std::span<T> values, at::ScalarType type, Combine combine, const char* what) {
     if (values.empty() || world_ == 1) return;
     const int64_t n = static_cast<int64_t>(values.size());
-    const auto options = at::TensorOptions().dtype(type);
-    std::vector<at::Tensor> mine{at::from_blob(values.data(), {n}, options)};
-    // The other ranks' values land in a buffer kept between calls (a gradient's is reduced 16
-    // times an iteration): rank r's at r * n, this rank's own slot unused for an exchange.
-    scratch_.resize(static_cast<size_t>(world_ * n) * sizeof(T));
-    T* const landed = reinterpret_cast<T*>(scratch_.data());
     std::vector<const T*> all(world_);
-    for (int r = 0; r < world_; ++r) all[r] = landed + r * n;
-    if (world_ == 2) {  // an exchange: one message each way
-      const int other = 1 - rank_;
+    if (world_ == 2) {
       all[rank_] = values.data();
-      std::vector<at::Tensor> theirs{at::from_blob(landed + other * n, {n}, options)};
-      // Tagged with its length: exchanges of different lengths (a bug) never match, and time out
-      // as a located error, where Gloo would abort the receiving process.
-      const int tag = static_cast<int>(n % (1 << 30));
-      guarded(what, [&] {
-        auto sent = group_->send(mine, other, tag);
-        auto received = group_->recv(theirs, other, tag);
-        sent->wait(timeout_);
-        received->wait(timeout_);
-      });
+      all[1 - rank_] = exchange(values, what);
     } else {
       agree_on_length(n, what);
+      // The ranks' values land in a buffer kept between calls (a gradient's is reduced 16 times
+      // an iteration): rank r's at r * n.
+      scratch_.resize(static_cast<size_t>(world_ * n) * sizeof(T));
+      T* const landed = reinterpret_cast<T*>(scratch_.data());
+      const auto options = at::TensorOptions().dtype(type);
+      std::vector<at::Tensor> mine{at::from_blob(values.data(), {n}, options)};
       std::vector<std::vector<at::Tensor>> gathered(1);
-      for (int r = 0; r < world_; ++r) gathered[0].push_back(at::from_blob(landed + r * n, {n}, options));
+      for (int r = 0; r < world_; ++r) {
+        all[r] = landed + r * n;
+        gathered[0].push_back(at::from_blob(landed + r * n, {n}, options));
+      }
       guarded(what, [&] { group_->allgather(gathered, mine)->wait(timeout_); });
     }
     // In place: element i of every rank is read before this rank's is written.
@@ -192,6 +191,63 @@ class GlooRanks final : public Collective {
       for (int r = 1; r < world_; ++r) v = combine(v, all[r][i]);
       values[i] = v;
     }
+  }
+
+  // Two ranks exchange their values over a Gloo pair of their own, in its synchronous mode: the
+  // calling thread writes and reads the socket itself, where the process group's send and
+  // receive hand each message to Gloo's I/O thread and wake the caller from it. Both ranks
+  // compute between exchanges, so that I/O thread had to take a core from a rank to run: an
+  // exchange of 63,000 floats took 276 us back to back and 1.63 ms with 1.5 ms of busy work
+  // between; the grid's collectives, 7.2 ms an iteration with the group's send and receive, take
+  // 1.7 ms so (2 ranks per iteration 1.44x one rank before, 1.78x now, one run, 2026-12-25). The
+  // pair keeps the group's timeout: a rank that dies closes the socket, one that hangs times the
+  // read out.
+  void connect_exchange(std::shared_ptr<gloo::transport::Device> device) {
+    c10d::ProcessGroupGloo::GlooStore store(c10::make_intrusive<c10d::PrefixStore>("rarl/exchange", store_));
+    pair_context_ = std::make_shared<gloo::rendezvous::Context>(rank_, world_);
+    pair_context_->setTimeout(timeout_);
+    pair_context_->connectFullMesh(store, device);
+    // Spinning pays only where each rank can have a core of its own (measured on the grid, two
+    // ranks on two cores: 1.78x one rank per iteration spinning, 1.75x with blocking reads); a
+    // rank spinning on the core its peer needs would take the peer's time slice.
+    cpu_set_t cpus;
+    const bool cores_to_spare = sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) >= 2;
+    pair_context_->getPair(1 - rank_)->setSync(true, /*busyPoll=*/cores_to_spare);
+  }
+
+  // This rank's values sent, the other's received (returned, in exchange_in_). Each message ends
+  // with its length, so that exchanges of different lengths (a bug) are a located error. Rank 0
+  // writes first and rank 1 reads first: a message larger than the sockets' buffers cannot leave
+  // both ranks blocked in a write.
+  template <class T>
+  const T* exchange(std::span<T> values, const char* what) {
+    const size_t bytes = values.size_bytes();
+    const int64_t length = static_cast<int64_t>(values.size());
+    exchange_out_.resize(bytes + sizeof length);
+    exchange_in_.resize(bytes + sizeof length);
+    std::memcpy(exchange_out_.data(), values.data(), bytes);
+    std::memcpy(exchange_out_.data() + bytes, &length, sizeof length);
+    const int64_t unset = -1;
+    std::memcpy(exchange_in_.data() + bytes, &unset, sizeof unset);
+    guarded(what, [&] {
+      auto& pair = pair_context_->getPair(1 - rank_);
+      // A message's slot is its sender's rank + 1: the receiver's buffer for it.
+      auto in = pair->createRecvBuffer(2 - rank_, exchange_in_.data(), exchange_in_.size());
+      auto out = pair->createSendBuffer(rank_ + 1, exchange_out_.data(), exchange_out_.size());
+      const auto send = [&] {
+        out->send();
+        out->waitSend();
+      };
+      if (rank_ == 0) send();
+      in->waitRecv();
+      if (rank_ == 1) send();
+      int64_t theirs = 0;
+      std::memcpy(&theirs, exchange_in_.data() + bytes, sizeof theirs);
+      if (theirs != length)
+        throw std::runtime_error("this rank exchanges " + std::to_string(length) + " values, the other " +
+                                 (theirs < 0 ? std::string("fewer") : std::to_string(theirs)));
+    });
+    return reinterpret_cast<const T*>(exchange_in_.data());
   }
 
   // Gloo aborts the process when a rank's part of an all-gather is longer than the others expect
@@ -235,7 +291,9 @@ class GlooRanks final : public Collective {
   int rank_, world_;
   double seconds_ = 0;
   int64_t generation_ = 0;  // of wait_for_all
-  std::vector<unsigned char> scratch_;  // where reduce() receives the other ranks' values
+  std::vector<unsigned char> scratch_;  // where reduce() gathers the ranks' values (more than two)
+  std::vector<unsigned char> exchange_out_, exchange_in_;  // exchange()'s messages, their lengths at the end
+  std::shared_ptr<gloo::rendezvous::Context> pair_context_;  // two ranks: the pair exchange() uses
   std::set<std::string> agreed_;        // the all-gathers' lengths the ranks agreed on
   c10::intrusive_ptr<c10d::TCPStore> store_;
   std::thread heartbeat_;
