@@ -10,6 +10,7 @@
 
 #include "kinds/assembly/assembly_layout.hpp"
 #include "kinds/assembly/solve/solver_state.hpp"
+#include "kinds/assembly/solve/state_bounds.hpp"
 #include "util/deep_stack.hpp"
 
 namespace rarl {
@@ -17,29 +18,29 @@ namespace {
 
 using namespace solver;
 
-// A human move: its action and what it costs in budgets.
-struct HumanMove {
-  AssemblyAction action;
-  uint8_t kind;  // kStart, kMistake, kRework, kWait
-  bool uses_delay;
-};
-
+// The exact programme, the threshold search and the fixed robots' worst cases, on the game's
+// moves (SolverMoves) and the bounds at a state (StateBounds).
 template <int W>
-class Core {
+class Core : public StateBounds<W> {
+  using Moves = SolverMoves<W>;
+  using Bounds = StateBounds<W>;
+  using Moves::n_, Moves::objective_, Moves::budget_, Moves::simultaneous_, Moves::alternating_, Moves::hold_, Moves::shield_,
+      Moves::shielded_, Moves::pred_, Moves::all_, Moves::robot_can_, Moves::human_can_, Moves::dur_, Moves::rework_;
+  using Moves::worked, Moves::ready, Moves::todo_free, Moves::instant, Moves::robot_applied, Moves::for_every_robot_move,
+      Moves::for_human_moves, Moves::human_applied, Moves::run_to_next_instant, Moves::human_decides, Moves::await_length;
+  using typename Moves::Instant;
+  using Bounds::lower_bound, Bounds::rule_work_bound;
+
  public:
+  using Moves::start, Moves::from_state;
+
   Core(const AssemblyTask& t, const SolveRequest& req)
-      : n_(t.size()), objective_(req.objective), budget_(req.budget), max_states_(req.max_states), known_(req.max_states), table_(req.max_states) {
-    // The nominal problem is one controller for both agents: the order of their choices within
-    // an instant changes nothing, so it uses the alternating structure whatever the turns.
-    simultaneous_ = t.rules.turns == Turns::simultaneous;
-    alternating_ = objective_ == Objective::nominal || !simultaneous_;
-    hold_ = t.rules.robot_hold && objective_ == Objective::robust;
+      : Bounds(t, req.objective, req.budget), max_states_(req.max_states), known_(req.max_states), table_(req.max_states) {
     if (objective_ == Objective::robust) {
       lexicographic_ = true;
       unit_ = (int64_t{1} << 32) + 1;
       cooperative_rank_ = critical_path_ranks(t);
     }
-    if (objective_ == Objective::nominal) budget_ = {0, 0};
     shield_ = req.shield;
     on_question_ = req.on_question;
     shielded_ = req.shield || req.policy;
@@ -74,38 +75,6 @@ class Core {
         }
       }
     }
-    topological_ = t.topological_order();
-    const std::vector<int> tail = tail_lengths(t);
-    for (int x = 0; x < n_; ++x) {
-      const Operation& op = t.op(x);
-      int rework = INT_MAX;
-      for (Agent a : kAgents)
-        if (op.can(a)) rework = std::min(rework, op.rework_time(a));
-      fastest_.push_back(op.min_duration());
-      fastest_rework_.push_back(rework);
-      int slow = 0, slow_rework = 0;
-      for (Agent a : kAgents)
-        if (op.can(a)) slow = std::max(slow, op.duration[a]), slow_rework = std::max(slow_rework, op.rework_time(a));
-      slowest_.push_back(slow);
-      slowest_rework_.push_back(slow_rework);
-      if (op.can(Agent::human)) longest_mistake_ = std::max<int64_t>(longest_mistake_, op.duration.human);
-      longest_rework_ = std::max<int64_t>(longest_rework_, slow_rework);
-      tail_after_.push_back(tail[x] - op.min_duration());
-    }
-    chain_end_.assign(n_, 0);
-    end_.assign(n_, 0);
-    pred_.resize(n_);
-    for (int x = 0; x < n_; ++x) {
-      const Operation& op = t.op(x);
-      for (OpIndex p : op.after) pred_[x].set(p);
-      all_.set(x);
-      for (Agent a : kAgents) {
-        dur_[index_of(a)].push_back(op.duration[a]);
-        rework_[index_of(a)].push_back(op.can(a) ? op.rework_time(a) : 0);
-      }
-      if (op.can(Agent::robot)) robot_can_.set(x);
-      if (op.can(Agent::human)) human_can_.set(x);
-    }
   }
 
   // The states memoised, the lookahead's programmes of the robots with fewer steps included.
@@ -122,42 +91,7 @@ class Core {
   bool lexicographic() const { return lexicographic_; }
   int64_t leaf_bounds() const { return leaf_bounds_; }
 
-  State<W> start() const {
-    State<W> s;
-    s.k = budget_.mistakes;
-    s.d = budget_.delay;
-    return s;
-  }
 
-  // The game's live state as a solver state (the same canonical form the solver reaches).
-  State<W> from_state(const AssemblyEpisode& ep, AssemblyView view) const {
-    State<W> s;
-    for (int x = 0; x < n_; ++x) {
-      const OpStatus st = static_cast<OpStatus>(view.status[x]);
-      if (st == OpStatus::done) s.done.set(x);
-      if (st == OpStatus::defective || st == OpStatus::reworking) s.bad.set(x);
-    }
-    auto job = [](const AgentWork& w) {
-      Job j;
-      switch (w.work) {
-        case Work::free: j.kind = kFree; break;
-        case Work::start: j.kind = kStart; break;
-        case Work::mistake: j.kind = kMistake; break;
-        case Work::rework: j.kind = kRework; break;
-        case Work::hold: j.kind = kHold; break;
-        case Work::wait: j.kind = kWait; break;
-      }
-      if (j.kind != kFree) j.op = static_cast<int16_t>(w.op), j.rem = w.remaining;
-      return j;
-    };
-    s.r = job(ep.agent[index_of(Agent::robot)]);
-    s.h = job(ep.agent[index_of(Agent::human)]);
-    s.k = objective_ == Objective::nominal ? 0 : ep.mistakes_left;
-    s.d = objective_ == Objective::nominal ? 0 : ep.delay_left;
-    s.held = ep.held;
-    canonical(s);
-    return s;
-  }
 
   int64_t value(const State<W>& s, int depth, int& low) {
     if (depth > kMaxDepth)
@@ -322,34 +256,8 @@ class Core {
   }
 
  private:
-  Bits<W> worked(const State<W>& s) const {
-    Bits<W> b;
-    if (s.r.kind == kStart || s.r.kind == kRework || s.r.kind == kHold) b.set(s.r.op);
-    if (s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework) b.set(s.h.op);
-    return b;
-  }
-  Bits<W> ready(const State<W>& s) const {
-    Bits<W> b;
-    for (int x = 0; x < n_; ++x)
-      if (!pred_[x].minus(s.done).any()) b.set(x);
-    return b;
-  }
-  Bits<W> todo_free(const State<W>& s) const { return all_.minus(s.done).minus(s.bad).minus(worked(s)); }
 
-  bool human_open(const State<W>& s, const Bits<W>& rdy) const {
-    Bits<W> startable = todo_free(s) & rdy & human_can_;
-    if (s.held >= 0) startable.clear(s.held);
-    return startable.any() || (s.bad.minus(worked(s)) & human_can_).any();
-  }
 
-  // held matters only while the human is free and could start the held operation (or, under
-  // the shield, has just waited, the robot still to decide: see human_applied).
-  void canonical(State<W>& s) const {
-    if (s.held < 0) return;
-    const bool startable = (s.h.kind == kFree || (shielded_ && s.h.kind == kWait)) && human_can_.test(s.held) && todo_free(s).test(s.held) &&
-                           (s.k > 0 || !pred_[s.held].minus(s.done).any());
-    if (!startable) s.held = -1;
-  }
 
   // The robot's rule for worst_case: the open operation of lowest rank, else wait.
   AssemblyAction rule_choice(const State<W>& s, const Bits<W>& rdy) const {
@@ -512,46 +420,8 @@ class Core {
     observe_assembly(L, ep, b);
   }
 
-  // The units a robot's await waits at s: AssemblyEpisode::await_length on the solver's state.
-  static int32_t await_length(const State<W>& s) {
-    return s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework ? s.h.rem - 1 : 0;
-  }
 
-  // What the human sees at the start of an instant, computed once per robot decision: which
-  // operations are ready, and whether correct work is open to the human.
-  struct Instant {
-    Bits<W> ready;
-    bool human_open;
-  };
-  Instant instant(const State<W>& s) const {
-    const Bits<W> rdy = ready(s);
-    return {rdy, human_open(s, rdy)};
-  }
 
-  State<W> robot_applied(const State<W>& s, const AssemblyAction& a, const Instant& now) const {
-    State<W> c = s;
-    const int x = a.op;
-    switch (a.verb) {
-      case Verb::wait: c.r = {kWait, -1, 1}; break;
-      case Verb::await: c.r = {kWait, -1, await_length(s)}; break;
-      case Verb::start: c.r = {kStart, static_cast<int16_t>(x), dur_[0][x]}; break;
-      case Verb::rework: c.r = {kRework, static_cast<int16_t>(x), rework_[0][x]}; break;
-      case Verb::hold: c.r = {kHold, static_cast<int16_t>(x), 1}; break;
-    }
-    if (!alternating_ && s.h.kind == kFree) {
-      // Simultaneous turns: the human now chooses on the state at the start of the instant.
-      c.pending = true;
-      c.open0 = now.human_open;
-      bool human_could = false;  // the human's action on x was legal at the start: a conflict
-      if (a.verb == Verb::start || a.verb == Verb::hold)
-        human_could = human_can_.test(x) && x != s.held && (now.ready.test(x) || s.k > 0);
-      else if (a.verb == Verb::rework)
-        human_could = human_can_.test(x);
-      c.free_wait = human_could;
-      canonical(c);
-    }
-    return c;
-  }
 
   // Every robot action at a robot decision; f(action, child, child_is_pending_node).
   template <class F>
@@ -565,96 +435,9 @@ class Core {
     }
     for_every_robot_move(s, f);
   }
-  // Every move the robot may make (the robust objective's, and a lookahead's candidates).
-  template <class F>
-  void for_every_robot_move(const State<W>& s, F f) {
-    const Instant now = instant(s);
-    const bool to_pending = !alternating_ && s.h.kind == kFree;
-    auto move = [&](AssemblyAction a) { f(a, robot_applied(s, a, now), to_pending); };
-    const Bits<W> tf = todo_free(s), starts = tf & now.ready & robot_can_, reworks = s.bad.minus(worked(s)) & robot_can_;
-    starts.each([&](int x) { move({Verb::start, static_cast<OpIndex>(x)}); });
-    reworks.each([&](int x) { move({Verb::rework, static_cast<OpIndex>(x)}); });
-    // Under the shield (robot_stalls, ShieldView in assembly_rules.cpp) a wait or hold is left
-    // out where the human's answer may be a wait that uses nothing; a kept `held` is one the
-    // human could start, as the shield asks of a hold ending now (ShieldView::hold_once).
-    const bool has_work = starts.any() || reworks.any();
-    const auto human_may_idle = [&](int x) {
-      if (s.h.kind == kWait) return !now.human_open;
-      if (s.h.kind != kFree) return false;
-      if (!now.human_open) return true;
-      return x >= 0 && s.d == 0 && (now.ready.test(x) || s.k > 0) && x != s.held;  // a start or a mistake lost
-    };
-    const bool hold_once = to_pending && has_work && s.held < 0;
-    // Among equal values the first move tried is kept: work, then waiting, then holding.
-    if (!(shield_ && has_work && human_may_idle(-1))) move({});
-    // A hold changes something only if the human decides now (a conflict) or at the next
-    // instant; otherwise it is a wait, and is not tried twice. An await is never tried: it is
-    // one-unit waits with no decision between them, whose states the search meets anyway.
-    if (hold_ && (to_pending || s.h.rem == 1))
-      (tf & human_can_).each([&](int x) {
-        const bool once = hold_once && (s.k > 0 || now.ready.test(x));  // the human could start x
-        if (!(shield_ && human_may_idle(x) && !once)) move({Verb::hold, static_cast<OpIndex>(x)});
-      });
-  }
 
-  template <class F>
-  void for_human_moves(const State<W>& s, F f) const {
-    const Bits<W> rdy = ready(s);
-    const bool open = s.pending ? s.open0 : human_open(s, rdy);
-    Bits<W> startable = todo_free(s) & human_can_;
-    if (s.held >= 0) startable.clear(s.held);
-    const bool nominal = objective_ == Objective::nominal;
-    startable.each([&](int x) {
-      if (rdy.test(x)) f(HumanMove{{Verb::start, static_cast<OpIndex>(x)}, kStart, false});
-      else if (s.k > 0 && !nominal) f(HumanMove{{Verb::start, static_cast<OpIndex>(x)}, kMistake, false});
-    });
-    (s.bad.minus(worked(s)) & human_can_).each([&](int x) { f(HumanMove{{Verb::rework, static_cast<OpIndex>(x)}, kRework, false}); });
-    if (nominal || !open) f(HumanMove{{}, kWait, false});
-    else if (s.d > 0) f(HumanMove{{}, kWait, true});
-    else if (s.pending && s.free_wait) {
-      // With d = 0 a wait is refused, but an action lost to the robot's is a free wait.
-      const AssemblyAction lost{s.r.kind == kRework ? Verb::rework : Verb::start, s.r.op};
-      f(HumanMove{lost, kWait, false});
-    }
-  }
 
-  State<W> human_applied(const State<W>& s, const HumanMove& m) const {
-    State<W> c = s;
-    c.pending = c.open0 = c.free_wait = false;
-    const int x = m.action.op;
-    switch (m.kind) {
-      case kStart: c.h = {kStart, static_cast<int16_t>(x), dur_[1][x]}; break;
-      case kMistake: c.h = {kMistake, static_cast<int16_t>(x), dur_[1][x]}, --c.k; break;
-      case kRework: c.h = {kRework, static_cast<int16_t>(x), rework_[1][x]}; break;
-      default: c.h = {kWait, -1, 1}, c.d -= m.uses_delay; break;
-    }
-    // The human has decided: the hold of this instant has done its work, unless the shield asks
-    // at the robot's decision whether it kept correct work from the human (a wait changed nothing).
-    if (m.kind == kWait && shielded_) canonical(c);
-    else c.held = -1;
-    return c;
-  }
 
-  // Every agent is busy: time runs to the next instant at which one is free. Returns how long.
-  int32_t run_to_next_instant(State<W>& s) const {
-    const int32_t delta = std::min(s.r.rem, s.h.rem);
-    s.held = -1;
-    s.pending = s.open0 = s.free_wait = false;
-    for (Job* j : {&s.r, &s.h}) {
-      j->rem -= delta;
-      if (j->rem > 0) continue;
-      switch (j->kind) {
-        case kStart: s.done.set(j->op); break;
-        case kMistake: s.bad.set(j->op); break;  // defective even if its predecessors are done now
-        case kRework: s.bad.clear(j->op); break;
-        case kHold: s.held = j->op; break;
-        default: break;
-      }
-      *j = Job{};
-    }
-    if (s.done != all_) canonical(s);
-    return delta;
-  }
 
   int64_t advance(State<W> s, int depth, int& low) {
     const int32_t delta = run_to_next_instant(s);
@@ -666,95 +449,10 @@ class Core {
     return delta * unit_ + rest;
   }
 
-  // An upper bound on the time to go of a robot rule or shielded policy (worst_case) against
-  // any human. Call a time unit idle when no agent works on a start, mistake or rework and the
-  // human spends no delay. A rule never holds and never waits while an operation is open to it,
-  // so no unit is idle (were both idle with nothing under way, the first operation not done in
-  // precedence order would be open to an agent that can do it): the time left is at most the
-  // work left (left_of), since each unit that is not idle takes at least one from that sum.
-  // A shielded policy (robot_stalls) may idle, but never two units in a row: an idle unit is
-  // (i) a once-in-a-row hold answered by a free human wait, after which the robot still has
-  // work, the part is protected and every move left to it makes the next unit work or delay; or
-  // (ii) a wait with no work for the robot nor the human, which the precedence graph allows
-  // only while a hold ending now protects the human's one open part: the hold before it was not
-  // (i) (the robot had no work), and the next unit the part is open and the human must take it,
-  // err or spend delay. No job is under way in an idle unit, so the working unit after it begins
-  // with a job's start or a unit of delay: the idle units are at most the jobs left to start
-  // (left_of) plus the delay left, plus one. So work + jobs + delay + 1, never more than
-  // 2 x work + 1 (every job and unit of delay is at least one unit of the work), and far less
-  // where the task times run to thousands.
-  //
-  // A rule's bound is halved, near enough, where every operation left is open to both agents:
-  // count each unit's working agents (the human's delay as work), 2 or 1. The sum is at most the
-  // work left W, so the time left T is at most (W + S) / 2, S the units with one. In such a unit
-  // the idle agent has nothing open to it (the rule robot never idles with work open; a human
-  // who does spends delay, and so counts): since every operation is open to both, nothing is
-  // open at all, so every operation left other than the one job under way, on X, is a
-  // descendant of X waiting for it (follow a waiting operation's undone predecessors back: they
-  // end at X). The next such unit's job is on X or on a descendant, so those units lie on one
-  // chain of the precedence graph: S is at most the longest chain of work left (chain_left).
-  // Under simultaneous turns a human whose start is lost to the robot's waits a unit for free,
-  // at most once per start or rework of the robot's: that many more.
-  int64_t work_bound(const State<W>& s) const {
-    if (policy_ || base_) {  // a robot under the shield, which may hold or wait with work open
-      const auto [work, jobs] = left_of(s);
-      return work + jobs + s.d + 1;
-    }
-    return rule_work_bound(s);
-  }
-  int64_t rule_work_bound(const State<W>& s) const {
-    const int64_t work = left_of(s).work, chain = chain_left(s);
-    return chain < 0 ? work : std::min(work, (work + chain) / 2);
-  }
-  // The longest chain of work left (every start at its slower agent's time, a rework for each
-  // defective operation or mistake under way, the mistakes left and their reworks anywhere on
-  // it), plus the conflicts' free waits under simultaneous turns; -1 when some operation left
-  // is open to only one agent.
-  int64_t chain_left(const State<W>& s) const {
-    if (all_.minus(s.done).minus(robot_can_ & human_can_).any()) return -1;
-    int64_t longest = 0, left = 0;
-    for (int x : topological_) {
-      if (s.done.test(x)) continue;
-      int64_t from = 0;
-      pred_[x].minus(s.done).each([&](int p) { from = std::max(from, chain_end_[p]); });
-      const bool erring = s.h.kind == kMistake && s.h.op == x;
-      chain_end_[x] = from + slowest_[x] + (erring || s.bad.test(x) ? slowest_rework_[x] : 0);
-      longest = std::max(longest, chain_end_[x]);
-      ++left;
-    }
-    longest += s.k * (longest_mistake_ + longest_rework_);
-    if (s.h.kind == kMistake) longest += s.h.rem;
-    if (simultaneous_) longest += left + s.k + static_cast<int64_t>(s.bad.count());
-    return longest;
-  }
-  // What is left to do: the work (every job at its slower agent's time: the jobs under way and
-  // the human's wait, a start of every operation not done, a rework of every defective one, a
-  // mistake and its rework for each mistake left, plus the delay left) and the jobs still to
-  // start among them.
-  struct Left {
-    int64_t work = 0, jobs = 0;
-  };
-  Left left_of(const State<W>& s) const {
-    Left left{s.d + s.k * (longest_mistake_ + longest_rework_), 2 * s.k};
-    for (const Job* j : {&s.r, &s.h})
-      if (j->kind == kStart || j->kind == kMistake || j->kind == kRework) left.work += j->rem;
-    if (s.h.kind == kWait) left.work += s.h.rem;  // a unit of delay already spent but still running
-    for (int x = 0; x < n_; ++x) {
-      if (s.done.test(x)) continue;
-      const bool starting = (s.r.kind == kStart && s.r.op == x) || (s.h.kind == kStart && s.h.op == x);
-      const bool erring = s.h.kind == kMistake && s.h.op == x;
-      const bool reworking = (s.r.kind == kRework && s.r.op == x) || (s.h.kind == kRework && s.h.op == x);
-      if (!starting) left.work += slowest_[x], ++left.jobs;
-      if (erring || (s.bad.test(x) && !reworking)) left.work += slowest_rework_[x], ++left.jobs;
-    }
-    return left;
-  }
+  // An upper bound on the time to go of this core's fixed robot (worst_case): a policy's or a
+  // lookahead's, under the shield, or a rule's (StateBounds).
+  int64_t work_bound(const State<W>& s) const { return policy_ || base_ ? this->shielded_work_bound(s) : rule_work_bound(s); }
 
-  // Whether the human decides at s: first, under alternating turns; knowing the robot's choice,
-  // under simultaneous turns; alone, when the robot is busy.
-  bool human_decides(const State<W>& s) const {
-    return s.h.kind == kFree && (s.pending || alternating_ || s.r.kind != kFree);
-  }
 
   // A state's known interval [lower, upper] of the worst case's time to go, in one integer.
   static int64_t interval(int64_t lower, int64_t upper) { return lower << 32 | upper; }
@@ -867,65 +565,7 @@ class Core {
     return result;
   }
 
-  // A lower bound on the time to go from s whatever either side does: each operation not done
-  // ends no sooner than its predecessors, plus the work it still needs at its faster agent's
-  // pace (a defective one: its rework first); every operation's end is followed by its longest
-  // path to the end; and the work left over two agents, with what the human can still waste
-  // (below).
-  int64_t lower_bound(const State<W>& s) {
-    int64_t lb = 0, work = 0;
-    for (int x : topological_) {
-      if (s.done.test(x)) {
-        end_[x] = 0;
-        continue;
-      }
-      int64_t after = 0;
-      pred_[x].each([&](int p) { after = std::max(after, end_[p]); });
-      const Job* j = s.r.op == x && s.r.kind != kWait && s.r.kind != kHold ? &s.r
-                     : s.h.op == x && s.h.kind != kWait                    ? &s.h
-                                                                           : nullptr;
-      int64_t end;
-      if (j && j->kind == kStart) end = j->rem, work += j->rem;
-      else if (j && j->kind == kRework) end = std::max<int64_t>(j->rem, after) + fastest_[x], work += j->rem + fastest_[x];
-      else if (j && j->kind == kMistake) end = std::max<int64_t>(j->rem + fastest_rework_[x], after) + fastest_[x], work += j->rem + fastest_rework_[x] + fastest_[x];
-      else if (s.bad.test(x)) end = std::max<int64_t>(fastest_rework_[x], after) + fastest_[x], work += fastest_rework_[x] + fastest_[x];
-      else end = after + fastest_[x], work += fastest_[x];
-      end_[x] = end;
-      lb = std::max(lb, end + tail_after_[x]);
-    }
-    // What a human can waste whatever the robot does (a bound on T_rob and on every robot's
-    // T_worst): one that, at its next decision, makes a mistake if it can, then waits at each
-    // decision while it has delay left (a wait with correct work open uses a unit of it, any
-    // other is free), is idle for d units after that, or for the whole rest of the episode. The
-    // work left (each operation at its faster agent's pace, a mistake's rework added) fits in
-    // the two agents' busy time less the human's idle and mistaken time, so the episode lasts
-    // at least (work + wasted + d) / 2 or, the human idle to the end, the work less the
-    // human's current job's.
-    const int64_t human_busy = s.h.kind == kStart || s.h.kind == kMistake || s.h.kind == kRework ? s.h.rem : 0;
-    const int64_t wasted = s.k > 0 ? mistake_open(s) : 0;
-    const int64_t delayed = std::min<int64_t>((work + wasted + s.d + 1) / 2, work - human_busy);
-    return std::max({lb, (work + 1) / 2, delayed});
-  }
 
-  // After lower_bound's ends (end_): what a mistake at the human's next decision surely wastes,
-  // its time on the operation and the rework it makes. Its candidates are the operations it
-  // may do that nobody works on and that cannot be ready by then (a predecessor's earliest end
-  // is later); the robot may keep it from the best of them by a hold ending then, and under
-  // simultaneous turns from another by a hold at that instant: the next best is the human's.
-  int64_t mistake_open(const State<W>& s) const {
-    const int64_t next = s.h.kind == kFree ? 0 : s.h.rem;
-    const int blocked = simultaneous_ ? 2 : 1;
-    int64_t best[3] = {0, 0, 0};  // the largest wastes, largest first
-    (todo_free(s) & human_can_).each([&](int x) {
-      bool late = false;
-      pred_[x].minus(s.done).each([&](int p) { late = late || end_[p] > next; });
-      if (!late) return;
-      int64_t w = dur_[1][x] + fastest_rework_[x];
-      for (int i = 0; i <= blocked; ++i)
-        if (w > best[i]) std::swap(w, best[i]);
-    });
-    return best[blocked];
-  }
 
   int64_t expand(const State<W>& s, int depth, int& low) {
     const bool robot_free = s.r.kind == kFree;
@@ -963,36 +603,20 @@ class Core {
     return best;
   }
 
-  int n_;
-  Objective objective_;
-  HumanBudget budget_;
-  bool simultaneous_ = false, alternating_ = true, hold_ = true;
   bool lexicographic_ = false;  // robust: values are (worst, cooperative) pairs
-  bool shield_ = false;
-  bool shielded_ = false;  // the robot plays under the shield: the programme's (shield_) or a policy's mask
-  // The threshold search's lower bound: a topological order, each operation's fastest time, its
-  // fastest rework, the longest path after it; scratch for the ends; the known intervals.
-  std::vector<OpIndex> topological_;
-  std::vector<int64_t> fastest_, fastest_rework_, tail_after_, end_;
   int64_t max_states_;  // the state limit of each table (gather() takes up to it, or half)
   Cache<W> known_;
   std::vector<Kid> kids_;  // within_expand's children not yet searched, of every depth
   // The threshold search's states met (a state met again after the cache gave it up counts
   // again), where its question began, and where it must stop.
   int64_t met_ = 0, question_start_ = 0, met_limit_ = 0;
-  // worst_case past the state limit: each operation's slower time and rework, the longest
-  // mistake and rework, and how many bounds stood in for searches.
+  // worst_case past the state limit, and how many bounds stood in for searches.
   bool bound_past_limit_ = false;
-  std::vector<int64_t> slowest_, slowest_rework_;
-  mutable std::vector<int64_t> chain_end_;  // chain_left's longest chain ending at each operation
-  int64_t longest_mistake_ = 0, longest_rework_ = 0, leaf_bounds_ = 0;
+  int64_t leaf_bounds_ = 0;
   int64_t proven_[2] = {0, 0};
   std::function<void(int64_t, const char*, int64_t)> on_question_;  // SolveRequest::on_question
   int64_t unit_ = 1;            // one time unit as a value
   std::vector<int> cooperative_rank_;
-  std::vector<Bits<W>> pred_;
-  Bits<W> all_, robot_can_, human_can_;
-  std::vector<int32_t> dur_[kNumAgents], rework_[kNumAgents];
   std::vector<int> rank_;
   std::unique_ptr<Core<W>> base_;  // worst_case with lookahead: the core of the robot of one step less
   // The policy of worst_case, and the buffers it observes states through.

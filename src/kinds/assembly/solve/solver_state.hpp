@@ -1,7 +1,7 @@
 #pragma once
-// The exact solver's compact states and the tables that hold them (exact_solver.cpp alone
-// includes this): a state packed into a few words, its hash, the programme's table of values
-// and the threshold search's cache of proven intervals.
+// The exact solver's compact states and the tables that hold them (private to the solver:
+// exact_solver.cpp, its moves and its bounds): a state packed into a few words, its hash, the
+// programme's table of values and the threshold search's cache of proven intervals.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
