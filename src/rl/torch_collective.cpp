@@ -251,7 +251,7 @@ class GlooRanks final : public Collective {
   }
 
   // Gloo aborts the process when a rank's part of an all-gather is longer than the others expect
-  // (an exchange between two ranks is tagged with its length instead), so the first time a
+  // (an exchange between two ranks carries its length instead), so the first time a
   // collective, named by `what`, has a length, the ranks check in the store that theirs agree:
   // lengths that differ (a bug) time out as a located error on every rank.
   void agree_on_length(int64_t n, const char* what) {
