@@ -377,7 +377,6 @@ Chooser random_legal(Agent agent, std::mt19937_64& rng) {
     return action_at(legal[rng() % legal.size()], g.layout().n);
   };
 }
-Chooser random_legal_human(std::mt19937_64& rng) { return random_legal(Agent::human, rng); }
 
 // The guarantee itself: against any human within the budgets (here: random ones, and the
 // cooperative one), the robust robot finishes by T_rob.
@@ -391,7 +390,7 @@ TEST(AssemblySolver, TheRobustRobotFinishesByTRobAgainstAnyHuman) {
         r.budget = t.human;
         ExactSolver solver(t, r);
         const int t_rob = solver.solve().value;
-        const Chooser random_human = random_legal_human(rng);
+        const Chooser random_human = random_legal(Agent::human, rng);
         for (int episode = 0; episode < 30; ++episode) {
           const PlayedEpisode e = play(t, solver_robot(solver), random_human);
           ASSERT_TRUE(e.end.terminated);
@@ -556,7 +555,7 @@ TEST(AssemblySolver, TheRuleWithLookaheadIsNoWorseThanTheRuleAndEndsAtItsWorstCa
     const PlayedEpisode against = play(t, robot, solver_human(looking));
     ASSERT_TRUE(against.end.terminated) << where;
     EXPECT_EQ(against.end.t, worst[1]) << where;
-    const Chooser random_human = random_legal_human(rng);
+    const Chooser random_human = random_legal(Agent::human, rng);
     for (int episode = 0; episode < 5; ++episode) {
       const PlayedEpisode e = play(t, robot, random_human);
       ASSERT_TRUE(e.end.terminated) << where;
@@ -766,13 +765,13 @@ TEST(AssemblySolver, TheLowerBoundOfAStateNeverExceedsItsValue) {
       tight += lower == value;
     };
     // Both sides any legal move, the bound checked at every decision of either.
-    const auto checked = [&](Chooser any) {
+    const auto checking = [&check](Chooser any) {
       return [&check, any](const AssemblyGame& g, AssemblyAction now) {
         check(g);
         return any(g, now);
       };
     };
-    const Chooser robot = checked(random_legal(Agent::robot, rng)), human = checked(random_legal_human(rng));
+    const Chooser robot = checking(random_legal(Agent::robot, rng)), human = checking(random_legal(Agent::human, rng));
     for (int episode = 0; episode < 3; ++episode) play(t, robot, human);
   }
   EXPECT_GT(checked, 10000);

@@ -29,10 +29,11 @@ class Core : public StateBounds<W> {
   using Moves::worked, Moves::ready, Moves::todo_free, Moves::instant, Moves::robot_applied, Moves::for_every_robot_move,
       Moves::for_human_moves, Moves::human_applied, Moves::run_to_next_instant, Moves::human_decides, Moves::await_length;
   using typename Moves::Instant;
-  using Bounds::lower_bound, Bounds::rule_work_bound;
+  using Bounds::rule_work_bound;
 
  public:
   using Moves::start, Moves::from_state;
+  using Bounds::lower_bound;
 
   Core(const AssemblyTask& t, const SolveRequest& req)
       : Bounds(t, req.objective, req.budget), max_states_(req.max_states), known_(req.max_states), table_(req.max_states) {
@@ -160,8 +161,6 @@ class Core : public StateBounds<W> {
   AssemblyAction robot_choice(const State<W>& s) {
     return base_ ? base_->lookahead_choice(s) : policy_ ? policy_choice(s) : rule_choice(s, ready(s));
   }
-
-  int64_t lower_bound_at(const State<W>& s) { return lower_bound(s); }
 
   AssemblyAction best_human(State<W> s, const AssemblyAction& robot_now) {
     // Under simultaneous turns the robot has chosen at this instant too: the human answers it.
@@ -673,7 +672,7 @@ struct CoreOf final : AnyCore {
     const int64_t v = core.value(core.start(), 0, low);
     return {core.worst_of(v), core.lexicographic() ? core.cooperative_of(v) : kInf};
   }
-  int64_t lower_bound_of(const AssemblyEpisode& ep, AssemblyView view) override { return core.lower_bound_at(core.from_state(ep, view)); }
+  int64_t lower_bound_of(const AssemblyEpisode& ep, AssemblyView view) override { return core.lower_bound(core.from_state(ep, view)); }
   int64_t value_of(const AssemblyEpisode& ep, AssemblyView view) override {
     int low = INT_MAX;
     core.gather(core.from_state(ep, view));
